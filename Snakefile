@@ -1,0 +1,17 @@
+"""From the scenes to every figure and table of the supplemental (see README.md).
+
+`snakemake figures --cores 2` builds them all for the profile chosen with
+`--config profile=smoke|default|paper`; `snakemake fig06 --cores 2` builds one.
+"""
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/scenes.smk"
+include: "workflow/rules/renders.smk"
+include: "workflow/rules/metrics.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"

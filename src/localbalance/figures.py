@@ -1,0 +1,237 @@
+"""The supplemental's figures (and fig11–fig13 beyond it), drawn with matplotlib.
+
+Each function takes already measured numbers (rows of the figure's table, see
+``tables.read_table``) and render folders (``analysis.Render``), returns a
+``matplotlib.figure.Figure``, and ``save`` writes it as PDF and PNG, atomically.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import LogNorm, ListedColormap  # noqa: E402
+from matplotlib.patches import Polygon, Rectangle  # noqa: E402
+
+from .analysis import Render, efficiency_map, mean_weights  # noqa: E402
+from .atomic import atomic_path  # noqa: E402
+from .colormap import CLAMP, alpha_to_rgb, simplex, weights_to_rgb  # noqa: E402
+from .tonemap import tonemap  # noqa: E402
+
+MODES = ("direct", "global")
+MODE_TITLES = {"direct": "direct learning [LPG13, SHSK19]", "global": "global learning (ours)"}
+DPI = 150
+
+
+def save(fig: plt.Figure, *paths: str | os.PathLike) -> None:
+    """Write the figure to each path (format from its extension), each atomically."""
+    for path in paths:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+
+
+def _imshow(ax: plt.Axes, image: np.ndarray, **kw) -> None:
+    ax.imshow(image, interpolation="nearest", **kw)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def _by_name(rows: Sequence[dict], scene: str | None = None) -> dict[str, dict]:
+    return {r["name"]: r for r in rows if scene is None or r["scene"] == scene}
+
+
+def scenes_figure(scenes: Sequence[str], material_ids: Sequence[np.ndarray],
+                  direct: Sequence[Render], full: Sequence[Render],
+                  exposure: Mapping[str, float], labels: Sequence[str]) -> plt.Figure:
+    """Fig. 1: per scene (columns) the material map, direct and global illumination."""
+    cmap = ListedColormap(plt.get_cmap("tab20")(np.arange(len(labels)) % 20))
+    fig, axes = plt.subplots(3, len(scenes), figsize=(3 * len(scenes), 9), squeeze=False)
+    for col, scene in enumerate(scenes):
+        ids = np.ma.masked_less(material_ids[col], 0)
+        _imshow(axes[0, col], ids, cmap=cmap, vmin=-0.5, vmax=len(labels) - 0.5)
+        for k in np.unique(ids.compressed()):
+            y, x = np.argwhere(ids == k).mean(axis=0)
+            axes[0, col].text(x, y, labels[k], ha="center", va="center", fontsize=7,
+                              bbox={"boxstyle": "round", "fc": "white", "alpha": 0.7, "lw": 0})
+        _imshow(axes[1, col], tonemap(direct[col].image, exposure[scene]))
+        _imshow(axes[2, col], tonemap(full[col].image, exposure[scene]))
+        axes[0, col].set_title(scene)
+    for row, title in enumerate(("materials (Table 1)", "direct illumination",
+                                 "global illumination")):
+        axes[row, 0].set_ylabel(title)
+    fig.tight_layout()
+    return fig
+
+
+def colormap_figure(n: int = 301) -> plt.Figure:
+    """Fig. 5: the colour map of three weights (triangle) and of two (the bar α)."""
+    fig, (tri, bar) = plt.subplots(1, 2, figsize=(9, 4), gridspec_kw={"width_ratios": [3, 2]})
+    w, inside = simplex(n)
+    rgba = np.concatenate([weights_to_rgb(w), inside[..., None].astype(float)], axis=-1)
+    h = np.sqrt(3) / 2
+    tri.imshow(rgba, origin="lower", extent=(0, 1, 0, h), interpolation="bilinear")
+    corners = np.array([[0, 0], [1, 0], [0.5, h]])
+    for i in range(3):  # the strip where weight i < CLAMP: between corner edge and a parallel
+        others = [corners[j] for j in range(3) if j != i]
+        inner = [o + CLAMP * (corners[i] - o) for o in others]
+        tri.add_patch(Polygon([*others, *inner[::-1]], fill=False, hatch="///", lw=0,
+                              color="0.3"))
+    tri.add_patch(Polygon(corners, fill=False, lw=1, color="k"))
+    for (x, y), text, va in zip(corners, ("light", "BRDF", "uniform"), ("top", "top", "bottom")):
+        tri.text(x, y + (0.03 if va == "bottom" else -0.03), text, ha="center", va=va)
+    tri.set_title("three strategies")
+    tri.set_xlim(-0.1, 1.1)
+    tri.set_ylim(-0.1, h + 0.1)
+    tri.set_aspect("equal")
+    tri.axis("off")
+
+    alpha = np.linspace(0, 1, n)
+    bar.imshow(alpha_to_rgb(alpha)[None], extent=(0, 1, 0, 0.15), aspect="auto")
+    for x0 in (0.0, 1.0 - CLAMP):
+        bar.add_patch(Rectangle((x0, 0), CLAMP, 0.15, fill=False, hatch="///", lw=0, color="0.3"))
+    bar.set_xlim(0, 1)
+    bar.set_ylim(0, 0.15)
+    bar.set_yticks([])
+    bar.set_xticks([0, CLAMP, 0.5, 1 - CLAMP, 1])
+    bar.set_xlabel("α (BRDF weight): light ← → BRDF")
+    bar.set_title("two strategies (the light–BRDF edge)")
+    bar.set_box_aspect(0.25)
+    fig.tight_layout()
+    return fig
+
+
+def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
+    """Figs. 2–4: ε_rel per iteration K for each M, (a) direct and (b) global learning.
+
+    The point at K = 0 is the reference (balance heuristic, ε_rel = 100 %).
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    learned = [r for r in rows if r["learning"] in MODES]
+    counts = sorted({r["learn_spp"] for r in learned})
+    for ax, mode, tag in zip(axes, MODES, "ab"):
+        for M in counts:
+            pts = sorted((r["iterations"], r["epsilon_rel"]) for r in learned
+                         if r["learning"] == mode and r["learn_spp"] == M)
+            k, e = zip(*([(0, 1.0)] + pts))
+            ax.plot(k, 100 * np.array(e), marker="o", label=f"M = {M}")
+        ax.axhline(100, color="0.5", lw=0.8, ls="--")
+        ax.set_title(f"({tag}) {MODE_TITLES[mode]}")
+        ax.set_xlabel("iterations K")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(f"{scene}: relative efficiency ε_rel (%)")
+    axes[1].legend(title="learning samples")
+    fig.tight_layout()
+    return fig
+
+
+def _caption(row: dict, reference: bool) -> str:
+    if reference:
+        return f"ε = {row['epsilon']:.3g}\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
+    return f"ε_rel = {100 * row['epsilon_rel']:.1f} %\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
+
+
+def _weights_inset(ax: plt.Axes, weights: np.ndarray) -> None:
+    inset = ax.inset_axes((0.62, 0.0, 0.38, 0.38))
+    _imshow(inset, weights_to_rgb(weights))
+    for side in inset.spines.values():
+        side.set_edgecolor("white")
+
+
+def comparison_figure(rows: Sequence[dict], renders: Mapping[str, Render], reference: str,
+                      exposure: float, title: str) -> plt.Figure:
+    """Figs. 6–10: the reference, then one column per shown K and one row per learning
+    mode; each image with its weight-map inset and its ε_rel, V and T underneath."""
+    table = _by_name(rows)
+    learned = [r for r in rows if r["learning"] in MODES]
+    modes = [m for m in MODES if any(r["learning"] == m for r in learned)]
+    ks = sorted({r["iterations"] for r in learned})
+    fig, axes = plt.subplots(len(modes), len(ks) + 1, figsize=(2.6 * (len(ks) + 1),
+                             3.3 * len(modes)), squeeze=False)
+    ref = table[reference]
+    _imshow(axes[0, 0], tonemap(renders[reference].image, exposure))
+    axes[0, 0].set_title("reference (equal weights)", fontsize=9)
+    axes[0, 0].set_xlabel(_caption(ref, reference=True), fontsize=8)
+    for ax in axes[1:, 0]:
+        ax.axis("off")
+    for i, mode in enumerate(modes):
+        for j, k in enumerate(ks, start=1):
+            row = next(r for r in learned if r["learning"] == mode and r["iterations"] == k)
+            render = renders[row["name"]]
+            _imshow(axes[i, j], tonemap(render.image, exposure))
+            if render.weights is not None:
+                _weights_inset(axes[i, j], render.weights)
+            axes[i, j].set_xlabel(_caption(row, reference=False), fontsize=8)
+            if i == 0:
+                axes[i, j].set_title(f"{k} iteration{'s' if k > 1 else ''}", fontsize=9)
+        axes[i, 1].set_ylabel(MODE_TITLES[mode], fontsize=9)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def convergence_figure(rows: Sequence[dict], histories: Mapping[float, np.ndarray],
+                       mask: np.ndarray | None) -> plt.Figure:
+    """Fig. 11: from each α₀, the mean BRDF weight per iteration and ε_rel per K."""
+    fig, (wax, eax) = plt.subplots(1, 2, figsize=(10, 4))
+    learned = [r for r in rows if r["learning"] == "global"]
+    for a0, history in sorted(histories.items()):
+        line, = wax.plot(mean_weights(history, mask)[:, 1], marker=".", label=f"α₀ = {a0:g}")
+        pts = sorted((r["iterations"], r["epsilon_rel"]) for r in learned if r["alpha0"] == a0)
+        k, e = zip(*pts)
+        eax.plot(k, 100 * np.array(e), marker="o", color=line.get_color())
+    wax.set_xlabel("iteration")
+    wax.set_ylabel("mean α (BRDF weight)")
+    wax.set_ylim(0, 1)
+    eax.set_xlabel("iterations K")
+    eax.set_ylabel("relative efficiency ε_rel (%)")
+    eax.axhline(100, color="0.5", lw=0.8, ls="--")
+    for ax in (wax, eax):
+        ax.grid(alpha=0.3)
+    wax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def convergence_gif(histories: Mapping[float, np.ndarray], path: str | os.PathLike,
+                    scale: int = 4, frame_ms: int = 400) -> None:
+    """The weight maps of every α₀ side by side, one frame per iteration (animated GIF)."""
+    from PIL import Image
+
+    steps = max(h.shape[0] for h in histories.values())
+    frames = []
+    for n in range(steps):
+        tiles = [weights_to_rgb(h[min(n, h.shape[0] - 1)]) for _, h in sorted(histories.items())]
+        gap = np.ones((tiles[0].shape[0], 2, 3))
+        strip = np.concatenate([x for t in tiles for x in (t, gap)][:-1], axis=1)
+        strip = np.repeat(np.repeat(strip, scale, axis=0), scale, axis=1)
+        frames.append(Image.fromarray((255 * strip).astype(np.uint8)))
+    with atomic_path(path) as tmp:
+        frames[0].save(tmp, save_all=True, append_images=frames[1:], duration=frame_ms, loop=0)
+
+
+def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tuple, Render],
+                references: Mapping[str, str]) -> plt.Figure:
+    """Fig. 12: per scene, the per-pixel ε_rel of direct and global learning (log scale)."""
+    fig, axes = plt.subplots(len(scenes), 2, figsize=(7, 3.2 * len(scenes)), squeeze=False)
+    norm = LogNorm(0.25, 4.0)
+    for i, scene in enumerate(scenes):
+        reference = renders[scene, references[scene]]
+        for j, mode in enumerate(MODES):
+            row = next(r for r in rows if r["scene"] == scene and r["learning"] == mode)
+            eff = efficiency_map(renders[scene, row["name"]], reference)
+            im = axes[i, j].imshow(eff, cmap="RdBu", norm=norm, interpolation="nearest")
+            axes[i, j].set_xticks([])
+            axes[i, j].set_yticks([])
+            axes[i, j].set_xlabel(f"{row['name']}: ε_rel = {100 * row['epsilon_rel']:.1f} %",
+                                  fontsize=8)
+            if i == 0:
+                axes[i, j].set_title(MODE_TITLES[mode], fontsize=9)
+        axes[i, 0].set_ylabel(scene)
+    fig.colorbar(im, ax=axes, label="per-pixel ε_rel (over the reference)", shrink=0.6)
+    return fig

@@ -1,0 +1,39 @@
+"""Tables: Table 1 (the materials) and the `tables` target (Table 1, every figure's
+data table and the validation of every render against the ground truth)."""
+
+
+localrules:
+    tables,
+    table01,
+
+
+rule tables:
+    input:
+        multiext(f"{FIGURES}/table01_materials", ".csv", ".md", ".tex"),
+        multiext(f"{FIGURES}/validation", ".csv", ".md", ".tex"),
+        [
+            f"{figure_stem(fig)}{ext}"
+            for fig, entry in CATALOGUE.items()
+            if entry[3]
+            for ext in (".csv", ".md", ".tex")
+        ],
+
+
+rule table01:
+    input:
+        materials="config/materials.yaml",
+        code=f"{PACKAGE}/tables.py",
+    output:
+        csv=report(
+            f"{FIGURES}/table01_materials.csv",
+            category="Tables",
+            caption="../report/table01.rst",
+        ),
+        md=f"{FIGURES}/table01_materials.md",
+        tex=f"{FIGURES}/table01_materials.tex",
+    log:
+        f"{LOGS}/tables/table01_materials.log",
+    message:
+        "Table 1: the materials of config/materials.yaml"
+    script:
+        "../scripts/table_materials.py"

@@ -1,0 +1,11 @@
+"""Table 1: the materials of config/materials.yaml, as CSV, Markdown and LaTeX."""
+
+import sys
+
+from localbalance.materials import load_materials
+from localbalance.tables import material_rows, write_table
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
+
+rows, columns = material_rows(load_materials(snakemake.input.materials))
+write_table(rows, columns, snakemake.output.csv[: -len(".csv")], "Table 1: the materials.")
