@@ -1,0 +1,337 @@
+"""The per-pixel balanced one-sample MIS mixture at the primary hit (method.md §1–2).
+
+Every camera sample picks one strategy at its primary hit ``x`` with the per-pixel
+weights (light, BRDF, and optionally uniform hemisphere), divides by the *mixture*
+density, and estimates the incident radiance along the chosen direction by continuing
+the path with Mitsuba's usual next-event estimation + BSDF sampling (balance heuristic).
+Per pass it returns per-pixel sums: RGB, luminance and its square, and the sums from
+which learning.py takes Newton steps on the variance.
+"""
+
+from __future__ import annotations
+
+import drjit as dr
+import mitsuba as mi
+import numpy as np
+from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
+
+STRATEGIES = {2: ("light", "brdf"), 3: ("light", "brdf", "uniform")}
+LEARNING_MODES = ("none", "direct", "global")
+
+# Names of the per-pixel sums that a learning pass adds, by strategy count (method.md §2).
+DERIVATIVE_SUMS = {2: ("g", "h"), 3: ("g1", "g2", "h11", "h12", "h22")}
+
+
+class LocalBalanceIntegrator(ADIntegrator):
+    r"""
+    .. _integrator-localbalance:
+
+    Local balance (:monosp:`localbalance`)
+    --------------------------------------
+
+    .. pluginparameters::
+
+     * - max_depth
+       - |int|
+       - Longest path depth, with Mitsuba's meaning (1: emitters seen directly,
+         2: direct lighting, -1: infinite). (Default: 6)
+     * - rr_depth
+       - |int|
+       - Depth from which Russian roulette may end paths. (Default: 5)
+     * - strategies
+       - |int|
+       - 2 (light, BRDF) or 3 (light, BRDF, uniform hemisphere). (Default: 2)
+     * - alpha
+       - |float|
+       - BRDF weight of every pixel for ``render()`` with two strategies; three
+         strategies use 1/3 each. Per-pixel weights come from ``set_weights``. (Default: 0.5)
+     * - max_wavefront
+       - |int|
+       - Most samples in one pass, so that memory does not grow with spp. (Default: 2^22)
+
+    Only the primary hit uses the per-pixel weights; deeper vertices use one fixed
+    strategy shared by every configuration, so that configurations differ only where
+    the paper's method acts.
+    """
+
+    def __init__(self, props=mi.Properties()):
+        super().__init__(props)
+        count = props.get("strategies", 2)
+        if count not in STRATEGIES:
+            raise ValueError(f"strategies: must be 2 or 3, got {count}")
+        self.strategies = STRATEGIES[count]
+        self.max_wavefront = props.get("max_wavefront", 1 << 22)
+        alpha = props.get("alpha", 0.5)
+        self.default_weights = (1 - alpha, alpha) if count == 2 else (1 / 3,) * 3
+        self.weights: np.ndarray | None = None
+        self._emitter_scenes: dict[int, mi.Scene] = {}
+
+    # ---------------------------------------------------------------- weights
+
+    def set_weights(self, weights: np.ndarray | None) -> None:
+        """Per-pixel weights, shape (H·W, S) in the order of ``self.strategies`` (None: defaults)."""
+        self.weights = None if weights is None else np.asarray(weights, dtype=np.float32)
+
+    def pixel_weights(self, n_pixels: int) -> np.ndarray:
+        """The weights ``render()`` uses: those set, else the defaults for every pixel."""
+        if self.weights is not None:
+            if self.weights.shape != (n_pixels, len(self.strategies)):
+                raise ValueError(f"weights: shape {self.weights.shape} does not match "
+                                 f"({n_pixels}, {len(self.strategies)})")
+            return self.weights
+        return np.tile(np.asarray(self.default_weights, np.float32), (n_pixels, 1))
+
+    # ----------------------------------------------------------------- render
+
+    def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
+        """Mean RGB image (TensorXf, H×W×3) with the current per-pixel weights."""
+        if isinstance(sensor, int):
+            sensor = scene.sensors()[sensor]
+        film_size = sensor.film().crop_size()
+        n_pixels = int(film_size[0] * film_size[1])
+        spp = spp or sensor.sampler().sample_count()
+        weights = self.pixel_weights(n_pixels)
+        rgb = np.zeros((n_pixels, 3))
+        for index, count in enumerate(pass_sizes(spp, n_pixels, self.max_wavefront)):
+            sums = self.sample_pass(scene, sensor, weights, pass_seed(seed, 0, index), count)
+            rgb += sums["rgb"]
+        image = (rgb / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
+        return mi.TensorXf(image.astype(np.float32))
+
+    # ------------------------------------------------------------------- pass
+
+    def sample_pass(self, scene: mi.Scene, sensor: mi.Sensor, weights: np.ndarray,
+                    seed: int, spp: int, learning: str = "none") -> dict[str, np.ndarray]:
+        """Render ``spp`` samples per pixel with fixed per-pixel ``weights``: per-pixel sums.
+
+        See ``sample_pixels``; for ``learning`` = direct/global the derivative sums of
+        DERIVATIVE_SUMS over that mode's integrand are added.
+        """
+        if learning not in LEARNING_MODES:
+            raise ValueError(f"learning: must be one of {LEARNING_MODES}, got {learning!r}")
+
+        def estimate(sampler, ray, pixel):
+            w = [dr.gather(mi.Float, mi.Float(weights[:, i]), pixel) for i in range(weights.shape[1])]
+            return self._sample_paths(scene, sampler, ray, w, learning)
+
+        return sample_pixels(scene, sensor, seed, spp, estimate, learning != "none")
+
+    def _sample_paths(self, scene, sampler, ray, w, learning):
+        """Per sample: the RGB estimate, the learning integrand F and the density ratios r."""
+        ctx = mi.BSDFContext()
+        three = len(self.strategies) == 3
+        w_L, w_B = w[0], w[1]
+        w_U = w[2] if three else mi.Float(0.0)
+
+        # ----------------------- Primary hit x and its emission
+        si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=True)
+        Le_x = si.emitter(scene).eval(si) if self.max_depth >= 1 else mi.Spectrum(0.0)
+        active = si.is_valid() & (self.max_depth >= 2)
+        bsdf = si.bsdf(ray)
+
+        # Delta lobes cannot be reached by light or uniform sampling: BSDF sampling only.
+        delta = mi.has_flag(bsdf.flags(), mi.BSDFFlags.Delta)
+        w_L = dr.select(delta, 0.0, w_L)
+        w_U = dr.select(delta, 0.0, w_U)
+        w_B = dr.select(delta, 1.0, w_B)
+
+        # ----------------------- Pick one strategy, sample a direction ω
+        u = sampler.next_1d()
+        u_lobe = sampler.next_1d()
+        u2 = sampler.next_2d()
+        pick_B = u < w_B
+        pick_L = ~pick_B & (u < w_B + w_L)
+        pick_U = ~pick_B & ~pick_L
+
+        bs, bs_weight = bsdf.sample(ctx, si, u_lobe, u2, active & pick_B)
+        ds_L, _ = scene.sample_emitter_direction(si, u2, False, active & pick_L)
+        ω_U = mi.warp.square_to_uniform_hemisphere(u2)
+        ω_U.z = dr.mulsign(ω_U.z, si.wi.z)
+        ω_local = dr.select(pick_B, bs.wo, dr.select(pick_L, si.to_local(ds_L.d), ω_U))
+        ω = si.to_world(ω_local)
+
+        # ----------------------- Densities: one function per strategy, for every ω
+        f, p_B = bsdf.eval_pdf(ctx, si, ω_local, active)     # f includes the cosine
+        p_L = self._pdf_light(scene, si, ω, active)
+        p_U = dr.select(ω_local.z * si.wi.z > 0, dr.inv_two_pi, 0.0) if three else mi.Float(0.0)
+        p = w_B * p_B + w_L * p_L + w_U * p_U
+
+        # A sample its strategy fails to produce contributes zero.
+        produced = dr.select(pick_B, (bs.pdf > 0) & ((p_B > 0) | delta),
+                             dr.select(pick_L, scene.pdf_emitter_direction(si, ds_L, active & pick_L) > 0,
+                                       p_U > 0))
+        active &= produced & ((p > 0) | delta)
+        β = dr.select(delta, bs_weight, f * dr.rcp(p))
+        β = dr.select(active, β, 0.0)
+
+        # ----------------------- Incident radiance along ω: emission at z, then the path
+        ray_x = si.spawn_ray(ω)
+        si_z = scene.ray_intersect(ray_x, active)
+        Le_z = dr.select(active, si_z.emitter(scene).eval(si_z, active), 0.0)
+        L_z = self._reflected(scene, sampler, si_z, active)
+
+        F_direct = β * Le_z
+        F_global = F_direct + β * L_z
+        F_learn = F_direct if learning == "direct" else F_global
+
+        if three:   # d_1, d_2 of method.md §2 (1 = light, 2 = BRDF, 3 = uniform)
+            r = ((p_U - p_L) * dr.rcp(p), (p_U - p_B) * dr.rcp(p))
+        else:       # r = (p_B − p_L) / p_α
+            r = ((p_B - p_L) * dr.rcp(p),)
+        r = tuple(dr.select(active & ~delta, ri, 0.0) for ri in r)
+        return Le_x + F_global, F_learn, r
+
+    def _pdf_light(self, scene, si, ω, active):
+        """p_L(ω): the density of light sampling at ``si`` for direction ω, blocked or not.
+
+        The emitter that light sampling would reach along ω is found in a scene of the
+        emitters alone (an occluder does not hide it); an environment emitter answers
+        for every direction.
+        """
+        si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), active)
+        # DirectionSample3f takes the first area emitter hit, else the environment.
+        p_L = scene.pdf_emitter_direction(si, mi.DirectionSample3f(scene, si_E, si), active)
+        env = scene.environment()
+        if env is not None:   # the environment also produces directions towards area emitters
+            ds = dr.zeros(mi.DirectionSample3f)
+            ds.d, ds.emitter = ω, mi.EmitterPtr(env)
+            p_L += dr.select(si_E.is_valid(), scene.pdf_emitter_direction(si, ds, active), 0.0)
+        return p_L
+
+    def emitter_scene(self, scene: mi.Scene) -> mi.Scene:
+        """A scene of the shapes of ``scene``'s area emitters alone (built once per scene)."""
+        key = id(scene)
+        if key not in self._emitter_scenes:
+            shapes = {f"emitter_{i}": shape for i, shape in enumerate(scene.shapes())
+                      if shape.is_emitter()}
+            self._emitter_scenes[key] = mi.load_dict({"type": "scene", **shapes})
+        return self._emitter_scenes[key]
+
+    @dr.syntax
+    def _reflected(self, scene, sampler, si, active):
+        """Radiance leaving ``si`` (the vertex after x) towards x, without its emission.
+
+        Mitsuba's path tracer from vertex 2 on: next-event estimation and BSDF sampling,
+        combined by the balance heuristic, Russian roulette from ``rr_depth``.
+        """
+        ctx = mi.BSDFContext()
+        L = mi.Spectrum(0.0)
+        β = mi.Spectrum(1.0)
+        depth = mi.UInt32(1)
+        active = mi.Bool(active)
+
+        while active:
+            active_next = (depth + 1 < self.max_depth) & si.is_valid()
+            bsdf = si.bsdf()
+
+            # ------------------- Emitter sampling
+            active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
+            ds, em_weight = scene.sample_emitter_direction(si, sampler.next_2d(), True, active_em)
+            active_em &= ds.pdf != 0.0
+            f_em, p_B_em = bsdf.eval_pdf(ctx, si, si.to_local(ds.d), active_em)
+            mis_em = dr.select(ds.delta, 1.0, mis_weight(ds.pdf, p_B_em))
+            L += dr.select(active_em, β * mis_em * f_em * em_weight, 0.0)
+
+            # ------------------- BSDF sampling, emission at the next vertex
+            bs, bs_weight = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active_next)
+            bs_delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta)
+            si_next = scene.ray_intersect(si.spawn_ray(si.to_world(bs.wo)), active_next)
+            ds = mi.DirectionSample3f(scene, si_next, si)
+            p_L_next = scene.pdf_emitter_direction(si, ds, active_next & ~bs_delta)
+            mis_bs = dr.select(bs_delta, 1.0, mis_weight(bs.pdf, p_L_next))
+            β *= bs_weight
+            L += dr.select(active_next, β * mis_bs * ds.emitter.eval(si_next, active_next), 0.0)
+
+            # ------------------- Russian roulette
+            si = si_next
+            depth += 1
+            β_max = dr.max(β)
+            rr_active = depth >= self.rr_depth
+            rr_prob = dr.minimum(β_max, 0.95)
+            rr_continue = sampler.next_1d() < rr_prob
+            β[rr_active] *= dr.rcp(rr_prob)
+            active = active_next & (~rr_active | rr_continue) & (β_max != 0.0)
+        return L
+
+
+def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int,
+                  estimate, learn: bool = False) -> dict[str, np.ndarray]:
+    """One pass of ``spp`` samples per pixel, reduced to per-pixel float64 sums.
+
+    ``estimate(sampler, ray, pixel)`` returns per sample the RGB estimate, the learning
+    integrand F (RGB) and the density ratios r. Keys of the result: ``rgb`` (P, 3), ``y``
+    and ``yy`` (luminance and its square), ``invalid`` (NaN/Inf samples, dropped), and
+    with ``learn`` the derivative sums of DERIVATIVE_SUMS.
+    """
+    with dr.suspend_grad():
+        film = sensor.film()
+        width, height = (int(v) for v in film.crop_size())
+        n_pixels = width * height
+
+        # ------------------- Camera rays; the samples of a pixel are contiguous
+        sampler = sensor.sampler().clone()
+        sampler.set_sample_count(spp)
+        sampler.set_samples_per_wavefront(spp)
+        sampler.seed(dr.opaque(mi.UInt32, seed), n_pixels * spp)
+
+        idx = dr.arange(mi.UInt32, n_pixels * spp)
+        pixel = idx // dr.opaque(mi.UInt32, spp)
+        row = pixel // width
+        pos = mi.Vector2f(mi.Float(pixel - row * width), mi.Float(row)) + sampler.next_2d()
+        ray, ray_weight = sensor.sample_ray_differential(
+            time=sensor.shutter_open(), sample1=0.0,
+            sample2=pos * dr.rcp(mi.ScalarVector2f(width, height)), sample3=mi.Point2f(0.5))
+
+        sample, F_learn, r = estimate(sampler, ray, pixel)
+        sample *= ray_weight
+
+        # ------------------- Drop NaN/Inf samples, count them
+        Y = mi.luminance(sample)
+        F2 = dr.square(mi.luminance(F_learn))
+        valid = dr.isfinite(Y) & dr.isfinite(F2) & dr.all(dr.isfinite(sample))
+        sample = dr.select(valid, sample, 0.0)
+        Y = dr.select(valid, Y, 0.0)
+        F2 = dr.select(valid, F2, 0.0)
+
+        values = {"rgb": [sample.x, sample.y, sample.z], "y": [Y], "yy": [dr.square(Y)],
+                  "invalid": [dr.select(valid, 0.0, 1.0)]}
+        if learn:
+            values.update(derivative_terms(F2, r))
+
+        # ------------------- Per-pixel sums
+        sums = {}
+        for name, channels in values.items():
+            targets = [dr.zeros(mi.Float, n_pixels) for _ in channels]
+            for target, value in zip(targets, channels):
+                dr.scatter_reduce(dr.ReduceOp.Add, target, value, pixel)
+            sums[name] = targets
+        dr.eval(sums)
+    out = {}
+    for name, targets in sums.items():
+        array = np.stack([t.numpy() for t in targets], axis=1).astype(np.float64)
+        out[name] = array[:, 0] if len(targets) == 1 else array
+    return out
+
+
+def derivative_terms(F2, r):
+    """Per-sample terms of the derivative sums (method.md §2), by DERIVATIVE_SUMS name."""
+    if len(r) == 1:
+        return {"g": [F2 * r[0]], "h": [F2 * dr.square(r[0])]}
+    d1, d2 = r
+    return {"g1": [F2 * d1], "g2": [F2 * d2],
+            "h11": [F2 * d1 * d1], "h12": [F2 * d1 * d2], "h22": [F2 * d2 * d2]}
+
+
+def pass_sizes(spp: int, n_pixels: int, max_wavefront: int) -> list[int]:
+    """Split ``spp`` samples per pixel into passes of at most ``max_wavefront`` samples."""
+    per_pass = max(1, min(spp, max_wavefront // max(n_pixels, 1)))
+    full, rest = divmod(spp, per_pass)
+    return [per_pass] * full + ([rest] if rest else [])
+
+
+def pass_seed(seed: int, phase: int, index: int) -> int:
+    """A 32-bit seed per (run seed, phase, pass), decorrelated by Mitsuba's TEA hash."""
+    return int(mi.sample_tea_32(mi.UInt32(seed), mi.UInt32((phase << 16) | index))[0].numpy()[0])
+
+
+mi.register_integrator("localbalance", lambda props: LocalBalanceIntegrator(props))

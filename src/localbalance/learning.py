@@ -1,0 +1,84 @@
+"""Per-pixel Newton steps on the variance of the one-sample mixture (method.md §2).
+
+Inputs are the per-pixel sums of a learning pass of M samples (integrator.DERIVATIVE_SUMS);
+weights are (P, S) arrays in the order (light, BRDF[, uniform]).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+W_MIN = 0.1   # every weight stays in [0.1, 1 − 0.1·(S−1)]: the supplemental's clamp
+
+
+def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
+    """One 1-D Newton step on α = w_B: α − V'/V'', clamped to [0.1, 0.9].
+
+    V' ≈ −(1/M) Σ F² r and V'' ≈ (2/M) Σ F² r²; pixels with V'' = 0 (no information)
+    keep their α.
+    """
+    α = weights[:, 1].astype(np.float64)
+    dV = -sums["g"] / M
+    d2V = 2.0 * sums["h"] / M
+    informed = np.isfinite(dV) & np.isfinite(d2V) & (d2V > 0)
+    step = np.divide(dV, d2V, out=np.zeros_like(α), where=informed)
+    α_next = np.where(informed, np.clip(α - step, W_MIN, 1 - W_MIN), α)
+    return np.stack([1 - α_next, α_next], axis=1)
+
+
+def gradient_hessian(sums: dict[str, np.ndarray], M: int) -> tuple[np.ndarray, np.ndarray]:
+    """∇V (P, 2) and H (P, 2, 2) in (α, β) = (w_L, w_B), w_U = 1 − α − β."""
+    grad = np.stack([sums["g1"], sums["g2"]], axis=1) / M
+    H = 2.0 / M * np.stack([np.stack([sums["h11"], sums["h12"]], axis=1),
+                            np.stack([sums["h12"], sums["h22"]], axis=1)], axis=1)
+    return grad, H
+
+
+def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
+    """One 2-D Newton step on (w_L, w_B), then projection onto {w ≥ 0.1, Σ w = 1}.
+
+    The step is taken only where the Hessian is positive definite (det > 0, trace > 0).
+    """
+    grad, H = gradient_hessian(sums, M)
+    det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
+    trace = H[:, 0, 0] + H[:, 1, 1]
+    informed = (det > 0) & (trace > 0) & np.all(np.isfinite(grad), axis=1)
+    safe_det = np.where(informed, det, 1.0)
+    # H⁻¹ ∇V for a symmetric 2×2 H
+    step = np.stack([H[:, 1, 1] * grad[:, 0] - H[:, 0, 1] * grad[:, 1],
+                     H[:, 0, 0] * grad[:, 1] - H[:, 0, 1] * grad[:, 0]], axis=1) / safe_det[:, None]
+    ab = weights[:, :2].astype(np.float64) - np.where(informed[:, None], step, 0.0)
+    stepped = np.concatenate([ab, 1 - ab.sum(axis=1, keepdims=True)], axis=1)
+    return np.where(informed[:, None], project_weights(stepped), weights)
+
+
+def project_weights(w: np.ndarray, w_min: float = W_MIN) -> np.ndarray:
+    """Euclidean projection of each row onto {w_i ≥ w_min, Σ w_i = 1}.
+
+    The set is w_min + the simplex of mass 1 − S·w_min; the simplex projection is the
+    sort-based one of Held, Wolfe and Crowder (1974).
+    """
+    w = np.asarray(w, dtype=np.float64)
+    S = w.shape[1]
+    mass = 1.0 - S * w_min
+    v = w - w_min
+    u = -np.sort(-v, axis=1)
+    css = np.cumsum(u, axis=1) - mass
+    k = np.arange(1, S + 1)
+    rho = np.count_nonzero(u - css / k > 0, axis=1)
+    θ = css[np.arange(len(w)), rho - 1] / rho
+    return w_min + np.maximum(v - θ[:, None], 0.0)
+
+
+def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
+    """The Newton step for the strategy count of ``weights`` (2 or 3 columns)."""
+    step = newton_two if weights.shape[1] == 2 else newton_three
+    return step(weights, sums, M)
+
+
+def check_weights(weights: tuple[float, ...]) -> None:
+    """Raise ValueError unless ``weights`` sum to 1 and each is ≥ 0.1 (the clamp region)."""
+    if abs(sum(weights) - 1.0) > 1e-6:
+        raise ValueError(f"weights must sum to 1, got {sum(weights):g}")
+    if min(weights) < W_MIN - 1e-9:
+        raise ValueError(f"each weight must be at least {W_MIN} (so at most {1 - W_MIN * (len(weights) - 1):g})")
