@@ -1,0 +1,115 @@
+"""Material-id images (the top row of the supplemental's Fig. 1) and scene validation.
+
+Every shape of a test scene carries a BSDF with the Mitsuba id ``mat-<Table 1 id>``
+(emitters' shapes may use ``mat-emitter``).  :func:`material_id_map` traces one
+primary ray through each pixel centre and looks up the material of the hit shape;
+:func:`validate_scene` checks a scene file for missing assets and unlabelled shapes.
+Call :func:`localbalance.backend.set_variant` before using either.
+"""
+
+from __future__ import annotations
+
+import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from .materials import EMITTER_ID, MATERIAL_IDS, PREFIX
+
+#: One sRGB colour per Table 1 id (in MATERIAL_IDS order), for colouring id maps.
+ID_COLOURS = np.array([
+    [0.85, 0.85, 0.85], [0.80, 0.15, 0.12], [0.20, 0.65, 0.20], [0.55, 0.60, 0.70],
+    [0.85, 0.95, 1.00], [0.35, 0.40, 0.55], [0.85, 0.45, 0.25], [0.55, 0.50, 0.45],
+    [1.00, 0.80, 0.10], [0.45, 0.30, 0.55], [0.40, 0.45, 0.90], [0.10, 0.55, 0.55],
+    [0.75, 0.35, 0.60]])
+BACKGROUND = np.zeros(3)
+
+
+class SceneError(ValueError):
+    """A scene file is unusable; the one-line message names the file and the shape."""
+
+
+def _mi():
+    import mitsuba as mi
+    return mi
+
+
+def shape_index_map(scene) -> np.ndarray:
+    """(H, W) index into ``scene.shapes()`` of the shape seen through each pixel centre (-1: none)."""
+    import drjit as dr
+    mi = _mi()
+    sensor = scene.sensors()[0]
+    width, height = sensor.film().crop_size()
+    y, x = np.mgrid[0:height, 0:width]
+    pos = mi.Point2f(((x.ravel() + 0.5) / width).astype(np.float32),
+                     ((y.ravel() + 0.5) / height).astype(np.float32))
+    ray, _ = sensor.sample_ray(0.0, 0.5, pos, mi.Point2f(0.5, 0.5))
+    si = scene.ray_intersect(ray)
+    hit = np.asarray(dr.reinterpret_array(mi.UInt32, si.shape))
+    ids = np.asarray(dr.reinterpret_array(mi.UInt32, scene.shapes_dr()))
+    index = np.full(hit.shape, -1, dtype=np.int64)
+    valid = np.asarray(si.is_valid())
+    for i, registry_id in enumerate(ids):
+        index[valid & (hit == registry_id)] = i
+    return index.reshape(height, width)
+
+
+def shape_material(shape) -> int:
+    """Index into MATERIAL_IDS of a shape's BSDF id; -1 for emitters' ``mat-emitter``."""
+    ident = shape.bsdf().id()
+    if ident == EMITTER_ID and shape.is_emitter():
+        return -1
+    if ident.startswith(PREFIX) and ident[len(PREFIX):] in MATERIAL_IDS:
+        return MATERIAL_IDS.index(ident[len(PREFIX):])
+    raise SceneError(f"shape {shape.id() or '(unnamed)'!r}: BSDF id {ident!r} is not a Table 1 "
+                     f"'{PREFIX}<id>'" + (" or emitter's" if shape.is_emitter() else ""))
+
+
+def material_id_map(scene) -> np.ndarray:
+    """(H, W) index into MATERIAL_IDS seen through each pixel centre (-1: background, emitters)."""
+    lookup = np.array([shape_material(s) for s in scene.shapes()] + [-1])
+    return lookup[shape_index_map(scene)]  # index -1 picks the trailing background entry
+
+
+def colour_id_map(ids: np.ndarray) -> np.ndarray:
+    """(H, W, 3) sRGB image of an id map, coloured by ID_COLOURS (background black)."""
+    return np.vstack([ID_COLOURS, BACKGROUND])[ids]
+
+
+def _asset_files(root: ET.Element):
+    """(owner, file name) of every ``<string name="filename">`` in a scene XML."""
+    for owner in root.iter():
+        for child in owner:
+            if child.tag == "string" and child.get("name") == "filename":
+                yield owner, child.get("value")
+
+
+def validate_scene(path: str | os.PathLike):
+    """Load a scene after checking it; raise SceneError naming the file and the shape.
+
+    Checks that every asset a ``filename`` names exists beside the scene file and
+    that every shape's BSDF carries a Table 1 id (or ``mat-emitter`` on an emitter).
+    Returns the loaded scene.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"{path}: scene file not found")
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as err:
+        raise SceneError(f"{path}: not valid XML ({err})") from None
+    for owner, name in _asset_files(root):
+        if not (path.parent / name).is_file():
+            what = owner.get("id") or owner.get("type")
+            raise SceneError(f"{path}: {owner.tag} {what!r} needs missing asset {name!r}")
+    try:
+        scene = _mi().load_file(os.fspath(path))
+    except RuntimeError as err:
+        raise SceneError(f"{path}: Mitsuba cannot load it: {str(err).splitlines()[0]}") from None
+    for shape in scene.shapes():
+        try:
+            shape_material(shape)
+        except SceneError as err:
+            raise SceneError(f"{path}: {err}") from None
+    return scene
