@@ -65,7 +65,8 @@ class Render:
 
     @property
     def spp(self) -> int:
-        return int(self.stats["spp"])
+        """Samples per pixel in the image (N, less the learning samples if they were left out)."""
+        return int(self.stats.get("spp_image", self.stats["spp"]))
 
 
 def luminance(rgb: np.ndarray) -> np.ndarray:

@@ -15,11 +15,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.colors import LogNorm, ListedColormap  # noqa: E402
+from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 
 from .analysis import Render, efficiency_map, mean_weights  # noqa: E402
 from .atomic import atomic_path  # noqa: E402
+from .materials import MATERIAL_IDS  # noqa: E402
+from .matid import colour_id_map  # noqa: E402
 from .colormap import CLAMP, alpha_to_rgb, simplex, weights_to_rgb  # noqa: E402
 from .tonemap import tonemap  # noqa: E402
 
@@ -48,16 +50,16 @@ def _by_name(rows: Sequence[dict], scene: str | None = None) -> dict[str, dict]:
 
 def scenes_figure(scenes: Sequence[str], material_ids: Sequence[np.ndarray],
                   direct: Sequence[Render], full: Sequence[Render],
-                  exposure: Mapping[str, float], labels: Sequence[str]) -> plt.Figure:
-    """Fig. 1: per scene (columns) the material map, direct and global illumination."""
-    cmap = ListedColormap(plt.get_cmap("tab20")(np.arange(len(labels)) % 20))
+                  exposure: Mapping[str, float]) -> plt.Figure:
+    """Fig. 1: per scene (columns) the material map (labelled with Table 1's ids, in
+    the scenes' own palette), direct and global illumination."""
     fig, axes = plt.subplots(3, len(scenes), figsize=(3 * len(scenes), 9), squeeze=False)
     for col, scene in enumerate(scenes):
-        ids = np.ma.masked_less(material_ids[col], 0)
-        _imshow(axes[0, col], ids, cmap=cmap, vmin=-0.5, vmax=len(labels) - 0.5)
-        for k in np.unique(ids.compressed()):
+        ids = material_ids[col]
+        _imshow(axes[0, col], colour_id_map(ids))
+        for k in np.unique(ids[ids >= 0]):
             y, x = np.argwhere(ids == k).mean(axis=0)
-            axes[0, col].text(x, y, labels[k], ha="center", va="center", fontsize=7,
+            axes[0, col].text(x, y, MATERIAL_IDS[k], ha="center", va="center", fontsize=7,
                               bbox={"boxstyle": "round", "fc": "white", "alpha": 0.7, "lw": 0})
         _imshow(axes[1, col], tonemap(direct[col].image, exposure[scene]))
         _imshow(axes[2, col], tonemap(full[col].image, exposure[scene]))

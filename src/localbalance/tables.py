@@ -45,6 +45,7 @@ def _vector(value: object) -> str:
 MEASURE_COLUMNS = (
     Column("scene", "scene"),
     Column("name", "configuration"),
+    Column("strategies", "strategies"),
     Column("learning", "learning"),
     Column("learn_spp", "M"),
     Column("iterations", "K"),
@@ -127,7 +128,6 @@ def material_rows(materials: dict) -> tuple[list[dict], list[Column]]:
     """
     rows, keys = [], {}
     for mid, entry in materials.items():
-        row = {"id": mid, **entry}
-        rows.append(row)
-        keys.update(dict.fromkeys(entry))
+        rows.append({**entry, "id": mid})
+        keys.update(dict.fromkeys(k for k in entry if k != "id"))
     return rows, [Column("id", "#")] + [Column(k, k, _vector) for k in keys]

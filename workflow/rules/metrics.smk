@@ -31,7 +31,7 @@ def measure_inputs(rows):
 rule measure:
     input:
         folders=lambda w: measure_inputs(measured(w.fig)),
-        code=f"{PACKAGE}/analysis.py",
+        code=[f"{PACKAGE}/analysis.py", f"{PACKAGE}/tables.py"],
     output:
         csv=report(
             f"{FIGURES}/{{fig}}_{{slug}}.csv",
@@ -56,7 +56,7 @@ rule measure:
 rule validate:
     input:
         folders=measure_inputs(all_renders()),
-        code=f"{PACKAGE}/analysis.py",
+        code=[f"{PACKAGE}/analysis.py", f"{PACKAGE}/tables.py"],
     output:
         csv=report(
             f"{FIGURES}/validation.csv",

@@ -6,7 +6,6 @@ import numpy as np
 
 from localbalance.analysis import Render
 from localbalance.figures import save, scenes_figure
-from localbalance.materials import MATERIAL_IDS
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
@@ -16,6 +15,5 @@ fig = scenes_figure(
     [Render(p) for p in snakemake.input.direct],
     [Render(p) for p in snakemake.input.full],
     snakemake.params.exposure,
-    MATERIAL_IDS,
 )
 save(fig, snakemake.output.pdf, snakemake.output.png)
