@@ -1,8 +1,7 @@
-"""From the scenes to every figure and table of the supplemental (see README.md).
-
-`snakemake figures --cores 2` builds them all for the profile chosen with
-`--config profile=smoke|default|paper`; `snakemake fig06 --cores 2` builds one.
-"""
+# From the scenes to every figure and table of the supplemental (see README.md).
+#
+# `snakemake figures --cores 2` builds them all for the profile chosen with
+# `--config profile=smoke|default|paper`; `snakemake fig06 --cores 2` builds one.
 
 
 configfile: "config/config.yaml"

@@ -42,8 +42,8 @@ profiles:
     seeds: {render: 1, groundtruth: 1001}
   # `snakemake figures --cores 2`: the whole DAG within 45 minutes on 2 cores.
   default:
-    resolution: 64
-    spp: 512
+    resolution: 128
+    spp: 1024
     max_depth: 6
     groundtruth_spp: 8192
     learn_spp: [16, 32]

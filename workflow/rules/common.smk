@@ -1,6 +1,5 @@
-"""Configuration checks, paths and the catalogue of figures shared by every rule file."""
+# Configuration checks, paths and the catalogue of figures shared by every rule file.
 
-import os
 import re
 
 from snakemake.utils import min_version, validate
@@ -29,11 +28,6 @@ if config["convergence_scene"] not in config["scenes"]:
         f"config convergence_scene: {config['convergence_scene']!r} is not rendered; "
         f"allowed: one of scenes {config['scenes']}"
     )
-
-# The workflow runs its own checkout of the package, also in job subprocesses.
-os.environ["PYTHONPATH"] = os.pathsep.join(
-    p for p in (os.path.join(workflow.basedir, "src"), os.environ.get("PYTHONPATH")) if p
-)
 
 PROFILE = config["profile"]
 PROF = config["profiles"][PROFILE]
@@ -126,7 +120,9 @@ def convergence_renders(scene):
 def map_renders(scene):
     """Fig. 12: direct and global learning at the largest shown K."""
     K = max(PROF["shown_iterations"])
-    return [render_name(2, mode, shown_learn_spp(scene), K) for mode in ("direct", "global")]
+    return [
+        render_name(2, mode, shown_learn_spp(scene), K) for mode in ("direct", "global")
+    ]
 
 
 def figure_catalogue():
@@ -159,10 +155,25 @@ def figure_catalogue():
             cat[fig] = (slug, "comparison", [scene], {scene: comparison_renders(scene)})
     if "bathroom" in SCENES:
         renders = {"bathroom": comparison_renders("bathroom", 3, ("global",))}
-        cat["fig10"] = ("bathroom_three_strategies", "comparison", ["bathroom"], renders)
+        cat["fig10"] = (
+            "bathroom_three_strategies",
+            "comparison",
+            ["bathroom"],
+            renders,
+        )
     scene = config["convergence_scene"]
-    cat["fig11"] = ("convergence", "convergence", [scene], {scene: convergence_renders(scene)})
-    cat["fig12"] = ("efficiency_maps", "maps", SCENES, {s: map_renders(s) for s in SCENES})
+    cat["fig11"] = (
+        "convergence",
+        "convergence",
+        [scene],
+        {scene: convergence_renders(scene)},
+    )
+    cat["fig12"] = (
+        "efficiency_maps",
+        "maps",
+        SCENES,
+        {s: map_renders(s) for s in SCENES},
+    )
     return dict(sorted(cat.items()))
 
 
@@ -196,3 +207,66 @@ def all_renders():
         for row in measured(fig):
             seen.setdefault(row, None)
     return list(seen)
+
+
+MEASURED_FIGURES = [fig for fig, entry in CATALOGUE.items() if entry[3]]
+
+
+def measure_rows(rows):
+    """Per-row folders of the measure script: render, its reference, its ground truth."""
+    return [
+        {
+            "scene": scene,
+            "name": name,
+            "render": render(scene, name),
+            "reference": render(scene, reference_name([name])),
+            "groundtruth": groundtruth(scene),
+        }
+        for scene, name in rows
+    ]
+
+
+def measure_inputs(rows):
+    """Every folder the rows read, once each."""
+    folders = {}
+    for row in measure_rows(rows):
+        for key in ("render", "reference", "groundtruth"):
+            folders.setdefault(row[key], None)
+    return list(folders)
+
+
+PLOT_CODE = [f"{PACKAGE}/{m}.py" for m in ("figures", "colormap", "tonemap")]
+
+
+def figures_of(kind):
+    """Wildcard constraint matching the figures of one kind."""
+    return "|".join(f for f, entry in CATALOGUE.items() if entry[1] == kind) or "^$"
+
+
+def figure_files(fig):
+    """The files of one figure's target (drawing, data table, GIF)."""
+    stem = figure_stem(fig)
+    files = [f"{stem}.pdf", f"{stem}.png"]
+    if CATALOGUE[fig][3]:
+        files += [f"{stem}.csv", f"{stem}.md", f"{stem}.tex"]
+    if CATALOGUE[fig][1] == "convergence":
+        files.append(f"{stem}.gif")
+    return files
+
+
+def figure_output(caption):
+    """PDF and PNG outputs of a plotting rule; the PNG goes into the HTML report."""
+    return {
+        "pdf": f"{FIGURES}/{{fig}}_{{slug}}.pdf",
+        "png": report(
+            f"{FIGURES}/{{fig}}_{{slug}}.png",
+            category="Figures",
+            subcategory="{fig}",
+            caption=f"../report/{caption}.rst",
+        ),
+    }
+
+
+def shown_folders(w):
+    """Render folders a comparison-style figure draws: each scene's reference first."""
+    return [render(scene, name) for scene, name in measured(w.fig)]

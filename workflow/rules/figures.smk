@@ -1,43 +1,7 @@
-"""Figures as PDF and PNG, figures/PROFILE/figNN_slug.{pdf,png}: one plotting rule per
-kind of figure, one target rule per figure (fig01 ...), and `figures` for all.
-Each plotting rule lists the package modules it draws with, so that a change of
-drawing code reruns the plots and never a render."""
-
-PLOT_CODE = [f"{PACKAGE}/{m}.py" for m in ("figures", "colormap", "tonemap")]
-
-
-def figures_of(kind):
-    """Wildcard constraint matching the figures of one kind."""
-    return "|".join(f for f, entry in CATALOGUE.items() if entry[1] == kind) or "^$"
-
-
-def figure_files(fig):
-    """The files a figure's target rule asks for: drawing, its data table, its GIF."""
-    stem = figure_stem(fig)
-    files = [f"{stem}.pdf", f"{stem}.png"]
-    if CATALOGUE[fig][3]:
-        files += [f"{stem}.csv", f"{stem}.md", f"{stem}.tex"]
-    if CATALOGUE[fig][1] == "convergence":
-        files.append(f"{stem}.gif")
-    return files
-
-
-def figure_output(caption):
-    """PDF and PNG outputs of a plotting rule; the PNG goes into the HTML report."""
-    return {
-        "pdf": f"{FIGURES}/{{fig}}_{{slug}}.pdf",
-        "png": report(
-            f"{FIGURES}/{{fig}}_{{slug}}.png",
-            category="Figures",
-            subcategory="{fig}",
-            caption=f"../report/{caption}.rst",
-        ),
-    }
-
-
-def shown_folders(w):
-    """Render folders a comparison-style figure draws: each scene's reference first."""
-    return [render(scene, name) for scene, name in measured(w.fig)]
+# Figures as PDF and PNG, figures/PROFILE/figNN_slug.{pdf,png}: one plotting rule per
+# kind of figure, one target rule per figure (fig01 ...), and `figures` for all.
+# Each plotting rule lists the package modules it draws with, so that a change of
+# drawing code reruns the plots and never a render.
 
 
 localrules:
@@ -62,9 +26,9 @@ for _fig in CATALOGUE:
     rule:
         name:
             _fig
-        localrule: True
         input:
             figure_files(_fig),
+        localrule: True
 
 
 rule plot_scenes:
@@ -76,13 +40,15 @@ rule plot_scenes:
         code=PLOT_CODE,
     output:
         **figure_output("fig01"),
+    log:
+        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
     wildcard_constraints:
         fig=figures_of("scenes"),
+    conda:
+        "../envs/localbalance.yaml"
     params:
         scenes=SCENES,
         exposure=config["exposure"],
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
     message:
         "Plot {wildcards.fig}: material maps, direct and global illumination"
     script:
@@ -94,10 +60,12 @@ rule plot_colormap:
         code=PLOT_CODE,
     output:
         **figure_output("fig05"),
-    wildcard_constraints:
-        fig=figures_of("colormap"),
     log:
         f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+    wildcard_constraints:
+        fig=figures_of("colormap"),
+    conda:
+        "../envs/localbalance.yaml"
     message:
         "Plot {wildcards.fig}: the colour map of the weights"
     script:
@@ -110,10 +78,12 @@ rule plot_curves:
         code=PLOT_CODE,
     output:
         **figure_output("curves"),
-    wildcard_constraints:
-        fig=figures_of("curves"),
     log:
         f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+    wildcard_constraints:
+        fig=figures_of("curves"),
+    conda:
+        "../envs/localbalance.yaml"
     message:
         "Plot {wildcards.fig}: relative efficiency per iteration"
     script:
@@ -127,12 +97,14 @@ rule plot_comparison:
         code=PLOT_CODE,
     output:
         **figure_output("comparison"),
-    wildcard_constraints:
-        fig=figures_of("comparison"),
-    params:
-        exposure=config["exposure"],
     log:
         f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+    wildcard_constraints:
+        fig=figures_of("comparison"),
+    conda:
+        "../envs/localbalance.yaml"
+    params:
+        exposure=config["exposure"],
     message:
         "Plot {wildcards.fig}: images, weight maps, epsilon_rel, V and T"
     script:
@@ -152,10 +124,12 @@ rule plot_convergence:
             subcategory="{fig}",
             caption="../report/fig11.rst",
         ),
-    wildcard_constraints:
-        fig=figures_of("convergence"),
     log:
         f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+    wildcard_constraints:
+        fig=figures_of("convergence"),
+    conda:
+        "../envs/localbalance.yaml"
     message:
         "Plot {wildcards.fig}: convergence from every alpha0, and its animation"
     script:
@@ -169,10 +143,12 @@ rule plot_maps:
         code=PLOT_CODE,
     output:
         **figure_output("fig12"),
-    wildcard_constraints:
-        fig=figures_of("maps"),
     log:
         f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+    wildcard_constraints:
+        fig=figures_of("maps"),
+    conda:
+        "../envs/localbalance.yaml"
     message:
         "Plot {wildcards.fig}: per-pixel relative efficiency maps"
     script:

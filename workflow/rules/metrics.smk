@@ -1,31 +1,6 @@
-"""Measurements: for each figure, the epsilon, epsilon_rel, V and T of every render it
-shows, with each render's z score against the ground truth; and the validation of
-every render of the DAG. Written as CSV, Markdown and LaTeX."""
-
-MEASURED_FIGURES = [fig for fig, entry in CATALOGUE.items() if entry[3]]
-
-
-def measure_rows(rows):
-    """Per-row folders of the measure script: render, its reference, its ground truth."""
-    return [
-        {
-            "scene": scene,
-            "name": name,
-            "render": render(scene, name),
-            "reference": render(scene, reference_name([name])),
-            "groundtruth": groundtruth(scene),
-        }
-        for scene, name in rows
-    ]
-
-
-def measure_inputs(rows):
-    """Every folder the rows read, once each."""
-    folders = {}
-    for row in measure_rows(rows):
-        for key in ("render", "reference", "groundtruth"):
-            folders.setdefault(row[key], None)
-    return list(folders)
+# Measurements: for each figure, the epsilon, epsilon_rel, V and T of every render it
+# shows, with each render's z score against the ground truth; and the validation of
+# every render of the DAG. Written as CSV, Markdown and LaTeX.
 
 
 rule measure:
@@ -40,13 +15,15 @@ rule measure:
         ),
         md=f"{FIGURES}/{{fig}}_{{slug}}.md",
         tex=f"{FIGURES}/{{fig}}_{{slug}}.tex",
+    log:
+        f"{LOGS}/tables/{{fig}}_{{slug}}.log",
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
+    conda:
+        "../envs/localbalance.yaml"
     params:
         rows=lambda w: measure_rows(measured(w.fig)),
         false_alarm_rate=config["validation"]["false_alarm_rate"],
-    log:
-        f"{LOGS}/tables/{{fig}}_{{slug}}.log",
     message:
         "Measure the renders of {wildcards.fig} against their reference and ground truth"
     script:
@@ -65,11 +42,13 @@ rule validate:
         ),
         md=f"{FIGURES}/validation.md",
         tex=f"{FIGURES}/validation.tex",
+    log:
+        f"{LOGS}/tables/validation.log",
+    conda:
+        "../envs/localbalance.yaml"
     params:
         rows=measure_rows(all_renders()),
         false_alarm_rate=config["validation"]["false_alarm_rate"],
-    log:
-        f"{LOGS}/tables/validation.log",
     message:
         "Validate every render against the ground truth of its scene"
     script:

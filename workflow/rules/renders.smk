@@ -1,6 +1,6 @@
-"""Renders: the ground truth (Mitsuba's path integrator) and every configuration of
-`localbalance render`. Each takes all cores so that no two renders share them and
-pollute each other's timings; the CLI writes its folder whole or not at all."""
+# Renders: the ground truth (Mitsuba's path integrator) and every configuration of
+# `localbalance render`. Each takes all cores so that no two renders share them and
+# pollute each other's timings; the CLI writes its folder whole or not at all.
 
 
 wildcard_constraints:
@@ -8,23 +8,24 @@ wildcard_constraints:
     kind="direct|global",
 
 
-
 rule groundtruth:
     input:
         scene="scenes/{scene}/scene.xml",
     output:
         directory(f"{RESULTS}/groundtruth/{{scene}}/{{kind}}"),
+    log:
+        f"{LOGS}/groundtruth/{{scene}}/{{kind}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
+    conda:
+        "../envs/localbalance.yaml"
+    threads: workflow.cores
     params:
         spp=PROF["groundtruth_spp"],
         resolution=PROF["resolution"],
         seed=PROF["seeds"]["groundtruth"],
         variant=config["variant"],
         max_depth=lambda w: 2 if w.kind == "direct" else PROF["max_depth"],
-    threads: workflow.cores
-    log:
-        f"{LOGS}/groundtruth/{{scene}}/{{kind}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
     message:
         "Ground truth of {wildcards.scene}, {wildcards.kind} illumination, {params.spp} spp"
     shell:
@@ -38,6 +39,13 @@ rule render:
         scene="scenes/{scene}/scene.xml",
     output:
         directory(f"{RESULTS}/renders/{{scene}}/{{name}}"),
+    log:
+        f"{LOGS}/renders/{{scene}}/{{name}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/renders/{{scene}}/{{name}}.tsv"
+    conda:
+        "../envs/localbalance.yaml"
+    threads: workflow.cores
     params:
         config=lambda w: parse_render_name(w.name),
         spp=PROF["spp"],
@@ -45,11 +53,6 @@ rule render:
         max_depth=PROF["max_depth"],
         seed=PROF["seeds"]["render"],
         variant=config["variant"],
-    threads: workflow.cores
-    log:
-        f"{LOGS}/renders/{{scene}}/{{name}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/renders/{{scene}}/{{name}}.tsv"
     message:
         "Render {wildcards.scene} {wildcards.name}, {params.spp} spp"
     shell:

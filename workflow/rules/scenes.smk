@@ -1,4 +1,4 @@
-"""The scenes: their files and their material-id maps (Fig. 1's top row)."""
+# The scenes: their files and their material-id maps (Fig. 1's top row).
 
 
 wildcard_constraints:
@@ -11,12 +11,14 @@ rule material_ids:
         materials="config/materials.yaml",
     output:
         f"{RESULTS}/scenes/{{scene}}/material_ids.npy",
+    log:
+        f"{LOGS}/scenes/{{scene}}/material_ids.log",
+    conda:
+        "../envs/localbalance.yaml"
+    threads: 1
     params:
         resolution=PROF["resolution"],
         variant=config["variant"],
-    threads: 1
-    log:
-        f"{LOGS}/scenes/{{scene}}/material_ids.log",
     message:
         "Material-id map of {wildcards.scene}"
     script:

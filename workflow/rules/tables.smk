@@ -1,5 +1,5 @@
-"""Tables: Table 1 (the materials) and the `tables` target (Table 1, every figure's
-data table and the validation of every render against the ground truth)."""
+# Tables: Table 1 (the materials) and the `tables` target (Table 1, every figure's
+# data table and the validation of every render against the ground truth).
 
 
 localrules:
@@ -33,6 +33,8 @@ rule table01:
         tex=f"{FIGURES}/table01_materials.tex",
     log:
         f"{LOGS}/tables/table01_materials.log",
+    conda:
+        "../envs/localbalance.yaml"
     message:
         "Table 1: the materials of config/materials.yaml"
     script:

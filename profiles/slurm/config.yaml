@@ -1,0 +1,35 @@
+# Snakemake workflow profile for a SLURM cluster (snakemake-executor-plugin-slurm 2.x):
+#   snakemake figures --workflow-profile profiles/slurm --config profile=paper
+# Render and ground-truth jobs go to GPU nodes with the cuda_ad_rgb variant; the
+# tables, plots and target rules are `localrules` of the workflow and run on the
+# submitting node. Adapt the partition names and limits to your site.
+executor: slurm
+jobs: 64
+latency-wait: 60
+retries: 1
+config:
+  - variant=cuda_ad_rgb
+default-resources:
+  slurm_partition: cpu
+  runtime: 30
+  mem_mb: 4000
+set-threads:
+  render: 4
+  groundtruth: 4
+  material_ids: 2
+set-resources:
+  render:
+    slurm_partition: gpu
+    gpu: 1
+    runtime: 120
+    mem_mb: 16000
+  groundtruth:
+    slurm_partition: gpu
+    gpu: 1
+    runtime: 240
+    mem_mb: 16000
+  material_ids:
+    slurm_partition: gpu
+    gpu: 1
+    runtime: 10
+    mem_mb: 8000
