@@ -23,17 +23,19 @@ class Column:
     fmt: Callable[[object], str] = str
 
 
+def _missing(value: object) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
 def _number(spec: str) -> Callable[[object], str]:
     def fmt(value: object) -> str:
-        if value is None or (isinstance(value, float) and math.isnan(value)):
-            return "–"
-        return format(value, spec)
+        return "–" if _missing(value) else format(value, spec)
 
     return fmt
 
 
 def _percent(value: object) -> str:
-    return f"{100.0 * float(value):.1f} %"
+    return "–" if _missing(value) else f"{100.0 * float(value):.1f} %"
 
 
 def _vector(value: object) -> str:

@@ -1,0 +1,252 @@
+"""The Snakemake pipeline: dry runs of every profile, lint and format, bad input, the
+SLURM profile, and the smoke profile end to end (the tests of CI).
+
+The smoke DAG runs once per session in a copy of the workflow (Snakefile, workflow/,
+config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
+the tests of targets and reruns reuse it.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+PROFILES = ("smoke", "default", "paper")
+FIGURE_FILES = (
+    "fig01_scenes", "fig02_efficiency_cornell_box", "fig03_efficiency_statue",
+    "fig04_efficiency_cornell_indirect", "fig05_colormap", "fig06_renders_cornell_box",
+    "fig07_renders_statue", "fig08_renders_cornell_indirect", "fig09_renders_bathroom",
+    "fig10_bathroom_three_strategies", "fig11_convergence", "fig12_efficiency_maps",
+    "fig13_efficiency_bathroom",
+)
+
+
+def _copy_workflow(dest: Path) -> Path:
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy(ROOT / "Snakefile", dest)
+    for folder in ("workflow", "config", "profiles"):
+        shutil.copytree(ROOT / folder, dest / folder)
+    for folder in ("src", "scenes"):
+        (dest / folder).symlink_to(ROOT / folder)
+    return dest
+
+
+def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run snakemake in ``workdir`` with this checkout's package and CLI."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    env["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), env.get("PATH", "")])
+    proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
+                          capture_output=True, text=True, timeout=600)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
+    """The job counts of a dry run's 'Job stats' table ({} when nothing is to be done)."""
+    text = proc.stdout + proc.stderr
+    if "Job stats:" not in text:
+        return {}
+    table = text.split("Job stats:", 1)[1].splitlines()[3:]
+    jobs = {}
+    for line in table:
+        m = re.fullmatch(r"\s*(\S+)\s+(\d+)\s*", line)
+        if not m:
+            break
+        jobs[m[1]] = int(m[2])
+    jobs.pop("total", None)
+    return jobs
+
+
+@pytest.fixture(scope="session")
+def workdir(tmp_path_factory) -> Path:
+    """A copy of the workflow with no results."""
+    return _copy_workflow(tmp_path_factory.mktemp("pipeline") / "wf")
+
+
+@pytest.fixture(scope="session")
+def smoke(tmp_path_factory) -> Path:
+    """A copy of the workflow in which `snakemake figures --cores 2` (smoke) has run."""
+    wd = _copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
+    snakemake(wd, "figures", "--cores", "2", "--config", "profile=smoke")
+    return wd
+
+
+# --- dry runs, lint, format -------------------------------------------------------------
+
+@pytest.mark.parametrize("profile", PROFILES)
+def test_dry_run_resolves_the_whole_dag(workdir, profile):
+    jobs = planned(snakemake(workdir, "-n", "figures", "--config", f"profile={profile}"))
+    assert jobs["render"] >= 20 and jobs["groundtruth"] == 8 and jobs["material_ids"] == 4
+    for rule in ("measure", "validate", "table01", "plot_scenes", "plot_colormap", "plot_curves",
+                 "plot_comparison", "plot_convergence", "plot_maps", "figures"):
+        assert jobs.get(rule), rule
+    assert not (workdir / "results").exists()
+
+
+def test_paper_profile_has_the_supplementals_counts():
+    prof = yaml.safe_load((ROOT / "config/config.yaml").read_text())["profiles"]["paper"]
+    assert prof["spp"] == 32768
+    assert prof["shown_learn_spp"] == {"default": 128, "bathroom": 512}
+    assert prof["iterations"] == list(range(1, 17))
+    assert prof["shown_iterations"] == [1, 8, 16] and len(prof["learn_spp"]) > 1
+
+
+def test_lint_reports_nothing(workdir):
+    out = snakemake(workdir, "--lint", "--config", "profile=smoke").stdout
+    assert "Congratulations, your workflow is in a good condition!" in out
+
+
+def test_snakefmt_clean():
+    snakefmt = shutil.which("snakefmt", path=os.path.dirname(sys.executable)) or shutil.which("snakefmt")
+    if snakefmt is None:
+        pytest.skip("snakefmt not installed")
+    proc = subprocess.run([snakefmt, "--check", "Snakefile", "workflow/"], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_slurm_profile_resolves_every_job(workdir):
+    local = planned(snakemake(workdir, "-n", "figures", "--config", "profile=paper"))
+    proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
+                     "--config", "profile=paper")
+    assert planned(proc) == local
+    text = proc.stdout + proc.stderr
+    render_jobs = re.findall(r"rule render:.*?resources: ([^\n]*)", text, re.S)
+    assert len(render_jobs) == local["render"]
+    assert all("gpu=1" in r and "slurm_partition=gpu" in r for r in render_jobs)
+    assert "--variant cuda_ad_rgb" in text and "--variant auto" not in text
+
+
+# --- bad input: stops before any job, naming the key and what it allows -------------------
+
+BAD = {
+    "unknown profile": ({"profile": "huge"}, ["profile", "'smoke'", "'paper'"]),
+    "unknown scene": ({"scenes": ["kitchen"]}, ["scenes", "kitchen", "'cornell-box'"]),
+    "negative spp": ({"profiles": {"smoke": {"spp": -4}}}, ["spp", "minimum of 1"]),
+    "non-integer spp": ({"profiles": {"smoke": {"spp": 12.5}}}, ["spp", "'integer'"]),
+    "M*K above N": ({"profiles": {"smoke": {"spp": 8}}}, ["profiles.smoke", "M*K", "spp"]),
+    "misspelt key": ({"profiles": {"smoke": {"sampels": 4}}}, ["sampels", "not allowed"]),
+    "misspelt top key": ({"exposur": {"statue": 1}}, ["exposur", "not allowed"]),
+}
+
+
+@pytest.mark.parametrize("case", BAD)
+def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
+    override, expected = BAD[case]
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"profile": "smoke", **override}))
+    proc = snakemake(workdir, "figures", "--cores", "1", "--configfile", str(path), check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    for text in expected:
+        assert text in message, (text, message[-2000:])
+    assert not (workdir / "results").exists() and not (workdir / "figures").exists()
+
+
+# --- the smoke profile end to end -------------------------------------------------------
+
+def test_every_figure_is_a_valid_pdf_and_png(smoke):
+    from PIL import Image
+
+    folder = smoke / "figures/smoke"
+    for stem in FIGURE_FILES:
+        assert (folder / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-", stem
+        with Image.open(folder / f"{stem}.png") as im:
+            im.verify()
+            assert im.format == "PNG" and min(im.size) > 100, stem
+    with Image.open(folder / "fig11_convergence.gif") as gif:
+        assert gif.format == "GIF" and gif.n_frames == 3  # before iteration 1, after 1 and 2
+
+
+def _rows(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_every_table_has_its_rows(smoke):
+    folder = smoke / "figures/smoke"
+    assert len(_rows(folder / "table01_materials.csv")) == 13
+    # smoke: M in {4, 8}, K in {1, 2}, shown M 8, shown K {1, 2}, alpha0 {0.1, 0.5, 0.9}
+    expected = {"fig02_efficiency_cornell_box": 1 + 2 * 2 * 2, "fig06_renders_cornell_box": 1 + 2 * 2,
+                "fig09_renders_bathroom": 5, "fig10_bathroom_three_strategies": 1 + 2,
+                "fig11_convergence": 1 + 3 * 2, "fig12_efficiency_maps": 4 * 3,
+                "fig13_efficiency_bathroom": 9}
+    for stem, n in expected.items():
+        rows = _rows(folder / f"{stem}.csv")
+        assert len(rows) == n, stem
+        assert all(float(r["V"]) > 0 and float(r["T"]) > 0 and float(r["epsilon"]) > 0 for r in rows)
+        md = (folder / f"{stem}.md").read_text()
+        assert md.count("\n| ") == n + 1  # header and rows; the caption is not a table row
+        assert (folder / f"{stem}.tex").read_text().count(r"\\") == n + 1
+    ref = _rows(folder / "fig10_bathroom_three_strategies.csv")[0]
+    assert ref["name"] == "s3-none" and float(ref["epsilon_rel"]) == 1.0
+
+
+def test_every_render_agrees_with_the_ground_truth(smoke):
+    rows = _rows(smoke / "figures/smoke/validation.csv")
+    assert len(rows) == len({(r["scene"], r["name"]) for r in rows}) > 40
+    bad = [(r["scene"], r["name"], r["z"]) for r in rows if r["valid"] != "True"]
+    assert not bad
+    assert all(abs(float(r["z"])) < 4 for r in rows)
+
+
+def test_second_run_has_nothing_to_do(smoke):
+    proc = snakemake(smoke, "-n", "figures", "--config", "profile=smoke")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_single_figure_target_runs_only_its_own_jobs(smoke):
+    for path in (smoke / "figures/smoke").glob("fig06_*"):
+        path.unlink()
+    jobs = planned(snakemake(smoke, "-n", "fig06", "--config", "profile=smoke"))
+    assert jobs == {"measure": 1, "plot_comparison": 1, "fig06": 1}
+    snakemake(smoke, "fig06", "--cores", "2", "--config", "profile=smoke")
+    assert (smoke / "figures/smoke/fig06_renders_cornell_box.pdf").exists()
+
+
+def test_drawing_change_reruns_only_its_plot(smoke):
+    script = smoke / "workflow/scripts/plot_colormap.py"
+    before = script.stat()
+    os.utime(script, (before.st_atime, before.st_mtime + 3600))
+    try:
+        jobs = planned(snakemake(smoke, "-n", "figures", "--config", "profile=smoke"))
+    finally:
+        os.utime(script, (before.st_atime, before.st_mtime))
+    assert jobs == {"plot_colormap": 1, "figures": 1}
+
+
+def test_spp_change_reruns_the_renders(smoke, tmp_path):
+    path = tmp_path / "spp.yaml"
+    path.write_text(yaml.safe_dump({"profile": "smoke", "profiles": {"smoke": {"spp": 96}}}))
+    jobs = planned(snakemake(smoke, "-n", "fig06", "--configfile", str(path)))
+    assert jobs["render"] == 5 and "groundtruth" not in jobs  # the ground truth keeps its spp
+
+
+def test_failed_render_leaves_no_output(smoke):
+    target = "results/smoke/renders/cornell-box/s2-global-M8-K99"  # M*K > N: the CLI refuses
+    proc = snakemake(smoke, target, "--cores", "2", "--config", "profile=smoke", check=False)
+    assert proc.returncode != 0
+    assert not (smoke / target).exists()
+    assert "Nothing to be done" in snakemake(smoke, "-n", "figures", "--config",
+                                             "profile=smoke").stdout
+
+
+def test_report_has_every_figure_and_table(smoke):
+    snakemake(smoke, "--report", "report.html", "--config", "profile=smoke")
+    html = (smoke / "report.html").read_text()
+    for stem in FIGURE_FILES:
+        assert f"{stem}.png" in html, stem
+    for name in ("fig11_convergence.gif", "table01_materials.csv", "validation.csv",
+                 "fig06_renders_cornell_box.csv"):
+        assert name in html, name
