@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.patches import Polygon, Rectangle  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from .analysis import Render, efficiency_map, mean_weights  # noqa: E402
 from .atomic import atomic_path  # noqa: E402
@@ -111,20 +112,23 @@ def colormap_figure(n: int = 301) -> plt.Figure:
 def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
     """Figs. 2–4: ε_rel per iteration K for each M, (a) direct and (b) global learning.
 
-    The point at K = 0 is the reference (balance heuristic, ε_rel = 100 %).
+    The point at K = 0 is the reference (balance heuristic, ε_rel = 100 %); dotted: the
+    time-free ε_rel per sample, 1/(V·N), robust to the noise of timings.
     """
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     learned = [r for r in rows if r["learning"] in MODES]
     counts = sorted({r["learn_spp"] for r in learned})
     for ax, mode, tag in zip(axes, MODES, "ab"):
         for M in counts:
-            pts = sorted((r["iterations"], r["epsilon_rel"]) for r in learned
-                         if r["learning"] == mode and r["learn_spp"] == M)
-            k, e = zip(*([(0, 1.0)] + pts))
-            ax.plot(k, 100 * np.array(e), marker="o", label=f"M = {M}")
+            pts = sorted((r["iterations"], r["epsilon_rel"], r["epsilon_rel_per_sample"])
+                         for r in learned if r["learning"] == mode and r["learn_spp"] == M)
+            k, e, es = zip(*([(0, 1.0, 1.0)] + pts))
+            line, = ax.plot(k, 100 * np.array(e), marker="o", label=f"M = {M}")
+            ax.plot(k, 100 * np.array(es), ls=":", color=line.get_color())
         ax.axhline(100, color="0.5", lw=0.8, ls="--")
         ax.set_title(f"({tag}) {MODE_TITLES[mode]}")
         ax.set_xlabel("iterations K")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(f"{scene}: relative efficiency ε_rel (%)")
     axes[1].legend(title="learning samples")
@@ -194,6 +198,7 @@ def convergence_figure(rows: Sequence[dict], histories: Mapping[float, np.ndarra
     eax.set_ylabel("relative efficiency ε_rel (%)")
     eax.axhline(100, color="0.5", lw=0.8, ls="--")
     for ax in (wax, eax):
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
     wax.legend()
     fig.tight_layout()

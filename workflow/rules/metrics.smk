@@ -3,6 +3,11 @@
 # every render of the DAG. Written as CSV, Markdown and LaTeX.
 
 
+localrules:
+    measure,
+    validate,
+
+
 rule measure:
     input:
         folders=lambda w: measure_inputs(measured(w.fig)),
