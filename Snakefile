@@ -14,3 +14,15 @@ include: "workflow/rules/metrics.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
+
+
+localrules:
+    figures,
+
+
+# The default target (Snakemake takes it from the main Snakefile only).
+rule figures:
+    default_target: True
+    input:
+        [figure_files(fig) for fig in CATALOGUE],
+        table_files(),

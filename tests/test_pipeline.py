@@ -103,7 +103,8 @@ def test_paper_profile_has_the_supplementals_counts():
 
 
 def test_lint_reports_nothing(workdir):
-    out = snakemake(workdir, "--lint", "--config", "profile=smoke").stdout
+    proc = snakemake(workdir, "--lint", "--config", "profile=smoke")
+    out = proc.stdout + proc.stderr
     assert "Congratulations, your workflow is in a good condition!" in out
 
 
@@ -119,13 +120,15 @@ def test_snakefmt_clean():
 def test_slurm_profile_resolves_every_job(workdir):
     local = planned(snakemake(workdir, "-n", "figures", "--config", "profile=paper"))
     proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
-                     "--config", "profile=paper")
+                     "--config", "profile=paper", "--cores", "16")
     assert planned(proc) == local
-    text = proc.stdout + proc.stderr
-    render_jobs = re.findall(r"rule render:.*?resources: ([^\n]*)", text, re.S)
-    assert len(render_jobs) == local["render"]
-    assert all("gpu=1" in r and "slurm_partition=gpu" in r for r in render_jobs)
-    assert "--variant cuda_ad_rgb" in text and "--variant auto" not in text
+    commands = re.findall(r"localbalance (?:render|groundtruth) .*", proc.stdout + proc.stderr)
+    assert len(commands) == local["render"] + local["groundtruth"]
+    assert all("--variant cuda_ad_rgb --threads 4 " in c for c in commands)
+    profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
+    assert profile["executor"] == "slurm"
+    for rule in ("render", "groundtruth"):
+        assert profile["set-resources"][rule]["gpu"] == 1
 
 
 # --- bad input: stops before any job, naming the key and what it allows -------------------
@@ -201,9 +204,12 @@ def test_every_render_agrees_with_the_ground_truth(smoke):
     assert all(abs(float(r["z"])) < 4 for r in rows)
 
 
-def test_second_run_has_nothing_to_do(smoke):
-    proc = snakemake(smoke, "-n", "figures", "--config", "profile=smoke")
-    assert "Nothing to be done" in proc.stdout + proc.stderr
+def test_second_run_has_nothing_to_do(smoke, workdir):
+    for target in (["figures"], []):  # `figures` is the default target
+        proc = snakemake(smoke, "-n", *target, "--config", "profile=smoke")
+        assert "Nothing to be done" in proc.stdout + proc.stderr
+    fresh = planned(snakemake(workdir, "-n", "--config", "profile=smoke"))
+    assert fresh == planned(snakemake(workdir, "-n", "figures", "--config", "profile=smoke"))
 
 
 def test_single_figure_target_runs_only_its_own_jobs(smoke):

@@ -7,8 +7,8 @@ executor: slurm
 jobs: 64
 latency-wait: 60
 retries: 1
-config:
-  - variant=cuda_ad_rgb
+configfiles:
+  - profiles/slurm/cluster.yaml
 default-resources:
   slurm_partition: cpu
   runtime: 30

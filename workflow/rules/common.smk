@@ -254,6 +254,13 @@ def figure_files(fig):
     return files
 
 
+def table_files():
+    """Every table: Table 1, the validation of every render, each figure's data table."""
+    stems = [f"{FIGURES}/table01_materials", f"{FIGURES}/validation"]
+    stems += [figure_stem(fig) for fig, entry in CATALOGUE.items() if entry[3]]
+    return [f"{stem}{ext}" for stem in stems for ext in (".csv", ".md", ".tex")]
+
+
 def figure_output(caption):
     """PDF and PNG outputs of a plotting rule; the PNG goes into the HTML report."""
     return {

@@ -1,24 +1,17 @@
 # Figures as PDF and PNG, figures/PROFILE/figNN_slug.{pdf,png}: one plotting rule per
-# kind of figure, one target rule per figure (fig01 ...), and `figures` for all.
+# kind of figure and one target rule per figure (fig01 ...); the Snakefile's `figures`
+# (the default target) asks for them all.
 # Each plotting rule lists the package modules it draws with, so that a change of
 # drawing code reruns the plots and never a render.
 
 
 localrules:
-    figures,
     plot_scenes,
     plot_colormap,
     plot_curves,
     plot_comparison,
     plot_convergence,
     plot_maps,
-
-
-rule figures:
-    default_target: True
-    input:
-        [figure_files(fig) for fig in CATALOGUE],
-        rules.tables.input,
 
 
 for _fig in CATALOGUE:

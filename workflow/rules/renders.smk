@@ -19,7 +19,7 @@ rule groundtruth:
         f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
     conda:
         "../envs/localbalance.yaml"
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores
     params:
         spp=PROF["groundtruth_spp"],
         resolution=PROF["resolution"],
@@ -45,7 +45,7 @@ rule render:
         f"{RESULTS}/benchmarks/renders/{{scene}}/{{name}}.tsv"
     conda:
         "../envs/localbalance.yaml"
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores
     params:
         config=lambda w: parse_render_name(w.name),
         spp=PROF["spp"],

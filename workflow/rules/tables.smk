@@ -9,14 +9,7 @@ localrules:
 
 rule tables:
     input:
-        multiext(f"{FIGURES}/table01_materials", ".csv", ".md", ".tex"),
-        multiext(f"{FIGURES}/validation", ".csv", ".md", ".tex"),
-        [
-            f"{figure_stem(fig)}{ext}"
-            for fig, entry in CATALOGUE.items()
-            if entry[3]
-            for ext in (".csv", ".md", ".tex")
-        ],
+        table_files(),
 
 
 rule table01:
