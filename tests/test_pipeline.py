@@ -94,6 +94,22 @@ def test_dry_run_resolves_the_whole_dag(workdir, profile):
     assert not (workdir / "results").exists()
 
 
+def test_tables_target_draws_nothing(workdir):
+    jobs = planned(snakemake(workdir, "-n", "tables", "--config", "profile=smoke"))
+    assert jobs["measure"] == 11 and jobs["validate"] == 1 and jobs["table01"] == 1
+    assert not any(rule.startswith("plot_") for rule in jobs)
+
+
+def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
+    path = tmp_path / "subset.yaml"
+    path.write_text(yaml.safe_dump({"profile": "smoke", "scenes": ["statue"],
+                                    "convergence_scene": "statue"}))
+    proc = snakemake(workdir, "-n", "figures", "--configfile", str(path))
+    jobs = planned(proc)
+    assert jobs["groundtruth"] == 2 and jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
+    assert "fig07_renders_statue" in proc.stdout and "cornell" not in proc.stdout
+
+
 def test_paper_profile_has_the_supplementals_counts():
     prof = yaml.safe_load((ROOT / "config/config.yaml").read_text())["profiles"]["paper"]
     assert prof["spp"] == 32768

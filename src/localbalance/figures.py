@@ -240,5 +240,7 @@ def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tu
             if i == 0:
                 axes[i, j].set_title(MODE_TITLES[mode], fontsize=9)
         axes[i, 0].set_ylabel(scene)
-    fig.colorbar(im, ax=axes, label="per-pixel ε_rel (over the reference)", shrink=0.6)
+    bar = fig.colorbar(im, ax=axes, label="per-pixel ε_rel (over the reference)", shrink=0.6)
+    bar.set_ticks([0.25, 0.5, 1, 2, 4], labels=["¼×", "½×", "1×", "2×", "4×"])
+    bar.minorticks_off()
     return fig
