@@ -152,14 +152,13 @@ class LocalBalanceIntegrator(ADIntegrator):
 
         # ----------------------- Densities: one function per strategy, for every ω
         f, p_B = bsdf.eval_pdf(ctx, si, ω_local, active)     # f includes the cosine
-        p_L = self._pdf_light(scene, si, ω, active)
+        p_L, produced_L = self._light_density(scene, si, ω, ds_L, pick_L, active)
         p_U = dr.select(ω_local.z * si.wi.z > 0, dr.inv_two_pi, 0.0) if three else mi.Float(0.0)
         p = w_B * p_B + w_L * p_L + w_U * p_U
 
         # A sample its strategy fails to produce contributes zero.
         produced = dr.select(pick_B, (bs.pdf > 0) & ((p_B > 0) | delta),
-                             dr.select(pick_L, scene.pdf_emitter_direction(si, ds_L, active & pick_L) > 0,
-                                       p_U > 0))
+                             dr.select(pick_L, produced_L, p_U > 0))
         active &= produced & ((p > 0) | delta)
         β = dr.select(delta, bs_weight, f * dr.rcp(p))
         β = dr.select(active, β, 0.0)
@@ -180,6 +179,16 @@ class LocalBalanceIntegrator(ADIntegrator):
             r = ((p_B - p_L) * dr.rcp(p),)
         r = tuple(dr.select(active & ~delta, ri, 0.0) for ri in r)
         return Le_x + F_global, F_learn, r
+
+    def _light_density(self, scene, si, ω, ds_L, pick_L, active):
+        """p_L(ω) for every ω, and whether light sampling produced ``ds_L`` (where ``pick_L``).
+
+        The consistency rule of method.md §1: one function gives p_L for the directions of
+        every strategy; a light sample at a point whose own density is zero (a back-facing
+        point of a one-sided emitter, which ``ds_L.pdf`` does not reveal) has failed.
+        """
+        produced = scene.pdf_emitter_direction(si, ds_L, active & pick_L) > 0
+        return self._pdf_light(scene, si, ω, active), produced
 
     def _pdf_light(self, scene, si, ω, active):
         """p_L(ω): the density of light sampling at ``si`` for direction ω, blocked or not.

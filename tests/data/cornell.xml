@@ -1,4 +1,6 @@
-<!-- Mitsuba's own mi.cornell_box() as XML, with a rough-aluminium large box: the core tests' scene. -->
+<!-- Mitsuba's own mi.cornell_box() as XML, with a rough-aluminium large box and a two-sided light
+     shape (its back reflects the ceiling's light, so light samples at back-facing points matter):
+     the core tests' scene. -->
 <scene version="3.0.0">
     <default name="resx" value="32"/>
     <default name="resy" value="32"/>
@@ -17,6 +19,7 @@
     <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.885809, 0.698859, 0.666422"/></bsdf>
     <bsdf type="diffuse" id="green"><rgb name="reflectance" value="0.105421, 0.37798, 0.076425"/></bsdf>
     <bsdf type="diffuse" id="red"><rgb name="reflectance" value="0.570068, 0.0430135, 0.0443706"/></bsdf>
+    <bsdf type="twosided" id="two-sided-white"><ref id="white"/></bsdf>
     <bsdf type="roughconductor" id="metal">
         <string name="distribution" value="ggx"/>
         <float name="alpha" value="0.2"/>
@@ -26,7 +29,7 @@
         <transform name="to_world">
             <scale x="0.23" y="0.19"/><rotate x="1" angle="90"/><translate y="0.99" z="0.01"/>
         </transform>
-        <ref id="white"/>
+        <ref id="two-sided-white"/>
         <emitter type="area"><rgb name="radiance" value="18.387, 13.9873, 6.75357"/></emitter>
     </shape>
     <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><translate y="-1"/></transform><ref id="white"/></shape>

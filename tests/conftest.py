@@ -1,0 +1,58 @@
+"""Shared fixtures: the CPU variant, the core tests' scenes (a Cornell box, an environment-lit scene)."""
+
+import os
+
+import numpy as np
+import pytest
+
+from localbalance.backend import set_variant
+
+set_variant("llvm_ad_rgb", threads=os.cpu_count())
+
+import mitsuba as mi  # noqa: E402  (after the variant is chosen)
+
+import localbalance.integrator  # noqa: E402,F401  (registers the integrator)
+from localbalance import exr  # noqa: E402
+
+DATA = os.path.join(os.path.dirname(__file__), "data")
+CORNELL = os.path.join(DATA, "cornell.xml")
+
+
+def load_cornell(size=16):
+    return mi.load_file(CORNELL, resx=size, resy=size)
+
+
+def write_envmap(path, width=64, height=32):
+    """A sky gradient with a small sun ~10⁴ times brighter: high-frequency light."""
+    v = (np.arange(height) + 0.5) / height
+    u = (np.arange(width) + 0.5) / width
+    sky = np.clip(1.2 - v, 0.1, None)[:, None] * np.ones((1, width))
+    image = np.stack([0.4 * sky, 0.6 * sky, 1.0 * sky], axis=-1)
+    sun = (np.abs(v[:, None] - 0.25) < 1.5 / height) & (np.abs(u[None, :] - 0.3) < 1.5 / width)
+    image[sun] = 2000.0
+    exr.write_rgb(path, image.astype(np.float32))
+
+
+def envmap_scene(path, size=16):
+    """Diffuse and rough-metal spheres on a diffuse ground under the environment map."""
+    return mi.load_dict({
+        "type": "scene",
+        "sensor": {"type": "perspective", "fov": 40,
+                   "to_world": mi.ScalarTransform4f().look_at([0, 1.2, 4], [0, 0.4, 0], [0, 1, 0]),
+                   "sampler": {"type": "independent"},
+                   "film": {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": "box"}}},
+        "env": {"type": "envmap", "filename": path},
+        "ground": {"type": "rectangle", "to_world": mi.ScalarTransform4f().rotate([1, 0, 0], -90).scale(3),
+                   "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.5, 0.5, 0.5]}}},
+        "ball": {"type": "sphere", "center": [-0.6, 0.5, 0], "radius": 0.5,
+                 "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.7, 0.3, 0.2]}}},
+        "metal": {"type": "sphere", "center": [0.6, 0.5, 0], "radius": 0.5,
+                  "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.15, "material": "Au"}},
+    })
+
+
+@pytest.fixture(scope="session")
+def envmap_path(tmp_path_factory):
+    path = str(tmp_path_factory.mktemp("env") / "sky.exr")
+    write_envmap(path)
+    return path

@@ -1,0 +1,91 @@
+"""Every configuration's image mean matches Mitsuba's own ``path`` integrator (method.md §1).
+
+Tolerance: 4 combined standard errors, both measured by the renders themselves
+(false-alarm rate about 6e-5 per comparison).
+"""
+
+import mitsuba as mi
+import numpy as np
+import pytest
+
+from conftest import envmap_scene, load_cornell
+from localbalance import integrator as integ
+from localbalance import render
+
+Z_MAX = 4.0
+SIZE = 16
+
+
+def z_score(a, b):
+    return (a["mean_luminance"] - b["mean_luminance"]) / np.hypot(a["standard_error"], b["standard_error"])
+
+
+@pytest.fixture(scope="module")
+def scenes(envmap_path):
+    return {"cornell": load_cornell(SIZE), "envmap": envmap_scene(envmap_path, SIZE)}
+
+
+@pytest.fixture(scope="module")
+def truth(scenes):
+    return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
+            for name, scene in scenes.items() for depth in (2, 6)}
+
+
+def weights_for(strategies, α):
+    """Two strategies: (1 − α, α); three: BRDF weight α, the rest split between light and uniform
+    (α = 0.9 would leave 0.05 each, outside the region, so three strategies use 0.8)."""
+    α = min(α, 0.8) if strategies == 3 else α
+    return (1 - α, α) if strategies == 2 else ((1 - α) / 2, α, (1 - α) / 2)
+
+
+@pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
+@pytest.mark.parametrize("depth", [2, 6])
+@pytest.mark.parametrize("strategies", [2, 3])
+def test_fixed_weights_match_path(scenes, truth, scene_name, depth, strategies):
+    for α in (0.1, 0.5, 0.9):
+        config = render.Configuration(strategies=strategies, weights0=weights_for(strategies, α),
+                                      spp=2048, max_depth=depth, seed=7)
+        stats = render.run(scenes[scene_name], config, progress=False).stats
+        z = z_score(stats, truth[scene_name, depth])
+        assert abs(z) < Z_MAX, f"α={α}: mean {stats['mean_luminance']:.5f} vs path " \
+                               f"{truth[scene_name, depth]['mean_luminance']:.5f} (z={z:.2f})"
+        assert stats["invalid_samples"] == 0
+
+
+@pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
+@pytest.mark.parametrize("mode", ["direct", "global"])
+def test_learned_weights_match_path(scenes, truth, scene_name, mode):
+    config = render.Configuration(learning=mode, iterations=3, learn_spp=64, spp=2048, max_depth=6, seed=11)
+    stats = render.run(scenes[scene_name], config, progress=False).stats
+    assert abs(z_score(stats, truth[scene_name, 6])) < Z_MAX
+
+
+def test_back_facing_light_samples_fail(scenes):
+    """The consistency rule (method.md §1): Mitsuba's sampler reports ds.pdf > 0 at back-facing
+    points of the one-sided light (seen from the ceiling) where pdf_emitter_direction is 0;
+    such samples count as failed and p_L is 0 for their directions, whoever sampled them."""
+    scene = scenes["cornell"]
+    n = 4096
+    sampler = mi.load_dict({"type": "independent"})
+    sampler.seed(5, n)
+    # points on the ceiling (y = 1), above the light (y = 0.99, facing down)
+    origin = mi.Point3f(sampler.next_1d() * 1.6 - 0.8, 0.5, sampler.next_1d() * 1.6 - 0.8)
+    si = scene.ray_intersect(mi.Ray3f(origin, mi.Vector3f(0, 1, 0)))
+    ds, _ = scene.sample_emitter_direction(si, sampler.next_2d(), False)
+    p_L, produced = integ.LocalBalanceIntegrator()._light_density(scene, si, ds.d, ds, mi.Bool(True), True)
+    ceiling = si.is_valid().numpy() & (si.p.y.numpy() > 0.995)
+    back = ceiling & (ds.pdf.numpy() > 0) & (scene.pdf_emitter_direction(si, ds).numpy() == 0)
+    assert back.sum() > n // 2, "the ceiling should see the light's back"
+    assert not produced.numpy()[back].any()
+    assert np.all(p_L.numpy()[back] == 0)
+
+
+def test_consistent_densities_unbiased_at_alpha_015(scenes):
+    """method.md's test case: α = 0.15, global illumination, where the mix of the two densities
+    measured +1.2 %; the standard error here resolves a 1.2 % bias at more than 4σ."""
+    config = render.Configuration(weights0=(0.85, 0.15), spp=32768, max_depth=6, seed=3)
+    stats = render.run(scenes["cornell"], config, progress=False).stats
+    path = render.groundtruth(scenes["cornell"], spp=32768, max_depth=6, seed=4, progress=False).stats
+    se = np.hypot(stats["standard_error"], path["standard_error"])
+    assert 0.012 * stats["mean_luminance"] > Z_MAX * se
+    assert abs(z_score(stats, path)) < Z_MAX
