@@ -81,7 +81,7 @@ def set_variant(variant: str = "auto", threads: int | None = None) -> str:
         variant = "cuda_ad_rgb" if dr.has_backend(dr.JitBackend.CUDA) else "llvm_ad_rgb"
     if variant.startswith("cuda") and not dr.has_backend(dr.JitBackend.CUDA):
         raise BackendError("--variant cuda_ad_rgb: no usable CUDA device; use --variant llvm_ad_rgb")
-    if variant.startswith("llvm") and not dr.has_backend(dr.JitBackend.LLVM):
+    if variant.startswith("llvm") and not (os.environ.get("DRJIT_LIBLLVM_PATH") and dr.has_backend(dr.JitBackend.LLVM)):
         raise BackendError(_FIX)
     if threads is not None:
         if threads < 1:

@@ -1,0 +1,151 @@
+"""One configuration end to end: variance estimate, determinism, outputs, bad input, backend."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CORNELL, load_cornell
+from localbalance import backend, cli, exr, render
+
+Z = 4.0
+
+
+def test_variance_estimate_matches_spread_of_independent_renders():
+    """Per pixel, N × (variance of R independent N-sample means) estimates the per-sample variance."""
+    scene = load_cornell(16)
+    N, R = 64, 24
+    results = [render.run(scene, render.Configuration(spp=N, seed=s), progress=False) for s in range(R)]
+    Y = np.stack([r.image @ np.array([0.212671, 0.715160, 0.072169]) for r in results])   # (R, H, W)
+    spread = N * Y.var(axis=0, ddof=1)
+    estimate = np.mean([r.variance for r in results], axis=0)
+    lit = estimate > 0
+    ratio = spread[lit] / estimate[lit]
+    se = ratio.std(ddof=1) / np.sqrt(ratio.size)
+    assert abs(ratio.mean() - 1) < Z * se, f"spread/estimate = {ratio.mean():.3f} ± {se:.3f}"
+
+
+def test_same_seed_same_image_different_seed_different():
+    scene = load_cornell(16)
+    config = render.Configuration(learning="global", iterations=2, learn_spp=8, spp=64, seed=5)
+    a = render.run(scene, config, progress=False)
+    b = render.run(scene, config, progress=False)
+    c = render.run(scene, render.Configuration(learning="global", iterations=2, learn_spp=8, spp=64, seed=6),
+                   progress=False)
+    assert np.array_equal(a.image, b.image) and np.array_equal(a.weights, b.weights)
+    assert np.array_equal(a.variance, b.variance)
+    assert not np.array_equal(a.image, c.image)
+
+
+def test_memory_bounded_passes_give_the_same_estimate():
+    """Splitting the wavefront into passes changes the random numbers, not the expectation."""
+    scene = load_cornell(16)
+    whole = render.run(scene, render.Configuration(spp=512, seed=1), progress=False).stats
+    split = render.run(scene, render.Configuration(spp=512, seed=2, max_wavefront=16 * 16 * 37),
+                       progress=False).stats
+    z = (whole["mean_luminance"] - split["mean_luminance"]) / np.hypot(whole["standard_error"], split["standard_error"])
+    assert abs(z) < Z
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "localbalance.cli", *args], capture_output=True, text=True)
+
+
+def test_cli_writes_every_output(tmp_path):
+    out = tmp_path / "run"
+    proc = run_cli("render", CORNELL, "--out", str(out), "--learning", "global", "--iterations", "2",
+                   "--learn-spp", "8", "--spp", "32", "--resolution", "12x8", "--seed", "3", "--threads", "2")
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(os.listdir(out)) == ["image.exr", "stats.json", "variance.exr", "weights.exr",
+                                      "weights_history.npz"]
+    assert exr.read_rgb(out / "image.exr").shape == (8, 12, 3)
+    assert list(exr.read_exr(out / "variance.exr")) == ["Y"]
+    assert sorted(exr.read_exr(out / "weights.exr")) == ["brdf", "light"]
+    history = np.load(out / "weights_history.npz")
+    assert history["weights"].shape == (3, 8, 12, 2)
+    stats = json.loads((out / "stats.json").read_text())
+    for key in ("variance", "time_s", "time_learn_s", "time_render_s", "efficiency", "efficiency_per_sample",
+                "spp", "learn_spp", "iterations", "learning", "strategies", "alpha0", "max_depth", "resolution",
+                "samples_per_second", "invalid_samples", "variant", "seed", "mitsuba", "drjit"):
+        assert key in stats, key
+    assert stats["resolution"] == [12, 8] and stats["spp"] == 32 and stats["variant"] == "llvm_ad_rgb"
+    assert stats["efficiency"] == pytest.approx(1 / (stats["variance"] * stats["time_s"]))
+    assert stats["efficiency_per_sample"] == pytest.approx(1 / (stats["variance"] * 32))
+    assert not [n for n in os.listdir(tmp_path) if "partial" in n]
+
+
+def test_groundtruth_cli(tmp_path):
+    proc = run_cli("groundtruth", CORNELL, "--out", str(tmp_path / "gt"), "--spp", "16", "--max-depth", "2")
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(os.listdir(tmp_path / "gt")) == ["image.exr", "stats.json", "variance.exr"]
+
+
+BAD = [
+    (["--alpha0", "0.95"], "--alpha0"),
+    (["--alpha0", "0.05"], "--alpha0"),
+    (["--strategies", "3", "--weights0", "0.5,0.3,0.3"], "sum to 1"),
+    (["--strategies", "3", "--weights0", "0.05,0.5,0.45"], "--weights0"),
+    (["--spp", "0"], "--spp"),
+    (["--spp", "-4"], "--spp"),
+    (["--resolution", "0"], "--resolution"),
+    (["--resolution", "16xq"], "--resolution"),
+    (["--learning", "global", "--iterations", "4", "--learn-spp", "16", "--spp", "32"], "--spp"),
+    (["--strategies", "4"], "--strategies"),
+    (["--learning", "local"], "--learning"),
+]
+
+
+@pytest.mark.parametrize("args,needle", BAD)
+def test_bad_input_one_line_exit_2_nothing_written(tmp_path, capsys, args, needle):
+    out = tmp_path / "out"
+    assert cli.main(["render", CORNELL, "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists()
+
+
+def test_bad_scene(tmp_path, capsys):
+    broken = tmp_path / "broken.xml"
+    broken.write_text("<scene version='3.0.0'><shape type='nonsense'/></scene>")
+    for path, needle in ((str(tmp_path / "missing.xml"), "no such file"), (str(broken), "cannot load")):
+        assert cli.main(["render", path, "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and needle in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_console_script_reports_without_traceback(tmp_path):
+    proc = run_cli("render", CORNELL, "--out", str(tmp_path / "o"), "--alpha0", "2")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and "--alpha0" in proc.stderr
+
+
+def test_interrupted_write_leaves_nothing(tmp_path, monkeypatch):
+    result = render.run(load_cornell(8), render.Configuration(spp=4), progress=False)
+
+    def fail(*_, **__):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(render.np, "savez_compressed", fail)
+    with pytest.raises(OSError):
+        render.write_result(result, str(tmp_path / "run"))
+    assert os.listdir(tmp_path) == []
+
+
+def test_backend_respects_user_llvm_path_and_names_the_fix(monkeypatch):
+    monkeypatch.setenv("DRJIT_LIBLLVM_PATH", "/somewhere/libLLVM.so")
+    backend.configure_llvm()
+    assert os.environ["DRJIT_LIBLLVM_PATH"] == "/somewhere/libLLVM.so"
+    assert backend.find_libllvm() is not None, "the karellen-llvm-core wheel is a dependency"
+    proc = subprocess.run([sys.executable, "-c", "import localbalance.backend as b; b._wheel_llvm = lambda: []; "
+                           "b._system_llvm = lambda: []; b.glob.glob = lambda *_: []; "
+                           "b.set_variant('llvm_ad_rgb')"],
+                          capture_output=True, text=True, env={**os.environ, "DRJIT_LIBLLVM_PATH": ""})
+    assert proc.returncode != 0 and "karellen-llvm-core" in proc.stderr and "libllvm19" in proc.stderr
+
+
+def test_unknown_variant():
+    with pytest.raises(backend.BackendError, match="--variant"):
+        backend.set_variant("spectral_nonsense")
