@@ -1,0 +1,25 @@
+# Set-up and the two entry points: `make figures` (the main job) and `make test` (what CI runs).
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+CORES  ?= 2
+STAMP  := $(VENV)/.installed
+
+.PHONY: setup figures test benchmark
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+figures: $(STAMP)
+	$(BIN)/snakemake figures --cores $(CORES)
+
+test: $(STAMP)
+	$(BIN)/pytest -q
+
+benchmark: $(STAMP)
+	$(BIN)/python benchmarks/throughput.py
