@@ -136,6 +136,17 @@ def accumulate(pass_fn, spp: int, n_pixels: int, max_wavefront: int, seed: int, 
     return total
 
 
+def measurements(image: np.ndarray, variance: np.ndarray, N: int, N_image: int, T: float,
+                 size: tuple[int, int]) -> dict:
+    """V, T, ε, 1/(V·N) and the image mean with its standard error (method.md §3)."""
+    V = float(variance.mean())
+    return {"variance": V, "time_s": T, "efficiency": metrics.efficiency(V, T),
+            "efficiency_per_sample": metrics.efficiency(V, N), "spp": N, "spp_image": N_image,
+            "resolution": list(size), "samples_per_second": N * variance.size / T if T > 0 else None,
+            "mean_luminance": float(metrics.luminance(image).mean()),
+            "standard_error": metrics.standard_error_of_mean(variance, N_image)}
+
+
 def run(scene: mi.Scene, config: Configuration, progress: bool = True) -> Result:
     """Learn (K Newton iterations of M samples), then render the rest of the budget."""
     config.validate()
@@ -196,20 +207,13 @@ def run(scene: mi.Scene, config: Configuration, progress: bool = True) -> Result
     image = sum(p["rgb"] for p in phases) / N_image
     variance = metrics.pooled_variance(phases, counts)
     invalid = int(sum(p["invalid"].sum() for p in phases))
-    V = float(variance.mean())
-    T = time_learn + time_render
     stats = {
-        "variance": V, "time_s": T, "time_learn_s": time_learn, "time_render_s": time_render,
-        "time_compile_s": time_compile,
-        "efficiency": metrics.efficiency(V, T), "efficiency_per_sample": metrics.efficiency(V, config.spp),
-        "spp": config.spp, "spp_image": N_image, "learn_spp": M, "iterations": K,
-        "learning": config.learning, "learning_in_image": config.learning_in_image,
-        "strategies": list(STRATEGIES[S]), "alpha0": float(config.initial_weights[1]),
-        "weights0": list(map(float, config.initial_weights)), "max_depth": config.max_depth,
-        "resolution": [width, height], "samples_per_second": config.spp * P / T if T > 0 else None,
-        "invalid_samples": invalid, "seed": config.seed,
-        "mean_luminance": float(metrics.luminance(image).mean()),
-        "standard_error": metrics.standard_error_of_mean(variance, N_image),
+        **measurements(image, variance, config.spp, N_image, time_learn + time_render, (width, height)),
+        "time_learn_s": time_learn, "time_render_s": time_render, "time_compile_s": time_compile,
+        "learn_spp": M, "iterations": K, "learning": config.learning,
+        "learning_in_image": config.learning_in_image, "strategies": list(STRATEGIES[S]),
+        "alpha0": float(config.initial_weights[1]), "weights0": list(map(float, config.initial_weights)),
+        "max_depth": config.max_depth, "invalid_samples": invalid, "seed": config.seed,
     }
     return Result(image=image.reshape(height, width, 3), variance=variance.reshape(height, width),
                   weights=weights.reshape(height, width, S),
@@ -242,13 +246,8 @@ def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
     T = time.perf_counter() - t0
     variance = metrics.pooled_variance([sums], [spp])
     image = sums["rgb"] / spp
-    V = float(variance.mean())
-    stats = {"variance": V, "time_s": T, "efficiency": metrics.efficiency(V, T),
-             "efficiency_per_sample": metrics.efficiency(V, spp), "spp": spp, "max_depth": max_depth,
-             "resolution": [width, height], "samples_per_second": spp * P / T if T > 0 else None,
-             "invalid_samples": int(sums["invalid"].sum()), "seed": seed, "integrator": "path",
-             "mean_luminance": float(metrics.luminance(image).mean()),
-             "standard_error": metrics.standard_error_of_mean(variance, spp)}
+    stats = {**measurements(image, variance, spp, spp, T, (width, height)), "max_depth": max_depth,
+             "invalid_samples": int(sums["invalid"].sum()), "seed": seed, "integrator": "path"}
     return Result(image=image.reshape(height, width, 3), variance=variance.reshape(height, width),
                   weights=np.zeros((height, width, 0)), history=np.zeros((0, height, width, 0)),
                   strategies=(), stats=stats)
