@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import CORNELL, load_cornell
-from localbalance import backend, cli, exr, render
+from localbalance import backend, cli, exr, metrics, render
 
 Z = 4.0
 
@@ -19,7 +19,7 @@ def test_variance_estimate_matches_spread_of_independent_renders():
     scene = load_cornell(16)
     N, R = 64, 24
     results = [render.run(scene, render.Configuration(spp=N, seed=s), progress=False) for s in range(R)]
-    Y = np.stack([r.image @ np.array([0.212671, 0.715160, 0.072169]) for r in results])   # (R, H, W)
+    Y = np.stack([metrics.luminance(r.image) for r in results])   # (R, H, W)
     spread = N * Y.var(axis=0, ddof=1)
     estimate = np.mean([r.variance for r in results], axis=0)
     lit = estimate > 0

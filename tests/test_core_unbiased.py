@@ -10,7 +10,7 @@ import pytest
 
 from conftest import envmap_scene, load_cornell
 from localbalance import integrator as integ
-from localbalance import render
+from localbalance import metrics, render
 
 Z_MAX = 4.0
 SIZE = 16
@@ -89,3 +89,16 @@ def test_consistent_densities_unbiased_at_alpha_015(scenes):
     se = np.hypot(stats["standard_error"], path["standard_error"])
     assert 0.012 * stats["mean_luminance"] > Z_MAX * se
     assert abs(z_score(stats, path)) < Z_MAX
+
+
+def test_scene_files_can_name_the_integrator(scenes, truth):
+    """``<integrator type="localbalance">``: Mitsuba's own mi.render goes through render()."""
+    scene = scenes["cornell"]
+    integrator = mi.load_dict({"type": "localbalance", "max_depth": 6, "alpha": 0.3})
+    image = mi.render(scene, integrator=integrator, spp=2048, seed=9).numpy()
+    # its standard error: that of the same configuration through render.run
+    se = render.run(scene, render.Configuration(weights0=(0.7, 0.3), spp=2048, seed=10),
+                    progress=False).stats["standard_error"]
+    mean = float(metrics.luminance(image).mean())
+    z = (mean - truth["cornell", 6]["mean_luminance"]) / np.hypot(se, truth["cornell", 6]["standard_error"])
+    assert image.shape == (SIZE, SIZE, 3) and abs(z) < Z_MAX
