@@ -149,3 +149,11 @@ def test_backend_respects_user_llvm_path_and_names_the_fix(monkeypatch):
 def test_unknown_variant():
     with pytest.raises(backend.BackendError, match="--variant"):
         backend.set_variant("spectral_nonsense")
+
+
+def test_passes_bound_the_wavefront():
+    from localbalance.integrator import pass_sizes
+    for spp, P, bound in ((32768, 128 * 128, 1 << 22), (7, 100, 250), (5, 10**6, 1000)):
+        sizes = pass_sizes(spp, P, bound)
+        assert sum(sizes) == spp
+        assert all(s * P <= max(bound, P) for s in sizes)   # one sample per pixel at least

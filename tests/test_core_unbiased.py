@@ -4,6 +4,7 @@ Tolerance: 4 combined standard errors, both measured by the renders themselves
 (false-alarm rate about 6e-5 per comparison).
 """
 
+import drjit as dr
 import mitsuba as mi
 import numpy as np
 import pytest
@@ -78,6 +79,26 @@ def test_back_facing_light_samples_fail(scenes):
     assert back.sum() > n // 2, "the ceiling should see the light's back"
     assert not produced.numpy()[back].any()
     assert np.all(p_L.numpy()[back] == 0)
+
+
+class BlockedLightDensity(integ.LocalBalanceIntegrator):
+    """The mistake method.md §1 warns of: p_L = 0 for a direction whose emitter is behind an
+    occluder (found by intersecting the full scene instead of the emitters alone)."""
+
+    def _pdf_light(self, scene, si, ω, active):
+        si_hit = scene.ray_intersect(si.spawn_ray(ω), active)
+        p_L = scene.pdf_emitter_direction(si, mi.DirectionSample3f(scene, si_hit, si), active)
+        return dr.select(si_hit.emitter(scene) != None, p_L, 0.0)  # noqa: E711 (a pointer array)
+
+
+def test_blocked_directions_keep_their_light_density(scenes, truth, monkeypatch):
+    """With global illumination f ≠ 0 for blocked directions, so p_L must not drop to 0 there:
+    the full-scene variant is biased far beyond the standard error, ours is not."""
+    config = render.Configuration(weights0=(0.85, 0.15), spp=4096, max_depth=6, seed=3)
+    assert abs(z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])) < Z_MAX
+    monkeypatch.setattr(render, "LocalBalanceIntegrator", BlockedLightDensity)
+    z = z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])
+    assert z > Z_MAX, f"p_L = 0 for blocked directions should bias the image upwards, z = {z:.1f}"
 
 
 def test_consistent_densities_unbiased_at_alpha_015(scenes):
