@@ -32,7 +32,8 @@ def cornell(light_up: bool) -> SceneXML:
     """Cornell box [-1, 1]^3, open towards the camera, with a metallic tall and short box.
 
     The ceiling light is a one-sided rectangle just below the ceiling, facing down
-    (``cornell-box``) or, reversed, facing the ceiling (``cornell-indirect``).
+    (``cornell-box``), or reversed, facing the ceiling (``cornell-indirect``); reversed,
+    it hangs lower, so that its black back does not hide the lit ceiling above it.
     """
     s = SceneXML(fov=39.3, origin=(0.0, 0.0, 3.9), target=(0.0, 0.0, 0.0))
     walls = {  # id: (material, centre, u, v) with u x v pointing into the room
@@ -47,8 +48,8 @@ def cornell(light_up: bool) -> SceneXML:
     s.shape("cube", "tall-box", "4.a", matrix=box((-0.63, -1, -0.58), (-0.03, 0.2, 0.02), 17.0))
     s.shape("cube", "short-box", "5", matrix=box((0.03, -1, 0.0), (0.63, -0.4, 0.6), -17.0))
     hx, hz = CORNELL_LIGHT
-    u, v = ((hx, 0, 0), (0, 0, -hz)) if light_up else ((hx, 0, 0), (0, 0, hz))
-    s.shape("rectangle", "light", "emitter", matrix=rect((0, 0.98, 0), u, v), radiance=CORNELL_RADIANCE)
+    u, v, y = ((hx, 0, 0), (0, 0, -hz), 0.75) if light_up else ((hx, 0, 0), (0, 0, hz), 0.98)
+    s.shape("rectangle", "light", "emitter", matrix=rect((0, y, 0), u, v), radiance=CORNELL_RADIANCE)
     return s
 
 
@@ -156,10 +157,13 @@ def generate(out: Path, names) -> list[Path]:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("names", nargs="*", choices=[*SCENES, []], help="scenes (default: all)")
+    parser.add_argument("names", nargs="*", metavar="NAME", help=f"scenes (default: all of {', '.join(SCENES)})")
     parser.add_argument("--out", type=Path, default=HERE, help="output folder (default: scenes/)")
     parser.add_argument("--previews", action="store_true", help="also render preview.png")
     args = parser.parse_args(argv)
+    unknown = sorted(set(args.names) - set(SCENES))
+    if unknown:
+        parser.error(f"unknown scene(s) {', '.join(unknown)}; choose from {', '.join(SCENES)}")
     files = generate(args.out, args.names or list(SCENES))
     if args.previews:
         import preview

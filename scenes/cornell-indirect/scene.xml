@@ -92,7 +92,7 @@
     </shape>
     <shape type="rectangle" id="light">
         <transform name="to_world">
-            <matrix value="0.235 0.0 0.0 0.0 0.0 0.0 1.0 0.98 0.0 -0.19 0.0 0.0 0.0 0.0 0.0 1.0" />
+            <matrix value="0.235 0.0 0.0 0.0 0.0 0.0 1.0 0.75 0.0 -0.19 0.0 0.0 0.0 0.0 0.0 1.0" />
         </transform>
         <ref id="mat-emitter" />
         <emitter type="area">

@@ -5,6 +5,9 @@ Every shape of a test scene carries a BSDF with the Mitsuba id ``mat-<Table 1 id
 primary ray through each pixel centre and looks up the material of the hit shape;
 :func:`validate_scene` checks a scene file for missing assets and unlabelled shapes.
 Call :func:`localbalance.backend.set_variant` before using either.
+
+Note: ``mi.load_file`` merges shapes that share a BSDF (``optimize=True``), so shape
+ids may be lost while BSDF ids stay; the material map works either way.
 """
 
 from __future__ import annotations
@@ -104,7 +107,7 @@ def validate_scene(path: str | os.PathLike):
             what = owner.get("id") or owner.get("type")
             raise SceneError(f"{path}: {owner.tag} {what!r} needs missing asset {name!r}")
     try:
-        scene = _mi().load_file(os.fspath(path))
+        scene = _mi().load_file(os.fspath(path), optimize=False)  # keep each shape and its id
     except RuntimeError as err:
         raise SceneError(f"{path}: Mitsuba cannot load it: {str(err).splitlines()[0]}") from None
     for shape in scene.shapes():

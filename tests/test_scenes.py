@@ -1,0 +1,184 @@
+"""The four test scenes: loading, Table 1 materials, renders, the sky's sampling density,
+byte-reproducible generation and the validation errors."""
+
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from localbalance.backend import set_variant
+
+set_variant("llvm_ad_rgb", 2)
+import drjit as dr  # noqa: E402
+import mitsuba as mi  # noqa: E402
+
+from localbalance.exr import read_rgb  # noqa: E402
+from localbalance.materials import EMITTER_ID, MATERIAL_IDS, load_materials  # noqa: E402
+from localbalance.matid import SceneError, material_id_map, shape_index_map, validate_scene  # noqa: E402
+
+SCENES_DIR = Path(__file__).parents[1] / "scenes"
+NAMES = ("cornell-box", "cornell-indirect", "statue", "bathroom")
+LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
+
+
+def scene_file(name: str) -> Path:
+    return SCENES_DIR / name / "scene.xml"
+
+
+def render(scene, max_depth: int, spp: int = 16) -> np.ndarray:
+    integrator = mi.load_dict({"type": "path", "max_depth": max_depth})
+    return np.asarray(mi.render(scene, integrator=integrator, spp=spp, seed=7))
+
+
+@pytest.fixture(scope="module", params=NAMES)
+def small(request):
+    """(name, scene at 32 x 24 pixels)."""
+    return request.param, mi.load_file(str(scene_file(request.param)), resx=32, resy=24, spp=4)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_scene_validates_with_defaults(name):
+    scene = validate_scene(scene_file(name))
+    assert len(scene.sensors()) == 1 and len(scene.emitters()) >= 1
+    assert tuple(scene.sensors()[0].film().size()) == (256, 256)
+
+
+def test_overrides_and_contents(small):
+    name, scene = small
+    sensor = scene.sensors()[0]
+    assert tuple(sensor.film().size()) == (32, 24) and sensor.sampler().sample_count() == 4
+    assert len(scene.emitters()) >= (2 if name == "bathroom" else 1)
+
+
+def test_every_bsdf_is_its_table_entry(small):
+    _, scene = small
+    table = load_materials()
+    for shape in scene.shapes():
+        bsdf, ident = shape.bsdf(), shape.bsdf().id()
+        params = mi.traverse(bsdf)
+        if ident == EMITTER_ID:
+            assert shape.is_emitter() and np.allclose(params["reflectance.value"], 0)
+            continue
+        entry = table[ident.removeprefix("mat-")]
+        if entry["type"] == "lambert":
+            assert str(bsdf).startswith("SmoothDiffuse["), shape.id()
+            np.testing.assert_allclose(np.ravel(params["reflectance.value"]), entry["albedo"], rtol=1e-6)
+        else:
+            assert str(bsdf).startswith("RoughConductor[") and "distribution = ggx" in str(bsdf), shape.id()
+            np.testing.assert_allclose(params["alpha.value"], entry["roughness"], rtol=1e-6)
+            np.testing.assert_allclose(np.ravel(params["eta.value"]), entry["eta"], rtol=1e-6)
+            np.testing.assert_allclose(np.ravel(params["k.value"]), entry["k"], rtol=1e-6)
+
+
+EXPECTED_IDS = {  # materials that must be visible in each scene's material-id image
+    "cornell-box": {"1", "2", "3", "4.a", "5"}, "cornell-indirect": {"1", "2", "3", "4.a", "5"},
+    "statue": {"6", "7", "8"}, "bathroom": {"1", "4.b", "4.c", "5", "6", "9", "10", "11"},
+}
+
+
+def test_material_id_map(small):
+    name, scene = small
+    ids = material_id_map(scene)
+    assert ids.shape == (24, 32) and ids.min() >= -1 and ids.max() < len(MATERIAL_IDS)
+    assert {MATERIAL_IDS[i] for i in np.unique(ids) if i >= 0} >= EXPECTED_IDS[name]
+    if name.startswith("cornell"):  # red wall on the left, green on the right: not mirrored
+        assert MATERIAL_IDS[ids[12, 2]] == "2" and MATERIAL_IDS[ids[12, -3]] == "3"
+
+
+def test_renders_are_finite_and_lit(small):
+    _, scene = small
+    for depth in (2, -1):
+        image = render(scene, depth)
+        assert image.shape == (24, 32, 3) and np.all(np.isfinite(image))
+        assert (image @ LUMINANCE).mean() > 1e-3
+
+
+def test_indirect_cornell_floor_has_no_direct_light():
+    # optimize=False: Mitsuba would otherwise merge the shapes that share a BSDF (and their ids)
+    scene = mi.load_file(str(scene_file("cornell-indirect")), optimize=False, resx=32, resy=32)
+    names = [s.id() for s in scene.shapes()]
+    floor = shape_index_map(scene) == names.index("floor")
+    assert floor.sum() > 50
+    direct, full = (render(scene, depth, spp=64) @ LUMINANCE for depth in (2, -1))
+    assert full[floor].mean() > 0.01
+    assert direct[floor].mean() < 1e-4 * full[floor].mean()
+    lit = mi.load_file(str(scene_file("cornell-box")), resx=32, resy=32)  # the light faces down
+    assert (render(lit, 2, spp=64) @ LUMINANCE)[floor].mean() > 0.3 * full[floor].mean()
+
+
+def test_statue_assets():
+    scene = mi.load_file(str(scene_file("statue")), resx=8, resy=8)
+    statue = next(s for s in scene.shapes() if s.id() == "statue")
+    assert statue.face_count() >= 100_000 and statue.has_vertex_normals()
+    sky = read_rgb(SCENES_DIR / "statue" / "sky.exr") @ LUMINANCE
+    assert sky.shape[0] >= 512 and sky.shape[1] >= 1024 and sky.shape[1] == 2 * sky.shape[0]
+    assert sky.min() > 0 and sky.max() / sky.min() >= 1e4
+    assert np.mean(sky > 100) < 1e-3  # the bright sources are small
+
+
+def test_envmap_density_integrates_to_one():
+    scene = mi.load_file(str(scene_file("statue")), resx=8, resy=8)
+    env = next(e for e in scene.emitters() if e.is_environment())
+    h, w = 2048, 4096  # midpoints of a grid 4x finer than the map's pixels
+    theta = np.pi * (np.arange(h) + 0.5) / h
+    phi = 2 * np.pi * (np.arange(w) + 0.5) / w
+    t, p = (a.ravel() for a in np.meshgrid(theta, phi, indexing="ij"))
+    d = mi.Vector3f(*(np.sin(t) * np.sin(p), np.cos(t), -np.sin(t) * np.cos(p)))
+    it = dr.zeros(mi.Interaction3f)
+    ds = dr.zeros(mi.DirectionSample3f)
+    ds.d = d
+    pdf = np.asarray(env.pdf_direction(it, ds))
+    integral = np.sum(pdf * np.sin(t)) * (np.pi / h) * (2 * np.pi / w)
+    assert integral == pytest.approx(1.0, abs=2e-3)
+    # and sampling uses the same density: most samples go to the sun and highlights
+    rng = np.random.default_rng(3)
+    it.p = mi.Point3f(0, 1, 0)
+    sample = mi.Point2f(*rng.random((2, 4096)).astype(np.float32))
+    ds, _ = env.sample_direction(it, sample)
+    np.testing.assert_allclose(np.asarray(env.pdf_direction(it, ds)), np.asarray(ds.pdf), rtol=1e-3)
+    assert np.mean(np.asarray(ds.pdf) > 100) > 0.5
+
+
+def test_generators_reproduce_committed_assets(tmp_path):
+    subprocess.run([sys.executable, str(SCENES_DIR / "generate.py"), "--out", str(tmp_path)], check=True)
+    made = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
+    assert {p.parts[0] for p in made} == set(NAMES)
+    committed = sorted(p.relative_to(SCENES_DIR) for p in SCENES_DIR.glob("*/*")
+                       if p.suffix not in (".md", ".png"))
+    assert made == committed
+    for rel in made:
+        assert (tmp_path / rel).read_bytes() == (SCENES_DIR / rel).read_bytes(), rel
+
+
+def test_missing_asset_names_file_and_shape(tmp_path):
+    folder = shutil.copytree(SCENES_DIR / "statue", tmp_path / "statue")
+    (folder / "statue.ply").unlink()
+    with pytest.raises(SceneError) as err:
+        validate_scene(folder / "scene.xml")
+    message = str(err.value)
+    assert str(folder / "scene.xml") in message and "'statue'" in message and "statue.ply" in message
+    assert "\n" not in message
+
+
+@pytest.mark.parametrize("change", ["drop", "emitter", "foreign"])
+def test_shape_without_material_id_names_file_and_shape(tmp_path, change):
+    folder = shutil.copytree(SCENES_DIR / "cornell-box", tmp_path / "cornell-box")
+    path = folder / "scene.xml"
+    tree = ET.parse(path)
+    shape = tree.getroot().find("shape[@id='short-box']")
+    ref = shape.find("ref")
+    if change == "drop":  # Mitsuba then gives it an anonymous default diffuse BSDF
+        shape.remove(ref)
+    elif change == "emitter":
+        ref.set("id", EMITTER_ID)
+    else:
+        ET.SubElement(tree.getroot(), "bsdf", type="diffuse", id="white")
+        ref.set("id", "white")
+    tree.write(path)
+    with pytest.raises(SceneError) as err:
+        validate_scene(path)
+    assert str(path) in str(err.value) and "'short-box'" in str(err.value) and "\n" not in str(err.value)
