@@ -157,3 +157,12 @@ def test_passes_bound_the_wavefront():
         sizes = pass_sizes(spp, P, bound)
         assert sum(sizes) == spp
         assert all(s * P <= max(bound, P) for s in sizes)   # one sample per pixel at least
+
+
+def test_one_thread_with_an_environment_map(tmp_path):
+    """Mitsuba deadlocks loading an EXR with a one-thread pool; the CLI sets threads after loading."""
+    statue = os.path.join(os.path.dirname(__file__), "..", "scenes", "statue", "scene.xml")
+    proc = subprocess.run([sys.executable, "-m", "localbalance.cli", "render", statue, "--out", str(tmp_path / "o"),
+                           "--threads", "1", "--resolution", "8", "--spp", "4"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr

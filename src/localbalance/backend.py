@@ -83,9 +83,20 @@ def set_variant(variant: str = "auto", threads: int | None = None) -> str:
         raise BackendError("--variant cuda_ad_rgb: no usable CUDA device; use --variant llvm_ad_rgb")
     if variant.startswith("llvm") and not (os.environ.get("DRJIT_LIBLLVM_PATH") and dr.has_backend(dr.JitBackend.LLVM)):
         raise BackendError(_FIX)
-    if threads is not None:
-        if threads < 1:
-            raise BackendError(f"--threads: must be a positive integer, got {threads}")
-        dr.set_thread_count(threads)
     mi.set_variant(variant)
+    if threads is not None:
+        set_threads(threads)
     return variant
+
+
+def set_threads(threads: int) -> None:
+    """Dr.Jit's CPU thread count.
+
+    Mitsuba 3.9 deadlocks reading an EXR (an environment map) with a pool of one thread,
+    so callers that render with ``--threads 1`` set it after the scene has loaded.
+    """
+    if threads < 1:
+        raise BackendError(f"--threads: must be a positive integer, got {threads}")
+    import drjit as dr
+
+    dr.set_thread_count(threads)

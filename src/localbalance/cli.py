@@ -140,20 +140,22 @@ def _configuration(args):
 def _main(argv) -> None:
     args = build_parser().parse_args(argv)
     try:
-        variant = backend.set_variant(args.variant, args.threads)
+        variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
         raise UsageError(str(e)) from None
     from . import integrator  # noqa: F401  (registers the integrator with Mitsuba)
     from .render import ConfigError, groundtruth, run, versions, write_result
 
     try:
-        if args.command == "render":
-            config = _configuration(args)
+        config = _configuration(args) if args.command == "render" else None
+        if config is not None:
             config.validate()
-            scene = load_scene(args.scene, args.resolution)
+        scene = load_scene(args.scene, args.resolution)
+        if args.threads is not None:   # after loading: see backend.set_threads
+            backend.set_threads(args.threads)
+        if config is not None:
             result = run(scene, config)
         else:
-            scene = load_scene(args.scene, args.resolution)
             result = groundtruth(scene, args.spp, args.max_depth, args.seed)
     except ConfigError as e:
         raise UsageError(str(e)) from None
