@@ -38,7 +38,7 @@ rule plot_scenes:
     wildcard_constraints:
         fig=figures_of("scenes"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     params:
         scenes=SCENES,
         exposure=config["exposure"],
@@ -58,7 +58,7 @@ rule plot_colormap:
     wildcard_constraints:
         fig=figures_of("colormap"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     message:
         "Plot {wildcards.fig}: the colour map of the weights"
     script:
@@ -76,7 +76,7 @@ rule plot_curves:
     wildcard_constraints:
         fig=figures_of("curves"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     message:
         "Plot {wildcards.fig}: relative efficiency per iteration"
     script:
@@ -95,7 +95,7 @@ rule plot_comparison:
     wildcard_constraints:
         fig=figures_of("comparison"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     params:
         exposure=config["exposure"],
     message:
@@ -122,7 +122,7 @@ rule plot_convergence:
     wildcard_constraints:
         fig=figures_of("convergence"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     message:
         "Plot {wildcards.fig}: convergence from every alpha0, and its animation"
     script:
@@ -141,7 +141,7 @@ rule plot_maps:
     wildcard_constraints:
         fig=figures_of("maps"),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     message:
         "Plot {wildcards.fig}: per-pixel relative efficiency maps"
     script:

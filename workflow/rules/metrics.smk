@@ -25,7 +25,7 @@ rule measure:
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     params:
         rows=lambda w: measure_rows(measured(w.fig)),
         false_alarm_rate=config["validation"]["false_alarm_rate"],
@@ -50,7 +50,7 @@ rule validate:
     log:
         f"{LOGS}/tables/validation.log",
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     params:
         rows=measure_rows(all_renders()),
         false_alarm_rate=config["validation"]["false_alarm_rate"],

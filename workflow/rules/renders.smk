@@ -18,7 +18,7 @@ rule groundtruth:
     benchmark:
         f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     threads: lambda wildcards: workflow.cores
     params:
         spp=PROF["groundtruth_spp"],
@@ -44,7 +44,7 @@ rule render:
     benchmark:
         f"{RESULTS}/benchmarks/renders/{{scene}}/{{name}}.tsv"
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     threads: lambda wildcards: workflow.cores
     params:
         config=lambda w: parse_render_name(w.name),

@@ -14,7 +14,7 @@ rule material_ids:
     log:
         f"{LOGS}/scenes/{{scene}}/material_ids.log",
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     threads: 1
     params:
         resolution=PROF["resolution"],

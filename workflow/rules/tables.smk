@@ -27,7 +27,7 @@ rule table01:
     log:
         f"{LOGS}/tables/table01_materials.log",
     conda:
-        "../envs/localbalance.yaml"
+        "../../environment.yml"
     message:
         "Table 1: the materials of config/materials.yaml"
     script:
