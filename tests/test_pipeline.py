@@ -1,8 +1,8 @@
 """The Snakemake pipeline: dry runs of every profile, lint and format, bad input, the
 SLURM profile, and the smoke profile end to end (the tests of CI).
 
-The smoke DAG runs once per session in a copy of the workflow (Snakefile, workflow/,
-config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
+The smoke DAG runs once per session in a copy of the workflow (Snakefile,
+environment.yml, workflow/, config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
 the tests of targets and reruns reuse it.
 """
 
@@ -32,7 +32,8 @@ FIGURE_FILES = (
 
 def _copy_workflow(dest: Path) -> Path:
     dest.mkdir(parents=True, exist_ok=True)
-    shutil.copy(ROOT / "Snakefile", dest)
+    for name in ("Snakefile", "environment.yml"):
+        shutil.copy(ROOT / name, dest)
     for folder in ("workflow", "config", "profiles"):
         shutil.copytree(ROOT / folder, dest / folder)
     for folder in ("src", "scenes"):
