@@ -4,6 +4,9 @@ Tolerance: 4 combined standard errors, both measured by the renders themselves
 (false-alarm rate about 6e-5 per comparison).
 """
 
+import math
+import os
+
 import drjit as dr
 import mitsuba as mi
 import numpy as np
@@ -14,6 +17,16 @@ from localbalance import integrator as integ
 from localbalance import metrics, render
 
 Z_MAX = 4.0
+FALSE_ALARM = 6.3e-5     # two-sided, of |z| > 4
+
+
+def norm_quantile(p):
+    """Standard normal quantile (bisection on erf; no scipy here)."""
+    lo, hi = 0.0, 40.0
+    for _ in range(100):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if 0.5 * (1 + math.erf(mid / math.sqrt(2))) < p else (lo, mid)
+    return lo
 SIZE = 16
 
 
@@ -81,24 +94,34 @@ def test_back_facing_light_samples_fail(scenes):
     assert np.all(p_L.numpy()[back] == 0)
 
 
-class BlockedLightDensity(integ.LocalBalanceIntegrator):
-    """The mistake method.md §1 warns of: p_L = 0 for a direction whose emitter is behind an
-    occluder (found by intersecting the full scene instead of the emitters alone)."""
+class MixedDensities(integ.LocalBalanceIntegrator):
+    """Two functions for one density, the pitfall of method.md §1: p_L found by intersecting
+    the full scene (0 where an occluder hides the emitter), while a light sample counts as
+    produced wherever the sampler's own point has a density."""
 
-    def _pdf_light(self, scene, si, ω, active):
-        si_hit = scene.ray_intersect(si.spawn_ray(ω), active)
-        p_L = scene.pdf_emitter_direction(si, mi.DirectionSample3f(scene, si_hit, si), active)
-        return dr.select(si_hit.emitter(scene) != None, p_L, 0.0)  # noqa: E711 (a pointer array)
+    def emitter_scene(self, scene):
+        return scene
+
+    def _light_density(self, scene, si, ω, ds_L, pick_L, active):
+        p_L, _ = super()._light_density(scene, si, ω, ds_L, pick_L, active)
+        return p_L, pick_L & (scene.pdf_emitter_direction(si, ds_L, active) > 0)
 
 
-def test_blocked_directions_keep_their_light_density(scenes, truth, monkeypatch):
-    """With global illumination f ≠ 0 for blocked directions, so p_L must not drop to 0 there:
-    the full-scene variant is biased far beyond the standard error, ours is not."""
+class VisibleLightDensity(MixedDensities):
+    """The same full-scene p_L with its own success rule: consistent again, so unbiased."""
+
+    _light_density = integ.LocalBalanceIntegrator._light_density
+
+
+def test_one_function_per_density(scenes, truth, monkeypatch):
+    """Blocked directions have f ≠ 0 under global illumination: mixing two functions for p_L is
+    biased far beyond the standard error; either function alone, used everywhere, is not."""
     config = render.Configuration(weights0=(0.85, 0.15), spp=4096, max_depth=6, seed=3)
-    assert abs(z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])) < Z_MAX
-    monkeypatch.setattr(render, "LocalBalanceIntegrator", BlockedLightDensity)
-    z = z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])
-    assert z > Z_MAX, f"p_L = 0 for blocked directions should bias the image upwards, z = {z:.1f}"
+    for integrator, biased in ((integ.LocalBalanceIntegrator, False), (VisibleLightDensity, False),
+                               (MixedDensities, True)):
+        monkeypatch.setattr(render, "LocalBalanceIntegrator", integrator)
+        z = z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])
+        assert (z > Z_MAX) if biased else (abs(z) < Z_MAX), f"{integrator.__name__}: z = {z:.1f}"
 
 
 def test_consistent_densities_unbiased_at_alpha_015(scenes):
@@ -123,3 +146,24 @@ def test_scene_files_can_name_the_integrator(scenes, truth):
     mean = float(metrics.luminance(image).mean())
     z = (mean - truth["cornell", 6]["mean_luminance"]) / np.hypot(se, truth["cornell", 6]["standard_error"])
     assert image.shape == (SIZE, SIZE, 3) and abs(z) < Z_MAX
+
+
+SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")
+
+
+@pytest.mark.parametrize("name,size,spp", [("cornell-box", 24, 8192), ("cornell-indirect", 24, 8192),
+                                           ("statue", 24, 8192), ("bathroom", 32, 16384)])
+def test_project_scenes_match_path(name, size, spp):
+    """The four scenes, light-heavy weights (where failed light samples matter most), both strategy
+    counts, image mean and every pixel (Bonferroni over the pixels). The bathroom's small sphere
+    lamp caught light samples at grazing directions that missed it; its counts resolve that."""
+    scene = mi.load_file(os.path.join(SCENES, name, "scene.xml"), resx=size, resy=size)
+    path = render.groundtruth(scene, spp=spp, max_depth=6, seed=21, progress=False)
+    z_pixel_max = norm_quantile(1 - FALSE_ALARM / (2 * size * size))
+    for strategies, weights in ((2, (0.9, 0.1)), (3, (0.45, 0.1, 0.45))):
+        config = render.Configuration(strategies=strategies, weights0=weights, spp=spp, max_depth=6, seed=22)
+        result = render.run(scene, config, progress=False)
+        assert abs(z_score(result.stats, path.stats)) < Z_MAX, f"{name}, {weights}: z = {z_score(result.stats, path.stats):.2f}"
+        z = (metrics.luminance(result.image) - metrics.luminance(path.image)) / np.sqrt(
+            (result.variance + path.variance) / spp + 1e-30)
+        assert np.abs(z).max() < z_pixel_max, f"{name}, {weights}: pixel {np.unravel_index(np.abs(z).argmax(), z.shape)} z = {np.abs(z).max():.1f}"

@@ -181,31 +181,30 @@ class LocalBalanceIntegrator(ADIntegrator):
         return Le_x + F_global, F_learn, r
 
     def _light_density(self, scene, si, ω, ds_L, pick_L, active):
-        """p_L(ω) for every ω, and whether light sampling produced ``ds_L`` (where ``pick_L``).
+        """p_L(ω) for every ω, blocked or not, and whether the light sample ``ds_L`` succeeded.
 
-        The consistency rule of method.md §1: one function gives p_L for the directions of
-        every strategy; a light sample at a point whose own density is zero (a back-facing
-        point of a one-sided emitter, which ``ds_L.pdf`` does not reveal) has failed.
-        """
-        produced = scene.pdf_emitter_direction(si, ds_L, active & pick_L) > 0
-        return self._pdf_light(scene, si, ω, active), produced
-
-    def _pdf_light(self, scene, si, ω, active):
-        """p_L(ω): the density of light sampling at ``si`` for direction ω, blocked or not.
-
-        The emitter that light sampling would reach along ω is found in a scene of the
-        emitters alone (an occluder does not hide it); an environment emitter answers
-        for every direction.
+        The emitter that light sampling would reach along ω is the first one hit in a scene
+        of the emitters alone (an occluder does not hide it); an environment emitter also
+        answers for every direction. The consistency rule of method.md §1: this one function
+        gives p_L for the directions of every strategy, and a light sample succeeds only
+        where it gives its own emitter a non-zero density there. So a back-facing point of a
+        one-sided emitter (where the sampler's ``ds.pdf`` is still non-zero), a grazing
+        direction that misses the emitter it was aimed at, or an emitter hidden behind
+        another is a failed sample, and contributes zero.
         """
         si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), active)
-        # DirectionSample3f takes the first area emitter hit, else the environment.
-        p_L = scene.pdf_emitter_direction(si, mi.DirectionSample3f(scene, si_E, si), active)
+        ds = mi.DirectionSample3f(scene, si_E, si)    # first area emitter hit, else the environment
+        p_first = scene.pdf_emitter_direction(si, ds, active)
+        produced = (ds.emitter == ds_L.emitter) & (p_first > 0)
+        p_L = p_first
         env = scene.environment()
         if env is not None:   # the environment also produces directions towards area emitters
-            ds = dr.zeros(mi.DirectionSample3f)
-            ds.d, ds.emitter = ω, mi.EmitterPtr(env)
-            p_L += dr.select(si_E.is_valid(), scene.pdf_emitter_direction(si, ds, active), 0.0)
-        return p_L
+            env_ptr = mi.EmitterPtr(env)
+            ds_env = dr.zeros(mi.DirectionSample3f, dr.width(ω))
+            ds_env.d, ds_env.emitter = ω, env_ptr
+            p_L += dr.select(si_E.is_valid(), scene.pdf_emitter_direction(si, ds_env, active), 0.0)
+            produced |= ds_L.emitter == env_ptr
+        return p_L, produced & pick_L
 
     def emitter_scene(self, scene: mi.Scene) -> mi.Scene:
         """A scene of the shapes of ``scene``'s area emitters alone (built once per scene)."""
