@@ -42,14 +42,14 @@ profiles:
     seeds: {render: 1, groundtruth: 1001}
   # `snakemake figures --cores 2`: the whole DAG within 45 minutes on 2 cores.
   default:
-    resolution: 128
-    spp: 1024
+    resolution: 96
+    spp: 2048
     max_depth: 6
-    groundtruth_spp: 8192
+    groundtruth_spp: 16384
     learn_spp: [16, 32]
-    iterations: [1, 2, 4, 8]
+    iterations: [1, 2, 4, 8, 16]
     shown_learn_spp: {default: 32}
-    shown_iterations: [1, 4, 8]
+    shown_iterations: [1, 8, 16]
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: 1, groundtruth: 1001}
   # The supplemental's counts, for a GPU (cuda_ad_rgb) or a cluster (profiles/slurm).
