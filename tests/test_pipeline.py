@@ -42,10 +42,13 @@ def _copy_workflow(dest: Path) -> Path:
 
 
 def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run snakemake in ``workdir`` with this checkout's package and CLI."""
+    """Run snakemake in ``workdir`` with this checkout's package; as `.venv/bin/snakemake` does,
+    without the environment's bin folder on PATH (the rules run the CLI through Snakemake's
+    own interpreter)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
-    env["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), env.get("PATH", "")])
+    env["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
+                                  if p != os.path.dirname(sys.executable))
     proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
                           capture_output=True, text=True, timeout=600)
     if check and proc.returncode != 0:

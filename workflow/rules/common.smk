@@ -1,6 +1,8 @@
 # Configuration checks, paths and the catalogue of figures shared by every rule file.
 
 import re
+import shlex
+import sys
 
 from snakemake.utils import min_version, validate
 
@@ -37,6 +39,9 @@ FIGURES = f"figures/{PROFILE}"
 LOGS = f"logs/{PROFILE}"
 ALPHA_REF = 0.5  # the reference's balance (two strategies); three use 1/3 each
 PACKAGE = "src/localbalance"
+# The CLI through Snakemake's own interpreter: `.venv/bin/snakemake` works without an
+# activated environment (nothing needs `localbalance` on PATH).
+LOCALBALANCE = f"{shlex.quote(sys.executable)} -m localbalance"
 
 # Render names: s{strategies}-{learning}[-M{M}-K{K}][-a{alpha0}], alpha0 only when not 0.5.
 RENDER_NAME = r"s[23]-(none|(direct|global)-M[0-9]+-K[0-9]+(-a0\.[0-9]+)?)"

@@ -21,6 +21,7 @@ rule groundtruth:
         "../../environment.yml"
     threads: lambda wildcards: workflow.cores
     params:
+        cli=LOCALBALANCE,
         spp=PROF["groundtruth_spp"],
         resolution=PROF["resolution"],
         seed=PROF["seeds"]["groundtruth"],
@@ -29,7 +30,7 @@ rule groundtruth:
     message:
         "Ground truth of {wildcards.scene}, {wildcards.kind} illumination, {params.spp} spp"
     shell:
-        "localbalance groundtruth {input.scene} --out {output} --spp {params.spp} "
+        "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
         "--max-depth {params.max_depth} --resolution {params.resolution} "
         "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
 
@@ -47,6 +48,7 @@ rule render:
         "../../environment.yml"
     threads: lambda wildcards: workflow.cores
     params:
+        cli=LOCALBALANCE,
         config=lambda w: parse_render_name(w.name),
         spp=PROF["spp"],
         resolution=PROF["resolution"],
@@ -56,6 +58,6 @@ rule render:
     message:
         "Render {wildcards.scene} {wildcards.name}, {params.spp} spp"
     shell:
-        "localbalance render {input.scene} --out {output} {params.config} "
+        "{params.cli} render {input.scene} --out {output} {params.config} "
         "--spp {params.spp} --resolution {params.resolution} --max-depth {params.max_depth} "
         "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
