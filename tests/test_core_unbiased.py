@@ -4,7 +4,6 @@ Tolerance: 4 combined standard errors, both measured by the renders themselves
 (false-alarm rate about 6e-5 per comparison).
 """
 
-import math
 import os
 
 import drjit as dr
@@ -15,18 +14,11 @@ import pytest
 from conftest import envmap_scene, load_cornell
 from localbalance import integrator as integ
 from localbalance import metrics, render
+from localbalance.analysis import z_threshold
 
 Z_MAX = 4.0
 FALSE_ALARM = 6.3e-5     # two-sided, of |z| > 4
 
-
-def norm_quantile(p):
-    """Standard normal quantile (bisection on erf; no scipy here)."""
-    lo, hi = 0.0, 40.0
-    for _ in range(100):
-        mid = (lo + hi) / 2
-        lo, hi = (mid, hi) if 0.5 * (1 + math.erf(mid / math.sqrt(2))) < p else (lo, mid)
-    return lo
 SIZE = 16
 
 
@@ -159,7 +151,7 @@ def test_project_scenes_match_path(name, size, spp):
     lamp caught light samples at grazing directions that missed it; its counts resolve that."""
     scene = mi.load_file(os.path.join(SCENES, name, "scene.xml"), resx=size, resy=size)
     path = render.groundtruth(scene, spp=spp, max_depth=6, seed=21, progress=False)
-    z_pixel_max = norm_quantile(1 - FALSE_ALARM / (2 * size * size))
+    z_pixel_max = z_threshold(FALSE_ALARM / (size * size))
     for strategies, weights in ((2, (0.9, 0.1)), (3, (0.45, 0.1, 0.45))):
         config = render.Configuration(strategies=strategies, weights0=weights, spp=spp, max_depth=6, seed=22)
         result = render.run(scene, config, progress=False)

@@ -6,9 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from localbalance.analysis import (LUMINANCE, Render, efficiency_map, mean_weights, measure,
+from localbalance.analysis import (Render, efficiency_map, mean_weights, measure,
                                    relative_efficiency, z_score, z_threshold)
 from localbalance.exr import write_exr, write_rgb
+from localbalance.metrics import LUMINANCE
 from localbalance.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
 
 

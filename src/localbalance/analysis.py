@@ -19,9 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from .exr import read_exr, read_rgb
+from .metrics import luminance, standard_error_of_mean
 
-# Luminance of linear sRGB (Rec. 709 primaries), the weights of Mitsuba's mi.luminance.
-LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
 STRATEGY_CHANNELS = ("light", "brdf", "uniform")
 
 
@@ -69,18 +68,12 @@ class Render:
         return int(self.stats.get("spp_image", self.stats["spp"]))
 
 
-def luminance(rgb: np.ndarray) -> np.ndarray:
-    """Luminance of linear RGB (..., 3) -> (...)."""
-    return np.asarray(rgb, dtype=np.float64) @ LUMINANCE
-
-
 def mean_and_error(render: Render) -> tuple[float, float]:
     """Image mean luminance and its standard error sqrt(Σ s²/N) / n_pixels.
 
     Pixels are independent, each pixel mean has variance s²/N.
     """
-    var = render.variance
-    return float(luminance(render.image).mean()), math.sqrt(var.sum() / render.spp) / var.size
+    return float(luminance(render.image).mean()), standard_error_of_mean(render.variance, render.spp)
 
 
 def z_score(render: Render, groundtruth: Render) -> float:
