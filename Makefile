@@ -1,8 +1,10 @@
-# Set-up and the two entry points: `make figures` (the main job) and `make test` (what CI runs).
+# Set-up and the two entry points: `make figures` (the main job; PROFILE=smoke|default|paper)
+# and `make test` (what CI runs).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 CORES  ?= 2
+PROFILE ?= default
 STAMP  := $(VENV)/.installed
 
 .PHONY: setup figures test benchmark
@@ -16,7 +18,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 figures: $(STAMP)
-	$(BIN)/snakemake figures --cores $(CORES)
+	$(BIN)/snakemake figures --cores $(CORES) --config profile=$(PROFILE)
 
 test: $(STAMP)
 	$(BIN)/pytest -q
