@@ -140,8 +140,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         u_lobe = sampler.next_1d()
         u2 = sampler.next_2d()
         pick_B = u < w_B
-        pick_L = ~pick_B & (u < w_B + w_L)
-        pick_U = ~pick_B & ~pick_L
+        pick_L = ~pick_B & (u < w_B + w_L)          # else uniform
 
         bs, bs_weight = bsdf.sample(ctx, si, u_lobe, u2, active & pick_B)
         ds_L, _ = scene.sample_emitter_direction(si, u2, False, active & pick_L)
