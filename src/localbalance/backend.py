@@ -14,7 +14,7 @@ import os
 import re
 import sys
 
-VARIANTS = ("auto", "llvm_ad_rgb", "cuda_ad_rgb", "scalar_rgb")
+VARIANTS = ("auto", "llvm_ad_rgb", "cuda_ad_rgb")   # the integrator is JIT-compiled
 MIN_LLVM = 16
 
 _FIX = ("no usable libLLVM (version >= 16) found for Dr.Jit's CPU backend; install one with "

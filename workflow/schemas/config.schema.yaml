@@ -89,7 +89,7 @@ properties:
   variant:
     description: Mitsuba variant of every render job
     type: string
-    enum: [auto, llvm_ad_rgb, cuda_ad_rgb, scalar_rgb]
+    enum: [auto, llvm_ad_rgb, cuda_ad_rgb]
     default: auto
   exposure:
     description: tone-mapping exposure of each scene, in stops
