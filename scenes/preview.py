@@ -1,6 +1,6 @@
 """Render a scene's ``preview.png``: material ids | direct (max_depth 2) | global illumination.
 
-Tone mapping: linear radiance clipped at 1, then the sRGB transfer curve, 8 bits.
+Tone mapping: localbalance.tonemap (clip at 1, colour-science's sRGB encoding), 8 bits.
 """
 
 from __future__ import annotations
@@ -10,14 +10,9 @@ from pathlib import Path
 import numpy as np
 
 from localbalance.backend import set_variant
+from localbalance.tonemap import tonemap
 
 SIZE, SPP = 128, 256
-
-
-def srgb8(linear: np.ndarray) -> np.ndarray:
-    """8-bit sRGB of linear RGB values (clipped to [0, 1])."""
-    x = np.clip(linear, 0.0, 1.0)
-    return np.round(255 * np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)).astype(np.uint8)
 
 
 def write_preview(scene_file: Path, size: int = SIZE, spp: int = SPP) -> Path:
@@ -31,7 +26,7 @@ def write_preview(scene_file: Path, size: int = SIZE, spp: int = SPP) -> Path:
     panels = [np.round(255 * colour_id_map(material_id_map(scene))).astype(np.uint8)]
     for depth in (2, -1):
         image = mi.render(scene, integrator=mi.load_dict({"type": "path", "max_depth": depth}), seed=1)
-        panels.append(srgb8(np.asarray(image)))
+        panels.append(np.round(255 * tonemap(np.asarray(image))).astype(np.uint8))
     out = Path(scene_file).parent / "preview.png"
     bitmap = mi.Bitmap(np.ascontiguousarray(np.concatenate(panels, axis=1)), mi.Bitmap.PixelFormat.RGB)
     bitmap.set_srgb_gamma(True)

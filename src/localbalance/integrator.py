@@ -91,11 +91,9 @@ class LocalBalanceIntegrator(ADIntegrator):
         n_pixels = int(film_size[0] * film_size[1])
         spp = spp or sensor.sampler().sample_count()
         weights = self.pixel_weights(n_pixels)
-        rgb = np.zeros((n_pixels, 3))
-        for index, count in enumerate(pass_sizes(spp, n_pixels, self.max_wavefront)):
-            sums = self.sample_pass(scene, sensor, weights, pass_seed(seed, 0, index), count)
-            rgb += sums["rgb"]
-        image = (rgb / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
+        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n),
+                          spp, n_pixels, self.max_wavefront, seed, phase=0)
+        image = (sums["rgb"] / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
         return mi.TensorXf(image.astype(np.float32))
 
     # ------------------------------------------------------------------- pass
@@ -339,6 +337,20 @@ def pass_sizes(spp: int, n_pixels: int, max_wavefront: int) -> list[int]:
 def pass_seed(seed: int, phase: int, index: int) -> int:
     """A 32-bit seed per (run seed, phase, pass), decorrelated by Mitsuba's TEA hash."""
     return int(mi.sample_tea_32(mi.UInt32(seed), mi.UInt32((phase << 16) | index))[0].numpy()[0])
+
+def accumulate(pass_fn, spp: int, n_pixels: int, max_wavefront: int, seed: int, phase: int,
+               progress=None) -> dict[str, np.ndarray]:
+    """Sum ``pass_fn(seed, spp)`` over passes of bounded wavefront covering ``spp`` samples.
+
+    ``progress.update(samples)``, if given, is told after each pass.
+    """
+    total = None
+    for index, count in enumerate(pass_sizes(spp, n_pixels, max_wavefront)):
+        sums = pass_fn(pass_seed(seed, phase, index), count)
+        total = sums if total is None else {k: total[k] + v for k, v in sums.items()}
+        if progress is not None:
+            progress.update(count * n_pixels)
+    return total
 
 
 mi.register_integrator("localbalance", lambda props: LocalBalanceIntegrator(props))

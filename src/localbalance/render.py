@@ -21,8 +21,7 @@ import mitsuba as mi
 import numpy as np
 
 from . import exr, learning, metrics
-from .integrator import (LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator, pass_seed,
-                         pass_sizes, sample_pixels)
+from .integrator import LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator, accumulate, sample_pixels
 
 
 class ConfigError(ValueError):
@@ -122,18 +121,6 @@ def film_size(scene: mi.Scene) -> tuple[int, int]:
     """(width, height) of the scene's first sensor."""
     w, h = scene.sensors()[0].film().crop_size()
     return int(w), int(h)
-
-
-def accumulate(pass_fn, spp: int, n_pixels: int, max_wavefront: int, seed: int, phase: int,
-               progress: Progress | None = None) -> dict[str, np.ndarray]:
-    """Sum ``pass_fn(seed, spp)`` over passes of bounded wavefront covering ``spp`` samples."""
-    total = None
-    for index, count in enumerate(pass_sizes(spp, n_pixels, max_wavefront)):
-        sums = pass_fn(pass_seed(seed, phase, index), count)
-        total = sums if total is None else {k: total[k] + v for k, v in sums.items()}
-        if progress is not None:
-            progress.update(count * n_pixels)
-    return total
 
 
 def measurements(image: np.ndarray, variance: np.ndarray, N: int, N_image: int, T: float,
