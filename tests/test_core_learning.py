@@ -24,12 +24,12 @@ def cornell():
 
 
 def one_pass(scene, α, seed, spp, depth, mode):
-    """Per-pixel variance, V' and V'' estimates at a fixed BRDF weight α."""
+    """Per-pixel variance (eq. 2's), V' and V'' estimates at a fixed BRDF weight α."""
     props = mi.Properties()
     props["max_depth"] = depth
     weights = np.tile(np.array([1 - α, α], np.float32), (P, 1))
     sums = integ.LocalBalanceIntegrator(props).sample_pass(scene, scene.sensors()[0], weights, seed, spp, mode)
-    return metrics.pooled_variance([sums], [spp]), -sums["g"] / spp, 2 * sums["h"] / spp
+    return metrics.variances([sums], [spp])[0], -sums["F2r"] / spp, 2 * sums["F2rr"] / spp
 
 
 def richardson(d_h, d_2h):
@@ -100,7 +100,7 @@ def test_newton_reaches_each_pixels_brute_force_minimum(cornell):
 
 def test_newton_two_step_clamp_and_no_information():
     w = np.array([[0.5, 0.5]] * 4)
-    sums = {"g": np.array([0.2, 10.0, -10.0, 0.0]), "h": np.array([1.0, 1.0, 1.0, 0.0])}
+    sums = {"F2r": np.array([0.2, 10.0, -10.0, 0.0]), "F2rr": np.array([1.0, 1.0, 1.0, 0.0])}
     out = learning.newton_two(w, sums, M=8)
     # α − V'/V'' = 0.5 + g / (2h)
     np.testing.assert_allclose(out[:, 1], [0.6, 0.9, 0.1, 0.5])
@@ -111,7 +111,7 @@ def test_newton_step_minimises_a_quadratic_exactly():
     """For V(α) = a (α − α*)² the Newton step lands on α* in one step."""
     α, α_star, a, M = 0.3, 0.62, 2.0, 16
     # V' = 2a(α − α*) = −g/M, V'' = 2a = 2h/M
-    sums = {"g": np.array([-M * 2 * a * (α - α_star)]), "h": np.array([M * a])}
+    sums = {"F2r": np.array([-M * 2 * a * (α - α_star)]), "F2rr": np.array([M * a])}
     np.testing.assert_allclose(learning.newton_two(np.array([[1 - α, α]]), sums, M)[0, 1], α_star)
 
 

@@ -9,19 +9,21 @@ import numpy as np
 import pytest
 
 from conftest import CORNELL, load_cornell
-from localbalance import backend, cli, exr, metrics, render
+from localbalance import backend, cli, exr, metrics, outputs, render
 
 Z = 4.0
 
 
 def test_variance_estimate_matches_spread_of_independent_renders():
-    """Per pixel, N × (variance of R independent N-sample means) estimates the per-sample variance."""
+    """Per pixel, N × (variance of R independent N-sample means) is what the two variances give
+    for a mean of pairs sharing camera rays (metrics.variance_of_mean): the standard error that
+    validation uses."""
     scene = load_cornell(16)
     N, R = 64, 24
     results = [render.run(scene, render.Configuration(spp=N, seed=s), progress=False) for s in range(R)]
     Y = np.stack([metrics.luminance(r.image) for r in results])   # (R, H, W)
     spread = N * Y.var(axis=0, ddof=1)
-    estimate = np.mean([r.variance for r in results], axis=0)
+    estimate = np.mean([metrics.variance_of_mean(r.variance, r.variance_image) for r in results], axis=0)
     lit = estimate > 0
     ratio = spread[lit] / estimate[lit]
     se = ratio.std(ddof=1) / np.sqrt(ratio.size)
@@ -62,18 +64,21 @@ def test_cli_writes_every_output(tmp_path):
     assert sorted(os.listdir(out)) == ["image.exr", "stats.json", "variance.exr", "weights.exr",
                                       "weights_history.npz"]
     assert exr.read_rgb(out / "image.exr").shape == (8, 12, 3)
-    assert list(exr.read_exr(out / "variance.exr")) == ["Y"]
+    assert sorted(exr.read_exr(out / "variance.exr")) == ["Y", "image"]
     assert sorted(exr.read_exr(out / "weights.exr")) == ["brdf", "light"]
     history = np.load(out / "weights_history.npz")
     assert history["weights"].shape == (3, 8, 12, 2)
     stats = json.loads((out / "stats.json").read_text())
-    for key in ("variance", "time_s", "time_learn_s", "time_render_s", "efficiency", "efficiency_per_sample",
+    for key in ("variance", "variance_image", "efficiency_image", "efficiency_image_per_sample",
+                "time_s", "time_learn_s", "time_render_s", "efficiency", "efficiency_per_sample",
                 "spp", "learn_spp", "iterations", "learning", "strategies", "alpha0", "max_depth", "resolution",
                 "samples_per_second", "invalid_samples", "variant", "seed", "mitsuba", "drjit"):
         assert key in stats, key
     assert stats["resolution"] == [12, 8] and stats["spp"] == 32 and stats["variant"] == "llvm_ad_rgb"
     assert stats["efficiency"] == pytest.approx(1 / (stats["variance"] * stats["time_s"]))
     assert stats["efficiency_per_sample"] == pytest.approx(1 / (stats["variance"] * 32))
+    assert stats["efficiency_image"] == pytest.approx(1 / (stats["variance_image"] * stats["time_s"]))
+    assert stats["efficiency_image_per_sample"] == pytest.approx(1 / (stats["variance_image"] * 32))
     assert not [n for n in os.listdir(tmp_path) if "partial" in n]
 
 
@@ -128,9 +133,9 @@ def test_interrupted_write_leaves_nothing(tmp_path, monkeypatch):
     def fail(*_, **__):
         raise OSError("disk full")
 
-    monkeypatch.setattr(render.np, "savez_compressed", fail)
+    monkeypatch.setattr(outputs.np, "savez_compressed", fail)
     with pytest.raises(OSError):
-        render.write_result(result, str(tmp_path / "run"))
+        outputs.write([result], [str(tmp_path / "run")])
     assert os.listdir(tmp_path) == []
 
 
@@ -152,11 +157,14 @@ def test_unknown_variant():
 
 
 def test_passes_bound_the_wavefront():
-    from localbalance.integrator import pass_sizes
-    for spp, P, bound in ((32768, 128 * 128, 1 << 22), (7, 100, 250), (5, 10**6, 1000)):
+    from localbalance.passes import PAIR, pass_sizes
+    for spp, P, bound in ((32768, 128 * 128, 1 << 22), (8, 100, 250), (6, 10**6, 1000), (10, 7, 40)):
         sizes = pass_sizes(spp, P, bound)
         assert sum(sizes) == spp
-        assert all(s * P <= max(bound, P) for s in sizes)   # one sample per pixel at least
+        assert all(s % PAIR == 0 for s in sizes)             # pairs never straddle two passes
+        assert all(s * P <= max(bound, PAIR * P) for s in sizes)   # one pair per pixel at least
+    with pytest.raises(ValueError, match="multiple of 2"):
+        pass_sizes(7, 100, 250)
 
 
 def test_one_thread_with_an_environment_map(tmp_path):

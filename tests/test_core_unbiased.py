@@ -105,14 +105,14 @@ class VisibleLightDensity(MixedDensities):
     _light_density = integ.LocalBalanceIntegrator._light_density
 
 
-def test_one_function_per_density(scenes, truth, monkeypatch):
+def test_one_function_per_density(scenes, truth):
     """Blocked directions have f ≠ 0 under global illumination: mixing two functions for p_L is
     biased far beyond the standard error; either function alone, used everywhere, is not."""
     config = render.Configuration(weights0=(0.85, 0.15), spp=4096, max_depth=6, seed=3)
     for integrator, biased in ((integ.LocalBalanceIntegrator, False), (VisibleLightDensity, False),
                                (MixedDensities, True)):
-        monkeypatch.setattr(render, "LocalBalanceIntegrator", integrator)
-        z = z_score(render.run(scenes["cornell"], config, progress=False).stats, truth["cornell", 6])
+        z = z_score(render.run(scenes["cornell"], config, progress=False,
+                               integrator=render.make_integrator(config, integrator)).stats, truth["cornell", 6])
         assert (z > Z_MAX) if biased else (abs(z) < Z_MAX), f"{integrator.__name__}: z = {z:.1f}"
 
 
@@ -157,5 +157,6 @@ def test_project_scenes_match_path(name, size, spp):
         result = render.run(scene, config, progress=False)
         assert abs(z_score(result.stats, path.stats)) < Z_MAX, f"{name}, {weights}: z = {z_score(result.stats, path.stats):.2f}"
         z = (metrics.luminance(result.image) - metrics.luminance(path.image)) / np.sqrt(
-            (result.variance + path.variance) / spp + 1e-30)
+            (metrics.variance_of_mean(result.variance, result.variance_image)
+             + metrics.variance_of_mean(path.variance, path.variance_image)) / spp + 1e-30)
         assert np.abs(z).max() < z_pixel_max, f"{name}, {weights}: pixel {np.unravel_index(np.abs(z).argmax(), z.shape)} z = {np.abs(z).max():.1f}"

@@ -8,23 +8,24 @@ import pytest
 
 from localbalance.analysis import (Render, efficiency_map, mean_weights, measure,
                                    relative_efficiency, z_score, z_threshold)
-from localbalance.exr import write_exr, write_rgb
+from localbalance.outputs import Result, write
 from localbalance.metrics import LUMINANCE
 from localbalance.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
 
 
 def make_render(path, luminance, variance, spp, time_s, learning="none"):
-    """A render folder as `localbalance render` writes it (grey image of this luminance)."""
-    path.mkdir(parents=True)
+    """A render folder written by outputs.write: a grey image of this luminance, both
+    variances equal (so N·Var(pixel mean) = variance), stats of one seed."""
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
-    write_rgb(path / "image.exr", np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum())
-    var = np.broadcast_to(np.asarray(variance, dtype=np.float32), (4, 4))
-    write_exr(path / "variance.exr", {"Y": var})
+    var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    (path / "stats.json").write_text(json.dumps({
-        "variance": V, "time_s": time_s, "spp": spp, "efficiency": 1 / (V * time_s),
-        "efficiency_per_sample": 1 / (V * spp), "learning": learning, "learn_spp": 0,
-        "iterations": 0, "strategies": ["light", "brdf"], "alpha0": 0.5}))
+    stats = {"variance": V, "variance_image": V, "time_s": time_s, "spp": spp, "spp_image": spp,
+             "efficiency": 1 / (V * time_s), "efficiency_per_sample": 1 / (V * spp),
+             "efficiency_image": 1 / (V * time_s), "efficiency_image_per_sample": 1 / (V * spp),
+             "learning": learning, "learn_spp": 0, "iterations": 0, "strategies": ["light", "brdf"],
+             "alpha0": 0.5, "seed": 1}
+    rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()
+    write([Result(rgb, var, var, np.zeros((4, 4, 0)), np.zeros((0, 4, 4, 0)), (), stats)], [str(path)])
     return Render(path)
 
 
@@ -46,7 +47,7 @@ def test_relative_and_per_pixel_efficiency(tmp_path):
     r = make_render(tmp_path / "r", 1.0, 1.0, 64, 3.0)
     V_ref = 2.0 * 12 / 16
     assert relative_efficiency(r, ref) == pytest.approx(V_ref * 2.0 / (1.0 * 3.0))
-    assert relative_efficiency(r, ref, per_sample=True) == pytest.approx(V_ref / 1.0)
+    assert relative_efficiency(r, ref, "epsilon_rel_per_sample") == pytest.approx(V_ref / 1.0)
     eff = efficiency_map(r, ref)
     np.testing.assert_allclose(eff[:3], 2.0 * 2.0 / (1.0 * 3.0))
     assert np.isnan(eff[3]).all()  # no signal in the reference: no efficiency

@@ -1,79 +1,39 @@
-"""Measurements of renders (method.md §3): efficiency, relative efficiency, per-pixel
+"""Measurements of renders (method.md §3): efficiency, relative efficiency over the
+reference of the same seed, its mean and standard error over seeds, per-pixel
 efficiency maps, and the check of each render against the ground truth.
 
-A render folder is what `localbalance render` / `groundtruth` writes: ``image.exr``
-(RGB mean), ``variance.exr`` (``Y``: per-pixel per-sample variance of the
-luminance), ``stats.json``, and for learned renders ``weights.exr`` and
-``weights_history.npz``.
+Two definitions of V stand side by side: eq. 2's (``variance``, at a fixed primary
+hit: the supplemental's) and the jittered image's (``variance_image``); see metrics.py.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import statistics
-from dataclasses import dataclass
-from functools import cached_property
-from pathlib import Path
+from collections.abc import Sequence
 
 import numpy as np
 
-from .exr import read_exr, read_rgb
-from .metrics import luminance, standard_error_of_mean
+from .metrics import luminance, standard_error_of_mean, variance_of_mean
+from .outputs import Render
 
-STRATEGY_CHANNELS = ("light", "brdf", "uniform")
-
-
-@dataclass(frozen=True)
-class Render:
-    """One render folder, read lazily."""
-
-    path: Path
-
-    @cached_property
-    def stats(self) -> dict:
-        return json.loads((Path(self.path) / "stats.json").read_text())
-
-    @cached_property
-    def image(self) -> np.ndarray:
-        """(H, W, 3) mean radiance."""
-        return read_rgb(Path(self.path) / "image.exr")
-
-    @cached_property
-    def variance(self) -> np.ndarray:
-        """(H, W) per-sample variance of the luminance, s²."""
-        return read_exr(Path(self.path) / "variance.exr")["Y"].astype(np.float64)
-
-    @cached_property
-    def weights(self) -> np.ndarray | None:
-        """(H, W, S) final weights in the order light, brdf[, uniform]; None without learning."""
-        path = Path(self.path) / "weights.exr"
-        if not path.exists():
-            return None
-        channels = read_exr(path)
-        return np.stack([channels[c] for c in STRATEGY_CHANNELS if c in channels], axis=-1)
-
-    @cached_property
-    def history(self) -> np.ndarray | None:
-        """(K+1, H, W, S) weights before iteration 1 ... after iteration K; None without it."""
-        path = Path(self.path) / "weights_history.npz"
-        if not path.exists():
-            return None
-        with np.load(path) as data:
-            return data["weights"]
-
-    @property
-    def spp(self) -> int:
-        """Samples per pixel in the image (N, less the learning samples if they were left out)."""
-        return int(self.stats.get("spp_image", self.stats["spp"]))
+# ε_rel columns -> the stats key of their ε: eq. 2's V or the image's, timed or per sample
+EFFICIENCIES = {
+    "epsilon_rel": "efficiency",
+    "epsilon_rel_per_sample": "efficiency_per_sample",
+    "epsilon_rel_image": "efficiency_image",
+    "epsilon_rel_image_per_sample": "efficiency_image_per_sample",
+}
 
 
 def mean_and_error(render: Render) -> tuple[float, float]:
-    """Image mean luminance and its standard error sqrt(Σ s²/N) / n_pixels.
+    """Image mean luminance and its standard error.
 
-    Pixels are independent, each pixel mean has variance s²/N.
+    Pixels are independent; a pixel's mean of N samples in pairs has the variance
+    metrics.variance_of_mean / N, from both of its variances.
     """
-    return float(luminance(render.image).mean()), standard_error_of_mean(render.variance, render.spp)
+    per_sample = variance_of_mean(render.variance, render.variance_image)
+    return float(luminance(render.image).mean()), standard_error_of_mean(per_sample, render.spp)
 
 
 def z_score(render: Render, groundtruth: Render) -> float:
@@ -91,16 +51,20 @@ def z_threshold(false_alarm_rate: float) -> float:
     return statistics.NormalDist().inv_cdf(1.0 - false_alarm_rate / 2.0)
 
 
-def relative_efficiency(render: Render, reference: Render, per_sample: bool = False) -> float:
-    """ε_rel = ε / ε_reference, ε = 1/(V·T) (or the time-free 1/(V·N))."""
-    key = "efficiency_per_sample" if per_sample else "efficiency"
+def relative_efficiency(render: Render, reference: Render, column: str = "epsilon_rel") -> float:
+    """ε_rel = ε / ε_reference of one EFFICIENCIES column (ε = 1/(V·T) or 1/(V·N))."""
+    key = EFFICIENCIES[column]
     return float(render.stats[key]) / float(reference.stats[key])
 
 
-def efficiency_map(render: Render, reference: Render) -> np.ndarray:
-    """Per-pixel ε_rel = (s²_ref·T_ref) / (s²·T); NaN where either variance is 0 (no signal)."""
-    num = reference.variance * float(reference.stats["time_s"])
-    den = render.variance * float(render.stats["time_s"])
+def efficiency_map(render: Render, reference: Render, image: bool = False) -> np.ndarray:
+    """Per-pixel ε_rel = (s²_ref·T_ref) / (s²·T) of eq. 2's V (or the image's);
+    NaN where either variance is 0 (no signal)."""
+    def variance(r):
+        return r.variance_image if image else r.variance
+
+    num = variance(reference) * float(reference.stats["time_s"])
+    den = variance(render) * float(render.stats["time_s"])
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = num / den
     ratio[(num <= 0) | (den <= 0) | ~np.isfinite(ratio)] = np.nan
@@ -115,7 +79,7 @@ def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndar
 
 
 def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_rate: float) -> dict:
-    """One table row: configuration, V, T, ε, ε_rel (timed and per sample), z, pass."""
+    """One table row of one seed: configuration, V (both), T, ε, every ε_rel, z, pass."""
     s = render.stats
     z = z_score(render, groundtruth)
     return {
@@ -124,12 +88,38 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
         "learn_spp": int(s["learn_spp"]),
         "iterations": int(s["iterations"]),
         "alpha0": s.get("alpha0"),
+        "seed": int(s["seed"]),
         "spp": render.spp,
         "V": float(s["variance"]),
+        "V_image": float(s["variance_image"]),
         "T": float(s["time_s"]),
         "epsilon": float(s["efficiency"]),
-        "epsilon_rel": relative_efficiency(render, reference),
-        "epsilon_rel_per_sample": relative_efficiency(render, reference, per_sample=True),
+        **{column: relative_efficiency(render, reference, column) for column in EFFICIENCIES},
         "z": z,
         "valid": bool(abs(z) < z_threshold(false_alarm_rate)),
     }
+
+
+SUMMARISED = ("V", "V_image", "T", "epsilon", *EFFICIENCIES)
+
+
+def summarise(rows: Sequence[dict]) -> list[dict]:
+    """Rows of several seeds -> one row per (scene, name): the mean of every SUMMARISED
+    value, its standard error over the seeds (``<key>_se``, NaN for one seed), the seed
+    count and whether every seed agreed with the ground truth; first-seen order."""
+    groups: dict[tuple, list[dict]] = {}
+    for row in rows:
+        groups.setdefault((row["scene"], row["name"]), []).append(row)
+    out = []
+    for group in groups.values():
+        row = {k: v for k, v in group[0].items() if k not in SUMMARISED and k not in ("seed", "z")}
+        row["seeds"] = len(group)
+        row["valid"] = all(r["valid"] for r in group)
+        row["z_max"] = max((r["z"] for r in group), key=abs)
+        for key in SUMMARISED:
+            values = np.array([r[key] for r in group], dtype=np.float64)
+            row[key] = float(values.mean())
+            row[f"{key}_se"] = (float(values.std(ddof=1) / math.sqrt(len(values)))
+                                if len(values) > 1 else math.nan)
+        out.append(row)
+    return out

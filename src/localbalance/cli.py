@@ -56,11 +56,33 @@ def resolution(text: str) -> tuple[int, int]:
     return (values[0], values[-1])
 
 
+def iteration_list(text: str) -> tuple[int, ...]:
+    """``K`` or ``K1,K2,...``: non-negative integers."""
+    try:
+        values = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if not values or min(values) < 0:
+        raise argparse.ArgumentTypeError(f"must be K or K1,K2,... with non-negative integers, got {text!r}")
+    return values
+
+
 def weight_list(text: str) -> tuple[float, ...]:
     try:
         return tuple(float(v) for v in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be comma-separated numbers like 0.4,0.4,0.2, got {text!r}") from None
+
+
+VARIANCES = ("Two variances of one sample's luminance are measured, as two samples share each camera ray: "
+             "eq. 2's V at a fixed primary hit (stats.json `variance`, `efficiency`, "
+             "`efficiency_per_sample`; variance.exr channel Y), which the weights change and the "
+             "supplemental reports, and the jittered image's, which adds the spread over the pixel's "
+             "footprint (`variance_image`, `efficiency_image`, `efficiency_image_per_sample`; channel image).")
+
+# Library parameters (render.ConfigError.parameter) -> the options that set them
+OPTIONS = {"strategies": "--strategies", "learning": "--learning", "iterations": "--iterations",
+           "learn_spp": "--learn-spp", "spp": "--spp", "max_depth": "--max-depth"}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -80,45 +102,90 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     r = sub.add_parser("render", help="learn per-pixel balance weights and render (method.md §1-3)",
-                       description="Learn the per-pixel MIS balance weights by Newton steps, render, "
-                                   "and write image.exr, variance.exr, weights.exr, weights_history.npz, stats.json.")
+                       description="Learn the per-pixel MIS balance weights by Newton steps, render, and write "
+                                   "image.exr, variance.exr, weights.exr, weights_history.npz, stats.json. "
+                                   + VARIANCES)
     _common(r)
     r.add_argument("--strategies", type=int, choices=(2, 3), default=2,
                    help="2: light + BRDF; 3: light + BRDF + uniform hemisphere (default 2)")
     r.add_argument("--learning", choices=("none", "direct", "global"), default="none",
                    help="none: fixed weights; direct: learn on direct lighting (Lu et al., Sbert et al.); "
                         "global: learn on the full integrand (the paper's method)")
-    r.add_argument("--iterations", type=non_negative_int, default=0, help="K, Newton iterations")
+    r.add_argument("--iterations", type=iteration_list, default=(0,),
+                   help="K, Newton iterations; a list K1,K2,... renders each from one learning run, "
+                        "into --out with {K} replaced by K")
     r.add_argument("--learn-spp", type=non_negative_int, default=0, help="M, learning samples per pixel per iteration")
     start = r.add_mutually_exclusive_group()
     start.add_argument("--alpha0", type=float, help="starting BRDF weight, two strategies, in [0.1, 0.9] (default 0.5)")
     start.add_argument("--weights0", type=weight_list,
                        help="starting weights light,brdf[,uniform], each >= 0.1, summing to 1 (default: equal)")
-    r.add_argument("--spp", type=positive_int, default=64, help="N, total samples per pixel, learning included")
+    r.add_argument("--spp", type=positive_int, default=64,
+                   help="N, total samples per pixel, learning included; even (pairs share a camera ray)")
     r.add_argument("--exclude-learning-samples", action="store_true",
                    help="leave the learning samples out of the image (they still count in N and T)")
 
     g = sub.add_parser("groundtruth", help="Mitsuba's path integrator, with per-pixel variance",
-                       description="Render with Mitsuba's own path integrator; write image.exr, variance.exr, stats.json.")
+                       description="Render with Mitsuba's own path integrator; write image.exr, variance.exr, "
+                                   "stats.json. " + VARIANCES)
     _common(g)
     g.add_argument("--spp", type=positive_int, default=1024, help="samples per pixel (default 1024)")
     return parser
 
 
+def _resize_films(state, size: tuple[int, int]) -> None:
+    """Make every film of a parsed scene ``size`` (W, H), uncropped; a sensor without one gets an hdrfilm."""
+    import mitsuba as mi
+
+    nodes = state.nodes
+
+    def has_film(node) -> bool:
+        return any(isinstance(v, mi.Properties.ResolvedReference) and nodes[v.index()].type == mi.ObjectType.Film
+                   for _, v in node.props.items())
+
+    for i in [i for i, node in enumerate(nodes) if node.type == mi.ObjectType.Sensor and not has_film(node)]:
+        film = mi.parser.SceneNode()
+        film.type = mi.ObjectType.Film
+        film.props.set_plugin_name("hdrfilm")
+        nodes.append(film)
+        nodes[i].props["film"] = mi.Properties.ResolvedReference(len(nodes) - 1)
+    for node in nodes:
+        if node.type == mi.ObjectType.Film:
+            node.props["width"], node.props["height"] = size
+            for key in ("crop_offset_x", "crop_offset_y", "crop_width", "crop_height"):
+                if key in node.props:
+                    del node.props[key]
+
+
 def load_scene(path: str, size: tuple[int, int] | None):
-    """Load a scene file, overriding the film size through $resx/$resy."""
+    """Load any Mitsuba 3 scene file, as ``mi.load_file`` does; ``size`` (W, H) overrides its film size.
+
+    The films are resized in the parsed scene before it is built, so the file needs no
+    $resx/$resy; a file that declares them gets them as well.
+    """
     import mitsuba as mi
 
     if not os.path.isfile(path):
         raise UsageError(f"scene: no such file {path!r}")
-    params = {"resx": size[0], "resy": size[1]} if size else {}
+    config = mi.parser.ParserConfig(mi.variant())
+    config.unused_parameters = mi.LogLevel.Debug   # a scene need not declare $resx/$resy
+    params = {"resx": str(size[0]), "resy": str(size[1])} if size else {}
+    resolver = mi.file_resolver()
+    beside = mi.FileResolver(resolver)
+    beside.prepend(os.path.dirname(os.path.abspath(path)))   # the scene's assets, as mi.load_file finds them
+    mi.set_file_resolver(beside)
     try:
-        scene = mi.load_file(path, **params)
-    except Exception as e:  # Mitsuba raises RuntimeError with a multi-line message
-        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise UsageError(f"scene: cannot load {path!r}: {first}") from None
-    if size and tuple(int(v) for v in scene.sensors()[0].film().crop_size()) != size:
-        raise UsageError(f"--resolution: the scene {path!r} does not take $resx/$resy for its film size")
+        state = mi.parser.parse_file(config, path, **params)
+        mi.parser.transform_all(config, state)
+        if size:
+            _resize_films(state, size)
+        scene = mi.parser.instantiate(config, state)
+    except Exception as e:  # Mitsuba raises RuntimeError, its message often on several lines
+        message = " ".join(line.strip() for line in str(e).splitlines() if line.strip()) or type(e).__name__
+        raise UsageError(f"scene: cannot load {path!r}: {message}") from None
+    finally:
+        mi.set_file_resolver(resolver)
+    if not isinstance(scene, mi.Scene) or not scene.sensors():
+        raise UsageError(f"scene: {path!r} must be a <scene> with a sensor")
     return scene
 
 
@@ -130,21 +197,37 @@ def _configuration(args):
         if args.strategies != 2:
             raise UsageError("--alpha0: only with --strategies 2; use --weights0 light,brdf,uniform")
         weights0 = (1 - args.alpha0, args.alpha0)
-        if not 0.1 <= args.alpha0 <= 0.9:
-            raise UsageError(f"--alpha0: must be in [0.1, 0.9], got {args.alpha0:g}")
-    return Configuration(strategies=args.strategies, learning=args.learning, iterations=args.iterations,
+    return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
                          learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
                          seed=args.seed, learning_in_image=not args.exclude_learning_samples)
 
 
+def _option(args, parameter: str) -> str:
+    """The option that sets a library parameter."""
+    if parameter == "weights0":
+        return "--alpha0" if args.alpha0 is not None else "--weights0"
+    return OPTIONS.get(parameter, parameter)
+
+
+def _out_dirs(args) -> list[str]:
+    """One folder per K of --iterations: --out with {K} replaced (a single K needs no {K})."""
+    ks = sorted(set(args.iterations)) if args.command == "render" else [0]
+    if len(ks) > 1 and "{K}" not in args.out:
+        raise UsageError(f"--out: with several --iterations ({','.join(map(str, ks))}) it must contain {{K}}, "
+                         f"got {args.out!r}")
+    return [args.out.replace("{K}", str(k)) for k in ks]
+
+
 def _main(argv) -> None:
     args = build_parser().parse_args(argv)
+    out_dirs = _out_dirs(args)
     try:
         variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
         raise UsageError(str(e)) from None
     from . import integrator  # noqa: F401  (registers the integrator with Mitsuba)
-    from .render import ConfigError, groundtruth, run, versions, write_result
+    from . import outputs
+    from .render import ConfigError, groundtruth, run_series, versions
 
     try:
         config = _configuration(args) if args.command == "render" else None
@@ -154,12 +237,12 @@ def _main(argv) -> None:
         if args.threads is not None:   # after loading: see backend.set_threads
             backend.set_threads(args.threads)
         if config is not None:
-            result = run(scene, config)
+            results = run_series(scene, config, args.iterations)
         else:
-            result = groundtruth(scene, args.spp, args.max_depth, args.seed)
+            results = [groundtruth(scene, args.spp, args.max_depth, args.seed)]
     except ConfigError as e:
-        raise UsageError(str(e)) from None
-    write_result(result, args.out, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
+        raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
+    outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 
 
 def main(argv=None) -> int:

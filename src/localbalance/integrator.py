@@ -4,8 +4,9 @@ Every camera sample picks one strategy at its primary hit ``x`` with the per-pix
 weights (light, BRDF, and optionally uniform hemisphere), divides by the *mixture*
 density, and estimates the incident radiance along the chosen direction by continuing
 the path with Mitsuba's usual next-event estimation + BSDF sampling (balance heuristic).
-Per pass it returns per-pixel sums: RGB, luminance and its square, and the sums from
-which learning.py takes Newton steps on the variance.
+Per pass it returns per-pixel sums (passes.py): RGB, luminance and its square, the
+spread within pairs of samples sharing a camera ray, and the sums from which
+learning.py takes Newton steps on the variance.
 """
 
 from __future__ import annotations
@@ -15,11 +16,10 @@ import mitsuba as mi
 import numpy as np
 from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
 
-STRATEGIES = {2: ("light", "brdf"), 3: ("light", "brdf", "uniform")}
-LEARNING_MODES = ("none", "direct", "global")
+from .learning import STRATEGIES, derivative_terms, reference_weights
+from .passes import accumulate, sample_pixels
 
-# Names of the per-pixel sums that a learning pass adds, by strategy count (method.md §2).
-DERIVATIVE_SUMS = {2: ("g", "h"), 3: ("g1", "g2", "h11", "h12", "h22")}
+LEARNING_MODES = ("none", "direct", "global")
 
 
 class LocalBalanceIntegrator(ADIntegrator):
@@ -62,7 +62,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         self.strategies = STRATEGIES[count]
         self.max_wavefront = props.get("max_wavefront", 1 << 22)
         alpha = props.get("alpha", 0.5)
-        self.default_weights = (1 - alpha, alpha) if count == 2 else (1 / 3,) * 3
+        self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
         self.weights: np.ndarray | None = None
         self._emitter_scenes: dict[int, mi.Scene] = {}
 
@@ -91,28 +91,33 @@ class LocalBalanceIntegrator(ADIntegrator):
         n_pixels = int(film_size[0] * film_size[1])
         spp = spp or sensor.sampler().sample_count()
         weights = self.pixel_weights(n_pixels)
-        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n),
-                          spp, n_pixels, self.max_wavefront, seed, phase=0)
+        group = 2 if spp % 2 == 0 else 1   # pairs only measure eq. 2's variance; any spp works
+        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n, group=group),
+                          spp, n_pixels, self.max_wavefront, seed, phase=0, multiple=group)
         image = (sums["rgb"] / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
         return mi.TensorXf(image.astype(np.float32))
 
     # ------------------------------------------------------------------- pass
 
     def sample_pass(self, scene: mi.Scene, sensor: mi.Sensor, weights: np.ndarray,
-                    seed: int, spp: int, learning: str = "none") -> dict[str, np.ndarray]:
+                    seed: int, spp: int, learning: str = "none", group: int = 2,
+                    jitter: bool = True) -> dict[str, np.ndarray]:
         """Render ``spp`` samples per pixel with fixed per-pixel ``weights``: per-pixel sums.
 
-        See ``sample_pixels``; for ``learning`` = direct/global the derivative sums of
-        DERIVATIVE_SUMS over that mode's integrand are added.
+        See ``passes.sample_pixels`` (``group``, ``jitter``); for ``learning`` =
+        direct/global the sums of ``learning.derivative_terms`` over that mode's
+        integrand are added.
         """
         if learning not in LEARNING_MODES:
             raise ValueError(f"learning: must be one of {LEARNING_MODES}, got {learning!r}")
 
         def estimate(sampler, ray, pixel):
             w = [dr.gather(mi.Float, mi.Float(weights[:, i]), pixel) for i in range(weights.shape[1])]
-            return self._sample_paths(scene, sampler, ray, w, learning)
+            L, F_learn, r = self._sample_paths(scene, sampler, ray, w, learning)
+            terms = derivative_terms(dr.square(mi.luminance(F_learn)), r) if learning != "none" else {}
+            return L, terms
 
-        return sample_pixels(scene, sensor, seed, spp, estimate, learning != "none")
+        return sample_pixels(scene, sensor, seed, spp, estimate, group, jitter)
 
     def _sample_paths(self, scene, sampler, ray, w, learning):
         """Per sample: the RGB estimate, the learning integrand F and the density ratios r."""
@@ -257,100 +262,6 @@ class LocalBalanceIntegrator(ADIntegrator):
             β[rr_active] *= dr.rcp(rr_prob)
             active = active_next & (~rr_active | rr_continue) & (β_max != 0.0)
         return L
-
-
-def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int,
-                  estimate, learn: bool = False) -> dict[str, np.ndarray]:
-    """One pass of ``spp`` samples per pixel, reduced to per-pixel float64 sums.
-
-    ``estimate(sampler, ray, pixel)`` returns per sample the RGB estimate, the learning
-    integrand F (RGB) and the density ratios r. Keys of the result: ``rgb`` (P, 3), ``y``
-    and ``yy`` (luminance and its square), ``invalid`` (NaN/Inf samples, dropped), and
-    with ``learn`` the derivative sums of DERIVATIVE_SUMS.
-    """
-    with dr.suspend_grad():
-        film = sensor.film()
-        width, height = (int(v) for v in film.crop_size())
-        n_pixels = width * height
-
-        # ------------------- Camera rays; the samples of a pixel are contiguous
-        sampler = sensor.sampler().clone()
-        sampler.set_sample_count(spp)
-        sampler.set_samples_per_wavefront(spp)
-        sampler.seed(dr.opaque(mi.UInt32, seed), n_pixels * spp)
-
-        idx = dr.arange(mi.UInt32, n_pixels * spp)
-        pixel = idx // dr.opaque(mi.UInt32, spp)
-        row = pixel // width
-        pos = mi.Vector2f(mi.Float(pixel - row * width), mi.Float(row)) + sampler.next_2d()
-        ray, ray_weight = sensor.sample_ray_differential(
-            time=sensor.shutter_open(), sample1=0.0,
-            sample2=pos * dr.rcp(mi.ScalarVector2f(width, height)), sample3=mi.Point2f(0.5))
-
-        sample, F_learn, r = estimate(sampler, ray, pixel)
-        sample *= ray_weight
-
-        # ------------------- Drop NaN/Inf samples, count them
-        Y = mi.luminance(sample)
-        F2 = dr.square(mi.luminance(F_learn))
-        valid = dr.isfinite(Y) & dr.isfinite(F2) & dr.all(dr.isfinite(sample))
-        sample = dr.select(valid, sample, 0.0)
-        Y = dr.select(valid, Y, 0.0)
-        F2 = dr.select(valid, F2, 0.0)
-
-        values = {"rgb": [sample.x, sample.y, sample.z], "y": [Y], "yy": [dr.square(Y)],
-                  "invalid": [dr.select(valid, 0.0, 1.0)]}
-        if learn:
-            values.update(derivative_terms(F2, r))
-
-        # ------------------- Per-pixel sums
-        sums = {}
-        for name, channels in values.items():
-            targets = [dr.zeros(mi.Float, n_pixels) for _ in channels]
-            for target, value in zip(targets, channels):
-                dr.scatter_reduce(dr.ReduceOp.Add, target, value, pixel)
-            sums[name] = targets
-        dr.eval(sums)
-    out = {}
-    for name, targets in sums.items():
-        array = np.stack([t.numpy() for t in targets], axis=1).astype(np.float64)
-        out[name] = array[:, 0] if len(targets) == 1 else array
-    return out
-
-
-def derivative_terms(F2, r):
-    """Per-sample terms of the derivative sums (method.md §2), by DERIVATIVE_SUMS name."""
-    if len(r) == 1:
-        return {"g": [F2 * r[0]], "h": [F2 * dr.square(r[0])]}
-    d1, d2 = r
-    return {"g1": [F2 * d1], "g2": [F2 * d2],
-            "h11": [F2 * d1 * d1], "h12": [F2 * d1 * d2], "h22": [F2 * d2 * d2]}
-
-
-def pass_sizes(spp: int, n_pixels: int, max_wavefront: int) -> list[int]:
-    """Split ``spp`` samples per pixel into passes of at most ``max_wavefront`` samples."""
-    per_pass = max(1, min(spp, max_wavefront // max(n_pixels, 1)))
-    full, rest = divmod(spp, per_pass)
-    return [per_pass] * full + ([rest] if rest else [])
-
-
-def pass_seed(seed: int, phase: int, index: int) -> int:
-    """A 32-bit seed per (run seed, phase, pass), decorrelated by Mitsuba's TEA hash."""
-    return int(mi.sample_tea_32(mi.UInt32(seed), mi.UInt32((phase << 16) | index))[0].numpy()[0])
-
-def accumulate(pass_fn, spp: int, n_pixels: int, max_wavefront: int, seed: int, phase: int,
-               progress=None) -> dict[str, np.ndarray]:
-    """Sum ``pass_fn(seed, spp)`` over passes of bounded wavefront covering ``spp`` samples.
-
-    ``progress.update(samples)``, if given, is told after each pass.
-    """
-    total = None
-    for index, count in enumerate(pass_sizes(spp, n_pixels, max_wavefront)):
-        sums = pass_fn(pass_seed(seed, phase, index), count)
-        total = sums if total is None else {k: total[k] + v for k, v in sums.items()}
-        if progress is not None:
-            progress.update(count * n_pixels)
-    return total
 
 
 mi.register_integrator("localbalance", lambda props: LocalBalanceIntegrator(props))

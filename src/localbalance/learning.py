@@ -1,7 +1,7 @@
 """Per-pixel Newton steps on the variance of the one-sample mixture (method.md §2).
 
-Inputs are the per-pixel sums of a learning pass of M samples (integrator.DERIVATIVE_SUMS);
-weights are (P, S) arrays in the order (light, BRDF[, uniform]).
+Inputs are the per-pixel sums of a learning pass of M samples (``derivative_terms``,
+named after what they sum); weights are (P, S) arrays in the order (light, BRDF[, uniform]).
 """
 
 from __future__ import annotations
@@ -9,6 +9,29 @@ from __future__ import annotations
 import numpy as np
 
 W_MIN = 0.1   # every weight stays in [0.1, 1 − 0.1·(S−1)]: the supplemental's clamp
+
+# The strategies at the primary hit, by count, in the order of every weight array.
+STRATEGIES = {2: ("light", "brdf"), 3: ("light", "brdf", "uniform")}
+
+
+def reference_weights(strategies: int) -> tuple[float, ...]:
+    """The reference every efficiency is relative to: α = 0.5 (two), 1/3 each (three)."""
+    return (0.5, 0.5) if strategies == 2 else (1 / 3,) * 3
+
+# The per-pixel sums of a learning pass, by strategy count. Two strategies (α = w_B):
+#   F2r  = Σ F² r   = −M V'(α),   F2rr = Σ F² r² = M V''(α) / 2,   r = (p_B − p_L) / p_α.
+# Three, in (α, β) = (w_L, w_B), d_1 = (p_U − p_L)/p, d_2 = (p_U − p_B)/p:
+#   (F2d1, F2d2) = M ∇V,   [[F2d1d1, F2d1d2], [F2d1d2, F2d2d2]] = M H / 2.
+DERIVATIVE_SUMS = {2: ("F2r", "F2rr"), 3: ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "F2d2d2")}
+
+
+def derivative_terms(F2, r) -> dict[str, list]:
+    """Per-sample terms of DERIVATIVE_SUMS from F² and the density ratios r (Dr.Jit arrays)."""
+    if len(r) == 1:
+        return {"F2r": [F2 * r[0]], "F2rr": [F2 * r[0] * r[0]]}
+    d1, d2 = r
+    return {"F2d1": [F2 * d1], "F2d2": [F2 * d2],
+            "F2d1d1": [F2 * d1 * d1], "F2d1d2": [F2 * d1 * d2], "F2d2d2": [F2 * d2 * d2]}
 
 
 def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
@@ -18,8 +41,8 @@ def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.n
     keep their α.
     """
     α = weights[:, 1].astype(np.float64)
-    dV = -sums["g"] / M
-    d2V = 2.0 * sums["h"] / M
+    dV = -sums["F2r"] / M
+    d2V = 2.0 * sums["F2rr"] / M
     informed = np.isfinite(dV) & np.isfinite(d2V) & (d2V > 0)
     step = np.divide(dV, d2V, out=np.zeros_like(α), where=informed)
     α_next = np.where(informed, np.clip(α - step, W_MIN, 1 - W_MIN), α)
@@ -28,9 +51,9 @@ def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.n
 
 def gradient_hessian(sums: dict[str, np.ndarray], M: int) -> tuple[np.ndarray, np.ndarray]:
     """∇V (P, 2) and H (P, 2, 2) in (α, β) = (w_L, w_B), w_U = 1 − α − β."""
-    grad = np.stack([sums["g1"], sums["g2"]], axis=1) / M
-    H = 2.0 / M * np.stack([np.stack([sums["h11"], sums["h12"]], axis=1),
-                            np.stack([sums["h12"], sums["h22"]], axis=1)], axis=1)
+    grad = np.stack([sums["F2d1"], sums["F2d2"]], axis=1) / M
+    H = 2.0 / M * np.stack([np.stack([sums["F2d1d1"], sums["F2d1d2"]], axis=1),
+                            np.stack([sums["F2d1d2"], sums["F2d2d2"]], axis=1)], axis=1)
     return grad, H
 
 

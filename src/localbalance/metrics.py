@@ -1,11 +1,19 @@
-"""Per-pixel variance, image variance V and efficiency ε = 1/(V·T) (method.md §3)."""
+"""Per-pixel variances, image variance V and efficiency ε = 1/(V·T) (method.md §3).
+
+Each camera ray is shared by a pair of samples (passes.py), so a pass yields two
+per-pixel variances of one sample's luminance F:
+
+- eq. 2's, ``E_x[Var(F | x)]``, at a fixed primary hit x: the spread within pairs. It is
+  what the supplemental's V measures and what the weights change;
+- the jittered image's, ``Var(F) = E_x[Var(F | x)] + Var_x(I(x))``, which adds the
+  spread of I over the pixel's footprint: what independent jittered samples show.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
 import numpy as np
-
 
 # Rec. 709 luminance, as mi.luminance
 LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
@@ -16,18 +24,34 @@ def luminance(rgb: np.ndarray) -> np.ndarray:
     return np.asarray(rgb) @ LUMINANCE
 
 
-def pooled_variance(phases: Sequence[dict[str, np.ndarray]], counts: Sequence[int]) -> np.ndarray:
-    """Per-pixel per-sample variance of the luminance over phases of different weights.
+def variances(phases: Sequence[dict[str, np.ndarray]], counts: Sequence[int]
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Per-pixel per-sample variances (eq. 2's, the jittered image's) over phases.
 
-    Each phase (one set of weights, ``n`` samples per pixel) contributes its own squared
-    deviations about its own mean; the pooled estimate divides by Σ n − #phases, so it is
-    unbiased whenever every phase is.
+    A phase has one set of weights and ``n`` samples per pixel in ``n/2`` pairs. With
+    W = E_x[Var(F | x)] and B = Var_x(I(x)) (which no weight changes), a phase's sums
+    have E[Σ pairs] = (n/2)·W_phase and E[yy − y²/n] = (n − 2)·B + (n − 1)·W_phase; so
+    W pools the pairs of every phase, B pools the rest, and both are unbiased.
     """
-    deviations = sum(p["yy"] - p["y"] ** 2 / n for p, n in zip(phases, counts))
-    dof = sum(counts) - len(counts)
+    pairs = sum(p["pairs"] for p in phases)
+    n_pairs = sum(n // 2 for n in counts)
+    W = pairs / n_pairs
+    within = sum((p["yy"] - p["y"] ** 2 / n) - (n - 1) * p["pairs"] / (n // 2)
+                 for p, n in zip(phases, counts))
+    dof = sum(n - 2 for n in counts)
     if dof <= 0:
-        raise ValueError("pooled_variance: needs at least two samples per pixel in one phase")
-    return np.maximum(deviations, 0.0) / dof
+        raise ValueError("variances: needs a phase of at least 4 samples per pixel")
+    B = within / dof
+    return np.maximum(W, 0.0), np.maximum(W + B, 0.0)
+
+
+def variance_of_mean(V_eq2: np.ndarray, V_image: np.ndarray) -> np.ndarray:
+    """N times the variance of a pixel's mean of N samples in pairs: 2·Var(F) − W.
+
+    The two samples of a pair share their footprint term B, so the mean counts it
+    twice as often as independent samples would: (2B + W)/N = (2·V_image − V_eq2)/N.
+    """
+    return np.maximum(2.0 * V_image - V_eq2, 0.0)
 
 
 def efficiency(V: float, T: float) -> float:
@@ -36,5 +60,5 @@ def efficiency(V: float, T: float) -> float:
 
 
 def standard_error_of_mean(variance: np.ndarray, spp: int) -> float:
-    """Standard error of the image-mean luminance from per-pixel per-sample variances."""
+    """Standard error of the image-mean luminance from per-pixel (N × variance of the mean)."""
     return float(np.sqrt(np.sum(variance) / spp) / variance.size)

@@ -1,0 +1,93 @@
+"""Eq. 2's variance at a fixed primary hit, beside the jittered image's (method.md §3).
+
+Two samples share each camera ray; their spread measures E_x[Var(F | x)], the variance
+the supplemental reports and the weights change, while the camera sample stays jittered.
+"""
+
+import os
+
+import mitsuba as mi
+import numpy as np
+
+from conftest import load_cornell
+from localbalance import metrics, render
+
+Z = 4.0
+SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")
+
+
+def emitter_edge_scene(size=16):
+    """A pinhole looking at the edge of an area light on black: F is the emitted radiance
+    at the primary hit, so nothing varies once x is fixed, while the footprint of the
+    pixels on the edge straddles light and black."""
+    return mi.load_dict({
+        "type": "scene",
+        "sensor": {"type": "perspective", "fov": 30,
+                   "to_world": mi.ScalarTransform4f().look_at([0, 0, 4], [0, 0, 0], [0, 1, 0]),
+                   "film": {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": "box"}}},
+        "light": {"type": "rectangle",
+                  "to_world": mi.ScalarTransform4f().translate([0.61, 0.37, 0]).rotate([0, 0, 1], 20),
+                  "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [3.0, 2.0, 1.0]}}},
+    })
+
+
+def test_eq2_variance_is_zero_where_only_the_footprint_varies():
+    scene = emitter_edge_scene()
+    result = render.run(scene, render.Configuration(spp=256, seed=3), progress=False)
+    edge = result.variance_image > 0
+    assert edge.sum() >= 8, "the light's edge should cross several pixels"
+    assert result.stats["variance_image"] > 0.01
+    # pairs share x exactly: their spread is zero up to rounding
+    assert result.stats["variance"] <= 1e-6 * result.stats["variance_image"]
+
+
+def test_eq2_variance_matches_pixel_centre_renders_on_the_cornell_box():
+    """The mean eq. 2 variance of a jittered render is within 5 % of that of a render whose
+    samples all pass through the pixel centres (the issue's criterion), while the image
+    variance is far from both; three seeds each give the comparison's standard error."""
+    scene = mi.load_file(os.path.join(SCENES, "cornell-box", "scene.xml"), resx=64, resy=64)
+    seeds = (1, 2, 3)
+    stats = {(jitter, seed): render.run(scene, render.Configuration(spp=1024, seed=seed, pixel_jitter=jitter),
+                                        progress=False).stats
+             for jitter in (True, False) for seed in seeds}
+    V = {j: np.array([stats[j, s]["variance"] for s in seeds]) for j in (True, False)}
+    ratio = V[True].mean() / V[False].mean()
+    se = ratio * np.hypot(*(V[j].std(ddof=1) / np.sqrt(len(seeds)) / V[j].mean() for j in (True, False)))
+    assert abs(ratio - 1) < 0.05, f"eq. 2's V jittered / at the centres = {ratio:.3f} ± {se:.3f}"
+    assert se < 0.025, f"the comparison's standard error ({se:.3f}) should resolve 5 %"
+    image = np.mean([stats[True, s]["variance_image"] for s in seeds])
+    assert image > 2 * V[True].mean(), "the footprint term dominates the image variance here"
+    centre = np.mean([stats[False, s]["variance_image"] for s in seeds])
+    assert abs(centre / V[False].mean() - 1) < 0.05, "at the centres both variances are eq. 2's"
+
+
+def test_image_variance_is_that_of_independent_jittered_samples():
+    """V_image from pairs estimates Var(F) of one jittered sample: per pixel it agrees with
+    the plain sample variance of a pass of independent samples (no pairs), within the
+    standard error of the mean over pixels of their ratio."""
+    scene = load_cornell(16)
+    config = render.Configuration(spp=4096, seed=4)
+    integrator = render.make_integrator(config)
+    weights = np.full((16 * 16, 2), 0.5, np.float32)
+    single = integrator.sample_pass(scene, scene.sensors()[0], weights, 17, 4096, group=1)
+    plain = (single["yy"] - single["y"] ** 2 / 4096) / 4095
+    paired = render.run(scene, config, progress=False, integrator=integrator)
+    lit = plain > 0
+    ratio = paired.variance_image.ravel()[lit] / plain[lit]
+    se = ratio.std(ddof=1) / np.sqrt(ratio.size)
+    assert abs(ratio.mean() - 1) < Z * se, f"V_image / independent-sample variance = {ratio.mean():.3f} ± {se:.3f}"
+    # and it is not eq. 2's: here the footprint term is a large part of it
+    assert paired.stats["variance"] < 0.7 * paired.stats["variance_image"]
+
+
+def test_variances_of_known_pairs():
+    """The estimators on hand-made sums: W from the pairs, W + B from the rest."""
+    rng = np.random.default_rng(0)
+    n_pixels, n = 4000, 8
+    I = rng.normal(1.0, 0.5, size=(n_pixels, n // 2))            # B = 0.25
+    F = np.repeat(I, 2, axis=1) + rng.normal(0, 0.3, size=(n_pixels, n))   # W = 0.09
+    sums = {"y": F.sum(1), "yy": (F ** 2).sum(1), "pairs": 0.5 * ((F[:, ::2] - F[:, 1::2]) ** 2).sum(1)}
+    W, total = metrics.variances([sums], [n])
+    assert abs(W.mean() - 0.09) < 4 * W.std() / np.sqrt(n_pixels)
+    assert abs(total.mean() - 0.34) < 4 * total.std() / np.sqrt(n_pixels)
+    np.testing.assert_allclose(metrics.variance_of_mean(W, total), 2 * total - W)
