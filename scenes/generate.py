@@ -6,7 +6,7 @@ writes ``DIR/<name>/scene.xml`` and the assets it needs (default DIR: this folde
 deterministically: rerunning reproduces the committed files byte for byte
 (``tests/test_scenes.py`` checks it).  ``--previews`` also renders each folder's
 ``preview.png`` (material ids, direct and global illumination; not byte-reproducible).
-The BSDFs come from ``config/materials.yaml`` (Table 1), through ``builder.SceneXML``.
+The BSDFs come from ``src/localbalance/data/materials.yaml`` (Table 1), through ``builder.SceneXML``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""config/materials.yaml holds Table 1 of the supplemental; bsdf_dict maps it to Mitsuba."""
+"""Table 1 of the supplemental (src/localbalance/data/materials.yaml, package data); bsdf_dict maps it to Mitsuba."""
 
 import pytest
 

@@ -1,18 +1,21 @@
 """The materials of the supplemental's Table 1 and their Mitsuba BSDFs.
 
-``config/materials.yaml`` is the single source of the numbers; the scene generator
-(``scenes/generate.py``) turns each entry into a Mitsuba BSDF with :func:`bsdf_dict`,
-so no value is typed twice.  Shapes carry the BSDF id ``mat-<table id>``.
+The package's ``data/materials.yaml`` is the single source of the numbers (package data,
+so an installed wheel has it too); the scene generator (``scenes/generate.py``) turns each
+entry into a Mitsuba BSDF with :func:`bsdf_dict`, so no value is typed twice.  Shapes
+carry the BSDF id ``mat-<table id>``.
 """
 
 from __future__ import annotations
 
 import os
+from importlib.resources import files
 from pathlib import Path
 
 import yaml
 
-DEFAULT_PATH = Path(__file__).parents[2] / "config" / "materials.yaml"
+#: Table 1 as shipped in the package (a Traversable: a plain path unless installed zipped).
+DEFAULT_PATH = files(__package__) / "data" / "materials.yaml"
 
 #: Table 1's ids in the table's order; a material-id image stores indices into this.
 MATERIAL_IDS = ("1", "2", "3", "4.a", "4.b", "4.c", "5", "6", "7", "8", "9", "10", "11")
@@ -27,8 +30,7 @@ _FIELDS = {"lambert": ("albedo",), "ggx": ("roughness", "eta", "k")}
 def load_materials(path: str | os.PathLike | None = None) -> dict[str, dict]:
     """Table 1 as ``{id: entry}`` in table order; raises ValueError on a malformed file."""
     path = Path(path) if path is not None else DEFAULT_PATH
-    with open(path, encoding="utf-8") as f:
-        entries = yaml.safe_load(f)["materials"]
+    entries = yaml.safe_load(path.read_text(encoding="utf-8"))["materials"]
     table = {}
     for entry in entries:
         mid, kind = str(entry["id"]), entry.get("type")
