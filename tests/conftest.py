@@ -1,18 +1,28 @@
-"""Shared fixtures: the CPU variant, the core tests' scenes (a Cornell box, an environment-lit scene)."""
+"""Shared fixtures: the variant (``--variant``), the core tests' scenes (a Cornell box, an
+environment-lit scene)."""
 
 import os
 
 import numpy as np
 import pytest
 
-from localbalance.backend import set_variant
+from localbalance import backend, exr  # first: importing localbalance sets up Dr.Jit's CPU backend
 
-set_variant("llvm_ad_rgb", threads=os.cpu_count())
+import mitsuba as mi
 
-import mitsuba as mi  # noqa: E402  (after the variant is chosen)
 
-import localbalance.integrator  # noqa: E402,F401  (registers the integrator)
-from localbalance import exr  # noqa: E402
+def pytest_addoption(parser):
+    parser.addoption("--variant", default="llvm_ad_rgb", choices=backend.VARIANTS,
+                     help="Mitsuba variant of the tests (default llvm_ad_rgb; cuda_ad_rgb on a GPU machine)")
+
+
+def pytest_configure(config):
+    """Set the variant before collection: test modules import localbalance.integrator."""
+    try:
+        backend.set_variant(config.getoption("variant"), threads=os.cpu_count())
+    except backend.BackendError as e:
+        raise pytest.UsageError(str(e)) from None
+
 
 DATA = os.path.join(os.path.dirname(__file__), "data")
 CORNELL = os.path.join(DATA, "cornell.xml")

@@ -7,18 +7,14 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import drjit as dr
+import mitsuba as mi
 import numpy as np
 import pytest
 
-from localbalance.backend import set_variant
-
-set_variant("llvm_ad_rgb", 2)
-import drjit as dr  # noqa: E402
-import mitsuba as mi  # noqa: E402
-
-from localbalance.exr import read_rgb  # noqa: E402
-from localbalance.materials import EMITTER_ID, MATERIAL_IDS, load_materials  # noqa: E402
-from localbalance.matid import SceneError, material_id_map, shape_index_map, validate_scene  # noqa: E402
+from localbalance.exr import read_rgb
+from localbalance.materials import EMITTER_ID, MATERIAL_IDS, load_materials
+from localbalance.matid import SceneError, material_id_map, shape_index_map, validate_scene
 
 SCENES_DIR = Path(__file__).parents[1] / "scenes"
 NAMES = ("cornell-box", "cornell-indirect", "statue", "bathroom")

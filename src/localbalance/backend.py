@@ -54,16 +54,28 @@ def find_libllvm() -> str | None:
     return None
 
 
+_configured = False   # configure_llvm ran before drjit loaded (whether or not it found one)
+
+
 def configure_llvm() -> None:
-    """Set DRJIT_LIBLLVM_PATH (unless the user did) before drjit is imported."""
-    if os.environ.get("DRJIT_LIBLLVM_PATH"):
+    """Set DRJIT_LIBLLVM_PATH (unless the user did) before drjit is imported.
+
+    ``import localbalance`` calls it; once it has run, later calls do nothing.  Raises
+    BackendError, naming the fix, where drjit was loaded first without the variable.
+    """
+    global _configured
+    if _configured or os.environ.get("DRJIT_LIBLLVM_PATH"):
         return
-    if "drjit" in sys.modules:
-        raise BackendError("drjit was imported before localbalance could set DRJIT_LIBLLVM_PATH; "
-                           "import localbalance first")
     path = find_libllvm()
+    if "drjit" in sys.modules:
+        if path is None:
+            raise BackendError(_FIX)
+        raise BackendError("drjit was imported before localbalance could point it at a usable libLLVM "
+                           "(Debian 12's libLLVM 15 crashes the CPU backend); import localbalance before "
+                           f"drjit and mitsuba, or set DRJIT_LIBLLVM_PATH={path} before Python starts")
     if path is not None:
         os.environ["DRJIT_LIBLLVM_PATH"] = path
+    _configured = True
 
 
 def set_variant(variant: str = "auto", threads: int | None = None) -> str:
