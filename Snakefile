@@ -1,7 +1,7 @@
 # From the scenes to every figure and table of the supplemental (see README.md).
 #
-# `snakemake figures --cores 2` builds them all for the profile chosen with
-# `--config profile=smoke|default|paper`; `snakemake fig06 --cores 2` builds one.
+# `snakemake figures --cores 2` builds them all for the sample budget chosen with
+# `--config budget=smoke|default|paper`; `snakemake fig06 --cores 2` builds one.
 
 
 configfile: "config/config.yaml"

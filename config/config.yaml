@@ -1,22 +1,26 @@
 # Configuration of the pipeline from the scenes to the supplemental's figures and tables.
 # Every key is described, with its allowed values and default, in
-# workflow/schemas/config.schema.yaml; choose a profile with `--config profile=NAME`.
+# workflow/schemas/config.schema.yaml; choose a sample budget with `--config budget=NAME`.
 
-# Sample-count profile: one of the keys of `profiles` below.
-profile: default
+# Sample budget: one of the keys of `budgets` below.
+budget: default
 
-# Scenes to render (scenes/<name>/scene.xml); figures of a scene left out are skipped.
+# Scenes to render (scenes/<name>/scene.xml, each with an entry in scene_settings);
+# figures of a scene left out are skipped.
 scenes: [cornell-box, statue, cornell-indirect, bathroom]
+
+# Per scene: the exposure (stops) of its tone mapping in the figures, and the figures
+# it has: `curves` (epsilon_rel per iteration, Figs. 2-4), `renders` (reference and
+# learned renders, Figs. 6-9), `three_strategies` (Fig. 10). Adding a scene is a folder
+# scenes/<name>/ and an entry here.
+scene_settings:
+  cornell-box: {exposure: 0.0, curves: fig02, renders: fig06}
+  statue: {exposure: 0.0, curves: fig03, renders: fig07}
+  cornell-indirect: {exposure: 1.0, curves: fig04, renders: fig08}
+  bathroom: {exposure: 0.0, curves: fig13, renders: fig09, three_strategies: fig10}
 
 # Mitsuba variant of every render: auto (CUDA where usable, else LLVM), llvm_ad_rgb, cuda_ad_rgb.
 variant: auto
-
-# Exposure (stops) of each scene's tone mapping in the figures.
-exposure:
-  cornell-box: 0.0
-  statue: 0.0
-  cornell-indirect: 1.0
-  bathroom: 0.0
 
 # Scene of Fig. 11 (convergence from several alpha0).
 convergence_scene: cornell-box
@@ -27,7 +31,7 @@ convergence_scene: cornell-box
 validation:
   false_alarm_rate: 6.3e-5
 
-profiles:
+budgets:
   # CI: the whole DAG within 5 minutes on 2 cores; tiny images, checks plumbing only.
   smoke:
     resolution: 16
@@ -39,19 +43,21 @@ profiles:
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
     alpha0: [0.1, 0.5, 0.9]
-    seeds: {render: 1, groundtruth: 1001}
-  # `snakemake figures --cores 2`: the whole DAG within 45 minutes on 2 cores.
+    seeds: {render: [1], render_others: 1, groundtruth: 1001}
+  # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. Eq. 2's
+  # V hardly depends on the resolution, so it is low and the sample counts are the
+  # supplemental's learning counts: M = 128 shown, M*K <= N/4 at K = 16.
   default:
-    resolution: 96
-    spp: 2048
+    resolution: 32
+    spp: 8192
     max_depth: 6
-    groundtruth_spp: 16384
-    learn_spp: [16, 32]
+    groundtruth_spp: 32768
+    learn_spp: [32, 128]
     iterations: [1, 2, 4, 8, 16]
-    shown_learn_spp: {default: 32}
+    shown_learn_spp: {default: 128}
     shown_iterations: [1, 8, 16]
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
-    seeds: {render: 1, groundtruth: 1001}
+    seeds: {render: [1, 2, 3], render_others: 1, groundtruth: 1001}
   # The supplemental's counts, for a GPU (cuda_ad_rgb) or a cluster (profiles/slurm).
   paper:
     resolution: 512
@@ -63,4 +69,4 @@ profiles:
     shown_learn_spp: {default: 128, bathroom: 512}
     shown_iterations: [1, 8, 16]
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
-    seeds: {render: 1, groundtruth: 1001}
+    seeds: {render: [1, 2, 3], render_others: 3, groundtruth: 1001}

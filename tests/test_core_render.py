@@ -144,9 +144,9 @@ def test_backend_respects_user_llvm_path_and_names_the_fix(monkeypatch):
     backend.configure_llvm()
     assert os.environ["DRJIT_LIBLLVM_PATH"] == "/somewhere/libLLVM.so"
     assert backend.find_libllvm() is not None, "the karellen-llvm-core wheel is a dependency"
-    proc = subprocess.run([sys.executable, "-c", "import localbalance.backend as b; b._wheel_llvm = lambda: []; "
-                           "b._system_llvm = lambda: []; b.glob.glob = lambda *_: []; "
-                           "b.set_variant('llvm_ad_rgb')"],
+    # the look-ups fail before the package is imported (it configures the backend on import)
+    proc = subprocess.run([sys.executable, "-c", "import importlib.metadata as m, glob; m.files = lambda name: []; "
+                           "glob.glob = lambda *_: []; import localbalance.backend as b; b.set_variant('llvm_ad_rgb')"],
                           capture_output=True, text=True, env={**os.environ, "DRJIT_LIBLLVM_PATH": ""})
     assert proc.returncode != 0 and "karellen-llvm-core" in proc.stderr and "libllvm19" in proc.stderr
 

@@ -118,10 +118,11 @@ def test_one_function_per_density(scenes, truth):
 
 def test_consistent_densities_unbiased_at_alpha_015(scenes):
     """method.md's test case: α = 0.15, global illumination, where the mix of the two densities
-    measured +1.2 %; the standard error here resolves a 1.2 % bias at more than 4σ."""
-    config = render.Configuration(weights0=(0.85, 0.15), spp=32768, max_depth=6, seed=3)
+    measured +1.2 %; the standard error here resolves a 1.2 % bias at more than 4σ (the pairs
+    that share a camera ray count the footprint's variance twice in the mean: hence 65536 spp)."""
+    config = render.Configuration(weights0=(0.85, 0.15), spp=65536, max_depth=6, seed=3)
     stats = render.run(scenes["cornell"], config, progress=False).stats
-    path = render.groundtruth(scenes["cornell"], spp=32768, max_depth=6, seed=4, progress=False).stats
+    path = render.groundtruth(scenes["cornell"], spp=65536, max_depth=6, seed=4, progress=False).stats
     se = np.hypot(stats["standard_error"], path["standard_error"])
     assert 0.012 * stats["mean_luminance"] > Z_MAX * se
     assert abs(z_score(stats, path)) < Z_MAX

@@ -106,13 +106,15 @@ SUMMARISED = ("V", "V_image", "T", "epsilon", *EFFICIENCIES)
 def summarise(rows: Sequence[dict]) -> list[dict]:
     """Rows of several seeds -> one row per (scene, name): the mean of every SUMMARISED
     value, its standard error over the seeds (``<key>_se``, NaN for one seed), the seed
-    count and whether every seed agreed with the ground truth; first-seen order."""
+    count, whether it is a reference and whether every seed agreed with the ground
+    truth; first-seen order."""
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["scene"], row["name"]), []).append(row)
     out = []
     for group in groups.values():
         row = {k: v for k, v in group[0].items() if k not in SUMMARISED and k not in ("seed", "z")}
+        row["reference"] = row["learning"] == "none"
         row["seeds"] = len(group)
         row["valid"] = all(r["valid"] for r in group)
         row["z_max"] = max((r["z"] for r in group), key=abs)

@@ -109,29 +109,43 @@ def colormap_figure(n: int = 301) -> plt.Figure:
     return fig
 
 
+def _percent(row: dict, key: str) -> tuple[float, float]:
+    """100 × a row's mean of ``key`` and its standard error over seeds (0 for one seed)."""
+    se = row.get(f"{key}_se")
+    return 100 * row[key], 0.0 if se is None or not np.isfinite(se) else 100 * se
+
+
 def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
     """Figs. 2–4: ε_rel per iteration K for each M, (a) direct and (b) global learning.
 
-    The point at K = 0 is the reference (balance heuristic, ε_rel = 100 %); dotted: the
-    time-free ε_rel per sample, 1/(V·N), robust to the noise of timings.
+    V is eq. 2's; the point at K = 0 is the reference (balance heuristic, ε_rel = 100 %).
+    Solid: timed, ε = 1/(V·T); dotted: the time-free 1/(V·N), robust to the noise of
+    timings. Bands: ± one standard error over the seeds (where there are several).
     """
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     learned = [r for r in rows if r["learning"] in MODES]
     counts = sorted({r["learn_spp"] for r in learned})
     for ax, mode, tag in zip(axes, MODES, "ab"):
         for M in counts:
-            pts = sorted((r["iterations"], r["epsilon_rel"], r["epsilon_rel_per_sample"])
-                         for r in learned if r["learning"] == mode and r["learn_spp"] == M)
-            k, e, es = zip(*([(0, 1.0, 1.0)] + pts))
-            line, = ax.plot(k, 100 * np.array(e), marker="o", label=f"M = {M}")
-            ax.plot(k, 100 * np.array(es), ls=":", color=line.get_color())
+            pts = sorted((r for r in learned if r["learning"] == mode and r["learn_spp"] == M),
+                         key=lambda r: r["iterations"])
+            k = np.array([0] + [r["iterations"] for r in pts])
+            seeds = min(r["seeds"] for r in pts)
+            color = None
+            for key, ls in (("epsilon_rel", "-"), ("epsilon_rel_per_sample", ":")):
+                mean, se = (np.array(v) for v in zip((100.0, 0.0), *(_percent(r, key) for r in pts)))
+                line, = ax.plot(k, mean, ls=ls, marker="o" if ls == "-" else None, color=color,
+                                label=f"M = {M} ({seeds} seed{'s' if seeds > 1 else ''})"
+                                if ls == "-" else None)
+                color = line.get_color()
+                ax.fill_between(k, mean - se, mean + se, color=color, alpha=0.15, lw=0)
         ax.axhline(100, color="0.5", lw=0.8, ls="--")
         ax.set_title(f"({tag}) {MODE_TITLES[mode]}")
         ax.set_xlabel("iterations K")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel(f"{scene}: relative efficiency ε_rel (%)")
-    axes[1].legend(title="learning samples")
+    axes[0].set_ylabel(f"{scene}: relative efficiency ε_rel (%), eq. 2's V")
+    axes[1].legend(title="learning samples (solid: timed, dotted: per sample)", fontsize=8)
     fig.tight_layout()
     return fig
 
@@ -139,7 +153,9 @@ def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
 def _caption(row: dict, reference: bool) -> str:
     if reference:
         return f"ε = {row['epsilon']:.3g}\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
-    return f"ε_rel = {100 * row['epsilon_rel']:.1f} %\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
+    mean, se = _percent(row, "epsilon_rel")
+    spread = f" ± {se:.1f}" if se else ""
+    return f"ε_rel = {mean:.1f}{spread} %\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
 
 
 def _weights_inset(ax: plt.Axes, weights: np.ndarray) -> None:
@@ -240,7 +256,52 @@ def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tu
             if i == 0:
                 axes[i, j].set_title(MODE_TITLES[mode], fontsize=9)
         axes[i, 0].set_ylabel(scene)
-    bar = fig.colorbar(im, ax=axes, label="per-pixel ε_rel (over the reference)", shrink=0.6)
+    bar = fig.colorbar(im, ax=axes, label="per-pixel ε_rel over the reference (eq. 2's V)", shrink=0.6)
     bar.set_ticks([0.25, 0.5, 1, 2, 4], labels=["¼×", "½×", "1×", "2×", "4×"])
     bar.minorticks_off()
+    return fig
+
+
+def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render]) -> plt.Figure:
+    """Fig. 14: per scene, where the jittered image's variance exceeds eq. 2's (the share of
+    the footprint term in the reference's image variance), both variances of the reference,
+    and ε_rel per sample of both learning modes under both definitions of V."""
+    scenes = list(references)
+    fig, axes = plt.subplots(len(scenes), 3, figsize=(12, 3.2 * len(scenes)), squeeze=False,
+                             gridspec_kw={"width_ratios": [1, 1, 2]})
+    for i, scene in enumerate(scenes):
+        ref = references[scene]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share = 1.0 - ref.variance / ref.variance_image
+        im = axes[i, 0].imshow(np.where(ref.variance_image > 0, share, np.nan), cmap="magma",
+                               vmin=0, vmax=1, interpolation="nearest")
+        axes[i, 0].set_xticks([])
+        axes[i, 0].set_yticks([])
+        axes[i, 0].set_ylabel(scene)
+        fig.colorbar(im, ax=axes[i, 0], shrink=0.8, label="footprint share")
+
+        row = next(r for r in rows if r["scene"] == scene and r["reference"])
+        bars = axes[i, 1].bar(["eq. 2\n(fixed x)", "image\n(jittered)"], [row["V"], row["V_image"]],
+                              color=["tab:blue", "tab:orange"])
+        axes[i, 1].bar_label(bars, fmt="%.3g", fontsize=8)
+        axes[i, 1].set_ylabel("V of the reference (α = 0.5)")
+
+        ax = axes[i, 2]
+        learned = sorted((r for r in rows if r["scene"] == scene and not r["reference"]),
+                         key=lambda r: (r["learning"], r["iterations"]))
+        labels = [f"{r['learning'][0]}{r['iterations']}" for r in learned]
+        x = np.arange(len(learned))
+        for offset, key, name in ((-0.2, "epsilon_rel_per_sample", "eq. 2's V"),
+                                  (0.2, "epsilon_rel_image_per_sample", "image V")):
+            mean, se = zip(*(_percent(r, key) for r in learned))
+            ax.bar(x + offset, mean, 0.4, yerr=se, label=name, capsize=2)
+        ax.axhline(100, color="0.5", lw=0.8, ls="--")
+        ax.set_xticks(x, labels)
+        ax.set_ylabel("ε_rel per sample (%)")
+        ax.set_xlabel("learning (d: direct, g: global) and iterations K")
+        if i == 0:
+            ax.legend(fontsize=8)
+            axes[i, 0].set_title("1 − V_eq.2 / V_image, per pixel", fontsize=9)
+            axes[i, 2].set_title("what the definition of V does to ε_rel", fontsize=9)
+    fig.tight_layout()
     return fig

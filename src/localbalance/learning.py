@@ -99,6 +99,13 @@ def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.
     return step(weights, sums, M)
 
 
+def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
+    """Raise ValueError unless the learning budget M·K fits in the total budget N."""
+    if learn_spp * iterations > spp:
+        raise ValueError(f"the total budget N = {spp} must be at least the learning budget "
+                         f"M*K = {learn_spp}*{iterations} = {learn_spp * iterations}")
+
+
 def check_weights(weights: tuple[float, ...]) -> None:
     """Raise ValueError unless ``weights`` sum to 1 and each is ≥ 0.1 (the clamp region)."""
     if abs(sum(weights) - 1.0) > 1e-6:

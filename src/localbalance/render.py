@@ -79,7 +79,10 @@ class Configuration:
             raise ConfigError("iterations", f"learning {self.learning} needs at least 1 iteration")
         if self.learning != "none" and self.learn_spp < PAIR:
             raise ConfigError("learn_spp", f"learning {self.learning} needs at least {PAIR} samples")
-        check_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
+        try:
+            learning.check_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
+        except ValueError as e:
+            raise ConfigError("spp", str(e)) from None
         if self.max_depth < -1 or self.max_depth == 0:
             raise ConfigError("max_depth", f"must be -1 (infinite) or >= 1, got {self.max_depth}")
         w = self.initial_weights
@@ -90,13 +93,6 @@ class Configuration:
             learning.check_weights(w)
         except ValueError as e:
             raise ConfigError("weights0", str(e)) from None
-
-
-def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
-    """Raise ConfigError unless the learning budget M·K fits in the total budget N."""
-    if learn_spp * iterations > spp:
-        raise ConfigError("spp", f"the total budget N = {spp} must be at least the learning budget "
-                                 f"iterations x learn_spp = {iterations} x {learn_spp} = {learn_spp * iterations}")
 
 
 class Progress:

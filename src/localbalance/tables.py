@@ -16,11 +16,26 @@ from .atomic import write_text
 
 @dataclass(frozen=True)
 class Column:
-    """A table column: row key, header, and how its values read in Markdown and LaTeX."""
+    """A table column: row key, header, and how its values read in Markdown and LaTeX.
+
+    With ``se`` the row also holds ``<key>_se``, its standard error over seeds: a CSV
+    column of its own, and "value ± se" in Markdown and LaTeX (the value alone when NaN).
+    """
 
     key: str
     title: str
     fmt: Callable[[object], str] = str
+    se: bool = False
+
+    def keys(self) -> list[str]:
+        return [self.key, f"{self.key}_se"] if self.se else [self.key]
+
+    def cell(self, row: dict) -> str:
+        text = self.fmt(row.get(self.key))
+        se = row.get(f"{self.key}_se")
+        if self.se and not _missing(se):
+            return f"{text} ± {self.fmt(se)}"
+        return text
 
 
 def _missing(value: object) -> bool:
@@ -38,13 +53,17 @@ def _percent(value: object) -> str:
     return "–" if _missing(value) else f"{100.0 * float(value):.1f} %"
 
 
+def _yes(value: object) -> str:
+    return "yes" if value else "**NO**"
+
+
 def _vector(value: object) -> str:
     if isinstance(value, (list, tuple)):
         return "(" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value) + ")"
     return "–" if value is None else str(value)
 
 
-MEASURE_COLUMNS = (
+_CONFIGURATION = (
     Column("scene", "scene"),
     Column("name", "configuration"),
     Column("strategies", "strategies"),
@@ -53,13 +72,39 @@ MEASURE_COLUMNS = (
     Column("iterations", "K"),
     Column("alpha0", "α₀", _number("g")),
     Column("spp", "N"),
+)
+
+# One render and seed (the validation table)
+MEASURE_COLUMNS = (
+    *_CONFIGURATION,
+    Column("seed", "seed"),
     Column("epsilon", "ε", _number(".3g")),
     Column("epsilon_rel", "ε_rel", _percent),
     Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent),
-    Column("V", "V", _number(".3g")),
+    Column("epsilon_rel_image", "ε_rel, image V", _percent),
+    Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent),
+    Column("V", "V (eq. 2)", _number(".3g")),
+    Column("V_image", "V (image)", _number(".3g")),
     Column("T", "T (s)", _number(".2f")),
     Column("z", "z vs ground truth", _number("+.2f")),
-    Column("valid", "agrees", lambda v: "yes" if v else "**NO**"),
+    Column("valid", "agrees", _yes),
+)
+
+# One render over its seeds (the figures' tables): mean ± standard error
+SUMMARY_COLUMNS = (
+    *_CONFIGURATION,
+    Column("reference", "reference", lambda v: "yes" if v else ""),
+    Column("seeds", "seeds"),
+    Column("epsilon", "ε", _number(".3g"), se=True),
+    Column("epsilon_rel", "ε_rel", _percent, se=True),
+    Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent, se=True),
+    Column("epsilon_rel_image", "ε_rel, image V", _percent, se=True),
+    Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent, se=True),
+    Column("V", "V (eq. 2)", _number(".3g"), se=True),
+    Column("V_image", "V (image)", _number(".3g"), se=True),
+    Column("T", "T (s)", _number(".2f"), se=True),
+    Column("z_max", "largest |z|", _number("+.2f")),
+    Column("valid", "agrees", _yes),
 )
 
 
@@ -69,11 +114,12 @@ def write_table(rows: Sequence[dict], columns: Sequence[Column], stem: str | os.
     stem = os.fspath(stem)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow([c.key for c in columns])
-    writer.writerows([[_csv_value(row.get(c.key)) for c in columns] for row in rows])
+    keys = [k for c in columns for k in c.keys()]
+    writer.writerow(keys)
+    writer.writerows([[_csv_value(row.get(k)) for k in keys] for row in rows])
     write_text(stem + ".csv", buf.getvalue())
 
-    cells = [[c.fmt(row.get(c.key)) for c in columns] for row in rows]
+    cells = [[c.cell(row) for c in columns] for row in rows]
     md = ["| " + " | ".join(c.title for c in columns) + " |",
           "|" + "|".join("---" for _ in columns) + "|"]
     md += ["| " + " | ".join(r) + " |" for r in cells]

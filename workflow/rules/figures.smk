@@ -1,17 +1,20 @@
-# Figures as PDF and PNG, figures/PROFILE/figNN_slug.{pdf,png}: one plotting rule per
-# kind of figure and one target rule per figure (fig01 ...); the Snakefile's `figures`
-# (the default target) asks for them all.
-# Each plotting rule lists the package modules it draws with, so that a change of
-# drawing code reruns the plots and never a render.
+# Figures as PDF and PNG, figures/BUDGET/figNN_slug.{pdf,png}: one plotting rule per
+# kind of figure of localbalance.catalogue and one target rule per figure (fig01 ...);
+# the Snakefile's `figures` (the default target) asks for them all. Each plotting rule
+# takes the content stamps of the package modules its script imports, so that a change
+# of drawing code reruns the plots and never a render.
 
-
-localrules:
-    plot_scenes,
-    plot_colormap,
-    plot_curves,
-    plot_comparison,
-    plot_convergence,
-    plot_maps,
+# kind -> what its plot shows (drawn by localbalance.plots.<kind>, through
+# workflow/scripts/plot.py; its report caption is workflow/report/<kind>.rst)
+PLOTS = {
+    "scenes": "material maps, direct and global illumination",
+    "colormap": "the colour map of the weights",
+    "curves": "relative efficiency per iteration, mean and interval over the seeds",
+    "comparison": "images, weight maps, epsilon_rel, V and T",
+    "convergence": "convergence from every alpha0, and its animation",
+    "maps": "per-pixel relative efficiency maps",
+    "decomposition": "eq. 2's variance against the image's",
+}
 
 
 for _fig in CATALOGUE:
@@ -24,125 +27,57 @@ for _fig in CATALOGUE:
         localrule: True
 
 
-rule plot_scenes:
-    input:
-        direct=[groundtruth(s, "direct") for s in SCENES],
-        full=[groundtruth(s, "global") for s in SCENES],
-        ids=[f"{RESULTS}/scenes/{s}/material_ids.npy" for s in SCENES],
-        materials="config/materials.yaml",
-        code=PLOT_CODE,
-    output:
-        **figure_output("fig01"),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("scenes"),
-    conda:
-        "../../environment.yml"
-    params:
-        scenes=SCENES,
-        exposure=config["exposure"],
-    message:
-        "Plot {wildcards.fig}: material maps, direct and global illumination"
-    script:
-        "../scripts/plot_scenes.py"
+def plot_inputs(w):
+    """A figure's table, the series folders it draws from, and its scenes' ground truths."""
+    fig = CATALOGUE[w.fig]
+    inputs = {"code": code("plot.py")}
+    if fig.renders:
+        inputs["table"] = f"{FIGURES}/{fig.stem}.csv"
+        inputs["folders"] = shown_jobs(w.fig)
+    if fig.kind == "scenes":
+        inputs["groundtruths"] = [p for s in SCENES for p in GROUNDTRUTHS[s].values()]
+        inputs["ids"] = list(MATERIAL_IDS.values())
+    return inputs
 
 
-rule plot_colormap:
-    input:
-        code=PLOT_CODE,
-    output:
-        **figure_output("fig05"),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("colormap"),
-    conda:
-        "../../environment.yml"
-    message:
-        "Plot {wildcards.fig}: the colour map of the weights"
-    script:
-        "../scripts/plot_colormap.py"
+GROUNDTRUTHS = {s: {k: groundtruth(s, k) for k in ("direct", "global")} for s in SCENES}
+MATERIAL_IDS = {s: f"{RESULTS}/scenes/{s}/material_ids.npy" for s in SCENES}
 
 
-rule plot_curves:
-    input:
-        table=f"{FIGURES}/{{fig}}_{{slug}}.csv",
-        code=PLOT_CODE,
-    output:
-        **figure_output("curves"),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("curves"),
-    conda:
-        "../../environment.yml"
-    message:
-        "Plot {wildcards.fig}: relative efficiency per iteration"
-    script:
-        "../scripts/plot_curves.py"
+def figure_output(kind):
+    """PDF, PNG (into the HTML report) and, for the convergence, GIF of a plotting rule."""
+    stem = f"{FIGURES}/{{fig}}_{{slug}}"
+    files = {"pdf": f"{stem}.pdf", "png": f"{stem}.png"}
+    if kind == "convergence":
+        files["gif"] = f"{stem}.gif"
+    return {
+        key: path if key == "pdf" else report(path, category="Figures", subcategory="{fig}",
+                                              caption=f"../report/{kind}.rst")
+        for key, path in files.items()
+    }
 
 
-rule plot_comparison:
-    input:
-        table=f"{FIGURES}/{{fig}}_{{slug}}.csv",
-        folders=shown_folders,
-        code=PLOT_CODE,
-    output:
-        **figure_output("comparison"),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("comparison"),
-    conda:
-        "../../environment.yml"
-    params:
-        exposure=config["exposure"],
-    message:
-        "Plot {wildcards.fig}: images, weight maps, epsilon_rel, V and T"
-    script:
-        "../scripts/plot_comparison.py"
+for _kind, _what in PLOTS.items():
 
-
-rule plot_convergence:
-    input:
-        table=f"{FIGURES}/{{fig}}_{{slug}}.csv",
-        folders=shown_folders,
-        code=PLOT_CODE,
-    output:
-        **figure_output("fig11"),
-        gif=report(
-            f"{FIGURES}/{{fig}}_{{slug}}.gif",
-            category="Figures",
-            subcategory="{fig}",
-            caption="../report/fig11.rst",
-        ),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("convergence"),
-    conda:
-        "../../environment.yml"
-    message:
-        "Plot {wildcards.fig}: convergence from every alpha0, and its animation"
-    script:
-        "../scripts/plot_convergence.py"
-
-
-rule plot_maps:
-    input:
-        table=f"{FIGURES}/{{fig}}_{{slug}}.csv",
-        folders=shown_folders,
-        code=PLOT_CODE,
-    output:
-        **figure_output("fig12"),
-    log:
-        f"{LOGS}/figures/{{fig}}_{{slug}}.log",
-    wildcard_constraints:
-        fig=figures_of("maps"),
-    conda:
-        "../../environment.yml"
-    message:
-        "Plot {wildcards.fig}: per-pixel relative efficiency maps"
-    script:
-        "../scripts/plot_maps.py"
+    rule:
+        name:
+            f"plot_{_kind}"
+        input:
+            unpack(plot_inputs),
+        output:
+            **figure_output(_kind),
+        log:
+            f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+        wildcard_constraints:
+            fig="|".join(f for f, e in CATALOGUE.items() if e.kind == _kind) or "^$",
+        params:
+            shown=lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
+            scenes=SCENES,
+            exposure={s: config["scene_settings"][s].get("exposure", 0.0) for s in SCENES},
+            groundtruths=GROUNDTRUTHS,
+            material_ids=MATERIAL_IDS,
+        message:
+            f"Plot {{wildcards.fig}}: {_what}"
+        localrule: True
+        script:
+            "../scripts/plot.py"

@@ -1,6 +1,8 @@
-# Measurements: for each figure, the epsilon, epsilon_rel, V and T of every render it
-# shows, with each render's z score against the ground truth; and the validation of
-# every render of the DAG. Written as CSV, Markdown and LaTeX.
+# Measurements: for each figure, the epsilon, epsilon_rel (eq. 2's V and the image's,
+# timed and per sample), V and T of every render it shows, as mean and standard error
+# over the seeds, each render's seed paired with the reference of the same seed; and
+# the validation of every render and seed of the DAG against the ground truth. Written
+# as CSV, Markdown and LaTeX.
 
 
 localrules:
@@ -8,10 +10,13 @@ localrules:
     validate,
 
 
+MEASURED_FIGURES = [fig for fig, entry in CATALOGUE.items() if entry.renders]
+
+
 rule measure:
     input:
-        folders=lambda w: measure_inputs(measured(w.fig)),
-        code=[f"{PACKAGE}/analysis.py", f"{PACKAGE}/tables.py"],
+        folders=lambda w: measured_jobs(w.fig),
+        code=code("measure.py"),
     output:
         csv=report(
             f"{FIGURES}/{{fig}}_{{slug}}.csv",
@@ -24,10 +29,9 @@ rule measure:
         f"{LOGS}/tables/{{fig}}_{{slug}}.log",
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
-    conda:
-        "../../environment.yml"
     params:
-        rows=lambda w: measure_rows(measured(w.fig)),
+        rows=lambda w: measured_rows(w.fig),
+        summarise=True,
         false_alarm_rate=config["validation"]["false_alarm_rate"],
     message:
         "Measure the renders of {wildcards.fig} against their reference and ground truth"
@@ -37,8 +41,8 @@ rule measure:
 
 rule validate:
     input:
-        folders=measure_inputs(all_renders()),
-        code=[f"{PACKAGE}/analysis.py", f"{PACKAGE}/tables.py"],
+        folders=measured_jobs("validation"),
+        code=code("measure.py"),
     output:
         csv=report(
             f"{FIGURES}/validation.csv",
@@ -49,12 +53,11 @@ rule validate:
         tex=f"{FIGURES}/validation.tex",
     log:
         f"{LOGS}/tables/validation.log",
-    conda:
-        "../../environment.yml"
     params:
-        rows=measure_rows(all_renders()),
+        rows=measured_rows("validation"),
+        summarise=False,
         false_alarm_rate=config["validation"]["false_alarm_rate"],
     message:
-        "Validate every render against the ground truth of its scene"
+        "Validate every render and seed against the ground truth of its scene"
     script:
         "../scripts/measure.py"

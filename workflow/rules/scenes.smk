@@ -8,16 +8,15 @@ wildcard_constraints:
 rule material_ids:
     input:
         scene="scenes/{scene}/scene.xml",
-        materials="config/materials.yaml",
+        materials=MATERIALS,
+        code=code("material_ids.py"),
     output:
         f"{RESULTS}/scenes/{{scene}}/material_ids.npy",
     log:
         f"{LOGS}/scenes/{{scene}}/material_ids.log",
-    conda:
-        "../../environment.yml"
     threads: 1
     params:
-        resolution=PROF["resolution"],
+        resolution=BUDGET["resolution"],
         variant=config["variant"],
     message:
         "Material-id map of {wildcards.scene}"

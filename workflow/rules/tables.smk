@@ -14,8 +14,8 @@ rule tables:
 
 rule table01:
     input:
-        materials="config/materials.yaml",
-        code=f"{PACKAGE}/tables.py",
+        materials=MATERIALS,
+        code=code("table_materials.py"),
     output:
         csv=report(
             f"{FIGURES}/table01_materials.csv",
@@ -26,9 +26,7 @@ rule table01:
         tex=f"{FIGURES}/table01_materials.tex",
     log:
         f"{LOGS}/tables/table01_materials.log",
-    conda:
-        "../../environment.yml"
     message:
-        "Table 1: the materials of config/materials.yaml"
+        "Table 1: the materials of the package's data/materials.yaml"
     script:
         "../scripts/table_materials.py"

@@ -1,22 +1,27 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   Configuration of the localbalance pipeline (config/config.yaml). Every object
-  rejects unknown keys, so a misspelt key stops the run before any job.
+  rejects unknown keys, so a misspelt key stops the run before any job. Scene names
+  come from scene_settings (checked by localbalance.catalogue), not from this file.
 type: object
 additionalProperties: false
 $defs:
-  scene:
-    type: string
-    enum: [cornell-box, statue, cornell-indirect, bathroom]
   count:
     type: integer
     minimum: 1
+  even:
+    type: integer
+    minimum: 2
+    multipleOf: 2
   counts:
     type: array
     items: {$ref: "#/$defs/count"}
     minItems: 1
     uniqueItems: true
-  profile:
+  figure:
+    type: string
+    pattern: "^fig[0-9]{2}$"
+  budget:
     type: object
     additionalProperties: false
     required: [resolution, spp, groundtruth_spp, learn_spp, iterations, shown_learn_spp, shown_iterations]
@@ -27,33 +32,32 @@ $defs:
           - {$ref: "#/$defs/count"}
           - {type: string, pattern: "^[1-9][0-9]*x[1-9][0-9]*$"}
       spp:
-        description: total samples per pixel N of every render, learning samples included
-        $ref: "#/$defs/count"
+        description: total samples per pixel N of every render, learning samples included (even, >= 4)
+        $ref: "#/$defs/even"
+        minimum: 4
       max_depth:
         description: Mitsuba's max_depth of the global-illumination renders (2 = direct lighting)
         type: integer
         minimum: 3
         default: 8
       groundtruth_spp:
-        description: samples per pixel of the ground truth (Mitsuba's path integrator)
-        $ref: "#/$defs/count"
+        description: samples per pixel of the ground truth, Mitsuba's path integrator (even, >= 4)
+        $ref: "#/$defs/even"
+        minimum: 4
       learn_spp:
-        description: learning-sample counts M per iteration plotted in Figs. 2-4
-        $ref: "#/$defs/counts"
+        description: learning-sample counts M per iteration plotted in Figs. 2-4 (even)
+        type: array
+        items: {$ref: "#/$defs/even"}
+        minItems: 1
+        uniqueItems: true
       iterations:
-        description: iteration counts K rendered for Figs. 2-4 and 11 (one render each)
+        description: iteration counts K of Figs. 2-4 and 11; one learning run renders them all
         $ref: "#/$defs/counts"
       shown_learn_spp:
-        description: M of Figs. 6-12, per scene; `default` for the scenes not named
+        description: M of Figs. 6-12 and 14, per scene; `default` for the scenes not named
         type: object
-        additionalProperties: false
         required: [default]
-        properties:
-          default: {$ref: "#/$defs/count"}
-          cornell-box: {$ref: "#/$defs/count"}
-          statue: {$ref: "#/$defs/count"}
-          cornell-indirect: {$ref: "#/$defs/count"}
-          bathroom: {$ref: "#/$defs/count"}
+        additionalProperties: {$ref: "#/$defs/even"}
       shown_iterations:
         description: iteration counts K of the columns of Figs. 6-10 (the supplemental's 1, 8, 16)
         $ref: "#/$defs/counts"
@@ -66,44 +70,57 @@ $defs:
         contains: {const: 0.5}
         default: [0.1, 0.3, 0.5, 0.7, 0.9]
       seeds:
-        description: base seeds of the renders and of the ground truth (kept apart so they are independent)
+        description: seeds of the renders and of the ground truth (kept apart so they are independent)
         type: object
         additionalProperties: false
         properties:
-          render: {type: integer, minimum: 0, default: 1}
+          render:
+            description: >-
+              render seeds; every reference and every render at the shown M has each, and
+              epsilon_rel pairs a render with the reference of its seed
+            type: array
+            items: {type: integer, minimum: 0}
+            minItems: 1
+            uniqueItems: true
+            default: [1]
+          render_others:
+            description: how many of the render seeds (the first ones) the other M and alpha0 use
+            type: integer
+            minimum: 1
+            default: 1
           groundtruth: {type: integer, minimum: 0, default: 1001}
         default: {}
 properties:
-  profile:
-    description: which entry of `profiles` sets the sample counts
+  budget:
+    description: which entry of `budgets` sets the sample counts
     type: string
     enum: [smoke, default, paper]
     default: default
   scenes:
-    description: scenes to render; figures of scenes left out are skipped
+    description: scenes to render (each a key of scene_settings); figures of scenes left out are skipped
     type: array
-    items: {$ref: "#/$defs/scene"}
+    items: {type: string}
     minItems: 1
     uniqueItems: true
-    default: [cornell-box, statue, cornell-indirect, bathroom]
+  scene_settings:
+    description: per scene, its exposure and the figures it has
+    type: object
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        exposure: {description: tone-mapping exposure in stops, type: number, default: 0.0}
+        curves: {description: "figure of epsilon_rel per iteration (Figs. 2-4)", $ref: "#/$defs/figure"}
+        renders: {description: "figure of the reference and learned renders (Figs. 6-9)", $ref: "#/$defs/figure"}
+        three_strategies: {description: figure of three strategies (Fig. 10), $ref: "#/$defs/figure"}
   variant:
     description: Mitsuba variant of every render job
     type: string
     enum: [auto, llvm_ad_rgb, cuda_ad_rgb]
     default: auto
-  exposure:
-    description: tone-mapping exposure of each scene, in stops
-    type: object
-    additionalProperties: false
-    properties:
-      cornell-box: {type: number, default: 0.0}
-      statue: {type: number, default: 0.0}
-      cornell-indirect: {type: number, default: 0.0}
-      bathroom: {type: number, default: 0.0}
-    default: {}
   convergence_scene:
-    description: scene of Fig. 11
-    $ref: "#/$defs/scene"
+    description: scene of Fig. 11 (one of scenes)
+    type: string
     default: cornell-box
   validation:
     type: object
@@ -116,13 +133,13 @@ properties:
         exclusiveMaximum: 1
         default: 6.3e-5
     default: {}
-  profiles:
-    description: the sample-count profiles, selected by `profile`
+  budgets:
+    description: the sample budgets, selected by `budget`
     type: object
     additionalProperties: false
     required: [smoke, default, paper]
     properties:
-      smoke: {$ref: "#/$defs/profile"}
-      default: {$ref: "#/$defs/profile"}
-      paper: {$ref: "#/$defs/profile"}
-required: [profiles]
+      smoke: {$ref: "#/$defs/budget"}
+      default: {$ref: "#/$defs/budget"}
+      paper: {$ref: "#/$defs/budget"}
+required: [budgets, scenes, scene_settings]

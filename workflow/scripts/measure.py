@@ -1,12 +1,11 @@
-"""Measure renders against their reference and ground truth; write CSV, Markdown, LaTeX.
-
-Used by the rules `measure` (one figure's renders) and `validate` (every render).
-"""
+"""Measure renders against the reference of their seed and the ground truth; write CSV,
+Markdown, LaTeX: per render and seed (rule `validate`), or per render as mean ± standard
+error over its seeds (rule `measure`, one figure's table)."""
 
 import sys
 
-from localbalance.analysis import Render, measure, z_threshold
-from localbalance.tables import MEASURE_COLUMNS, write_table
+from localbalance.analysis import Render, measure, summarise, z_threshold
+from localbalance.tables import MEASURE_COLUMNS, SUMMARY_COLUMNS, write_table
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
@@ -20,9 +19,17 @@ rows = [
     for r in snakemake.params.rows
 ]
 for row in rows:
-    print(f"{row['scene']} {row['name']}: eps_rel {row['epsilon_rel']:.3f}, z {row['z']:+.2f}")
+    print(f"{row['scene']} {row['name']} seed {row['seed']}: "
+          f"eps_rel {row['epsilon_rel']:.3f}, z {row['z']:+.2f}")
 caption = (
-    f"epsilon = 1/(V T); epsilon_rel over the reference; z: image mean luminance against "
-    f"the ground truth in standard errors, agrees when |z| < {z_threshold(rate):.2f}."
+    "epsilon = 1/(V T), V the per-sample variance of eq. 2 (at a fixed primary hit), or of "
+    "the jittered image where it says so; epsilon_rel over the reference of the same seed"
+    + (", mean ± standard error over the seeds" if snakemake.params.summarise else "")
+    + f"; z: image mean luminance against the ground truth in standard errors, agrees when "
+    f"|z| < {z_threshold(rate):.2f}."
 )
-write_table(rows, MEASURE_COLUMNS, snakemake.output.csv[: -len(".csv")], caption)
+if snakemake.params.summarise:
+    rows, columns = summarise(rows), SUMMARY_COLUMNS
+else:
+    columns = MEASURE_COLUMNS
+write_table(rows, columns, snakemake.output.csv[: -len(".csv")], caption)

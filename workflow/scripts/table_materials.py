@@ -1,4 +1,4 @@
-"""Table 1: the materials of config/materials.yaml, as CSV, Markdown and LaTeX."""
+"""Table 1: the materials of the package's data/materials.yaml, as CSV, Markdown and LaTeX."""
 
 import sys
 
