@@ -1,10 +1,10 @@
-# Set-up and the two entry points: `make figures` (the main job; PROFILE=smoke|default|paper)
+# Set-up and the two entry points: `make figures` (the main job; BUDGET=smoke|default|paper)
 # and `make test` (what CI runs).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 CORES  ?= 2
-PROFILE ?= default
+BUDGET ?= default
 STAMP  := $(VENV)/.installed
 
 .PHONY: setup figures test benchmark
@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 figures: $(STAMP)
-	$(BIN)/snakemake figures --cores $(CORES) --config profile=$(PROFILE)
+	$(BIN)/snakemake figures --cores $(CORES) --config budget=$(BUDGET)
 
 test: $(STAMP)
 	$(BIN)/pytest -q

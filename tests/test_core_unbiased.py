@@ -145,17 +145,21 @@ SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")
 
 
 @pytest.mark.parametrize("name,size,spp", [("cornell-box", 24, 8192), ("cornell-indirect", 24, 8192),
-                                           ("statue", 24, 8192), ("bathroom", 32, 16384)])
+                                           ("statue", 24, 16384), ("bathroom", 32, 16384)])
 def test_project_scenes_match_path(name, size, spp):
     """The four scenes, light-heavy weights (where failed light samples matter most), both strategy
-    counts, image mean and every pixel (Bonferroni over the pixels). The bathroom's small sphere
-    lamp caught light samples at grazing directions that missed it; its counts resolve that."""
+    counts, image mean and every pixel (Bonferroni over the pixels), and no NaN sample (a
+    zero-throughput light sample's continuation from a back face of the statue was NaN, and
+    dropped). The bathroom's small sphere lamp caught light samples at grazing directions
+    that missed it; its counts resolve that. The statue's sun makes some pixels' variance
+    heavy-tailed (estimates from 7 to 183 across seeds at 8192 spp), hence its counts."""
     scene = mi.load_file(os.path.join(SCENES, name, "scene.xml"), resx=size, resy=size)
     path = render.groundtruth(scene, spp=spp, max_depth=6, seed=21, progress=False)
     z_pixel_max = z_threshold(FALSE_ALARM / (size * size))
     for strategies, weights in ((2, (0.9, 0.1)), (3, (0.45, 0.1, 0.45))):
         config = render.Configuration(strategies=strategies, weights0=weights, spp=spp, max_depth=6, seed=22)
         result = render.run(scene, config, progress=False)
+        assert result.stats["invalid_samples"] == 0 and path.stats["invalid_samples"] == 0
         assert abs(z_score(result.stats, path.stats)) < Z_MAX, f"{name}, {weights}: z = {z_score(result.stats, path.stats):.2f}"
         z = (metrics.luminance(result.image) - metrics.luminance(path.image)) / np.sqrt(
             (metrics.variance_of_mean(result.variance, result.variance_image)

@@ -1,5 +1,5 @@
 # Snakemake workflow profile for a SLURM cluster (snakemake-executor-plugin-slurm 2.x):
-#   snakemake figures --workflow-profile profiles/slurm --config profile=paper
+#   snakemake figures --workflow-profile profiles/slurm --config budget=paper
 # Render and ground-truth jobs go to GPU nodes with the cuda_ad_rgb variant; the
 # tables, plots and target rules are `localrules` of the workflow and run on the
 # submitting node. Adapt the partition names and limits to your site.

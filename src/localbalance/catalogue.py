@@ -170,17 +170,17 @@ def figures(config: dict) -> dict[str, Figure]:
     for scene in scenes:
         slug = scene.replace("-", "_")
         entry = settings[scene]
-        for key, kind, prefix, renders in (
-                ("curves", "curves", "efficiency", _curves(budget, scene)),
-                ("renders", "comparison", "renders", _comparison(budget, scene)),
-                ("three_strategies", "comparison", "three_strategies",
+        for key, kind, name, renders in (
+                ("curves", "curves", f"efficiency_{slug}", _curves(budget, scene)),
+                ("renders", "comparison", f"renders_{slug}", _comparison(budget, scene)),
+                ("three_strategies", "comparison", f"{slug}_three_strategies",
                  _comparison(budget, scene, 3, ("global",)))):
             if entry.get(key):
                 fig = entry[key]
                 if fig in cat:
                     raise ValueError(f"config scene_settings.{scene}.{key}: {fig} is taken by "
                                      f"{cat[fig].slug}; allowed: a figure name no other entry uses")
-                cat[fig] = Figure(fig, f"{prefix}_{slug}", kind, (scene,), {scene: renders})
+                cat[fig] = Figure(fig, name, kind, (scene,), {scene: renders})
     scene = config["convergence_scene"]
     M = shown_learn_spp(budget, scene)
     cat["fig11"] = Figure("fig11", "convergence", "convergence", (scene,), {scene: [

@@ -11,6 +11,7 @@ import os
 import sys
 
 from . import backend
+from .scene import SceneError, load_scene, parse_resolution
 
 EXIT_USAGE = 2
 
@@ -46,14 +47,10 @@ def non_negative_int(text: str) -> int:
 
 def resolution(text: str) -> tuple[int, int]:
     """``R`` (square) or ``WxH``, both positive."""
-    parts = text.lower().split("x")
     try:
-        values = [int(p) for p in parts]
-    except ValueError:
-        values = []
-    if len(values) not in (1, 2) or min(values, default=0) <= 0:
-        raise argparse.ArgumentTypeError(f"must be R or WxH with positive integers, got {text!r}")
-    return (values[0], values[-1])
+        return parse_resolution(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def iteration_list(text: str) -> tuple[int, ...]:
@@ -132,63 +129,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _resize_films(state, size: tuple[int, int]) -> None:
-    """Make every film of a parsed scene ``size`` (W, H), uncropped; a sensor without one gets an hdrfilm."""
-    import mitsuba as mi
-
-    nodes = state.nodes
-
-    def has_film(node) -> bool:
-        return any(isinstance(v, mi.Properties.ResolvedReference) and nodes[v.index()].type == mi.ObjectType.Film
-                   for _, v in node.props.items())
-
-    for i in [i for i, node in enumerate(nodes) if node.type == mi.ObjectType.Sensor and not has_film(node)]:
-        film = mi.parser.SceneNode()
-        film.type = mi.ObjectType.Film
-        film.props.set_plugin_name("hdrfilm")
-        nodes.append(film)
-        nodes[i].props["film"] = mi.Properties.ResolvedReference(len(nodes) - 1)
-    for node in nodes:
-        if node.type == mi.ObjectType.Film:
-            node.props["width"], node.props["height"] = size
-            for key in ("crop_offset_x", "crop_offset_y", "crop_width", "crop_height"):
-                if key in node.props:
-                    del node.props[key]
-
-
-def load_scene(path: str, size: tuple[int, int] | None):
-    """Load any Mitsuba 3 scene file, as ``mi.load_file`` does; ``size`` (W, H) overrides its film size.
-
-    The films are resized in the parsed scene before it is built, so the file needs no
-    $resx/$resy; a file that declares them gets them as well.
-    """
-    import mitsuba as mi
-
-    if not os.path.isfile(path):
-        raise UsageError(f"scene: no such file {path!r}")
-    config = mi.parser.ParserConfig(mi.variant())
-    config.unused_parameters = mi.LogLevel.Debug   # a scene need not declare $resx/$resy
-    params = {"resx": str(size[0]), "resy": str(size[1])} if size else {}
-    resolver = mi.file_resolver()
-    beside = mi.FileResolver(resolver)
-    beside.prepend(os.path.dirname(os.path.abspath(path)))   # the scene's assets, as mi.load_file finds them
-    mi.set_file_resolver(beside)
-    try:
-        state = mi.parser.parse_file(config, path, **params)
-        mi.parser.transform_all(config, state)
-        if size:
-            _resize_films(state, size)
-        scene = mi.parser.instantiate(config, state)
-    except Exception as e:  # Mitsuba raises RuntimeError, its message often on several lines
-        message = " ".join(line.strip() for line in str(e).splitlines() if line.strip()) or type(e).__name__
-        raise UsageError(f"scene: cannot load {path!r}: {message}") from None
-    finally:
-        mi.set_file_resolver(resolver)
-    if not isinstance(scene, mi.Scene) or not scene.sensors():
-        raise UsageError(f"scene: {path!r} must be a <scene> with a sensor")
-    return scene
-
-
 def _configuration(args):
     from .render import Configuration
 
@@ -242,6 +182,8 @@ def _main(argv) -> None:
             results = [groundtruth(scene, args.spp, args.max_depth, args.seed)]
     except ConfigError as e:
         raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
+    except SceneError as e:
+        raise UsageError(str(e)) from None
     outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 
 

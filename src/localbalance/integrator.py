@@ -163,6 +163,9 @@ class LocalBalanceIntegrator(ADIntegrator):
                              dr.select(pick_L, produced_L, p_U > 0))
         active &= produced & ((p > 0) | delta)
         β = dr.select(delta, bs_weight, f * dr.rcp(p))
+        # A zero-throughput sample (a direction outside the BSDF's lobe) contributes zero:
+        # trace nothing for it (its continuation from a back face could even be NaN).
+        active &= dr.any(β != 0.0)
         β = dr.select(active, β, 0.0)
 
         # ----------------------- Incident radiance along ω: emission at z, then the path

@@ -89,6 +89,7 @@ def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int, estim
         values["invalid"] = [dr.select(valid, 0.0, 1.0)]
 
         # ------------------- Per-pixel sums (and the spread within each pair)
+        dr.eval(values)   # one kernel traces every sample; the block sums then read its outputs
         sums = {name: [dr.block_sum(v, spp, mode="evaluated") for v in channels]
                 for name, channels in values.items()}
         if group == PAIR:

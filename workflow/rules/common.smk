@@ -5,6 +5,7 @@ import shlex
 import sys
 
 from snakemake.utils import min_version, validate
+from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
 from localbalance import catalogue, provenance
 from localbalance.materials import DEFAULT_PATH
@@ -25,9 +26,14 @@ SCENES = config["scenes"]
 RESULTS = f"results/{BUDGET_NAME}"
 FIGURES = f"figures/{BUDGET_NAME}"
 LOGS = f"logs/{BUDGET_NAME}"
-# The CLI through Snakemake's own interpreter: `.venv/bin/snakemake` works without an
-# activated environment (nothing needs `localbalance` on PATH).
-LOCALBALANCE = f"{shlex.quote(sys.executable)} -m localbalance"
+# Every rule's software: with --use-conda, the environment of environment.yml (whose
+# python runs the CLI); else Snakemake's own interpreter, so that `.venv/bin/snakemake`
+# works without an activated environment (nothing needs `localbalance` on PATH).
+CONDA = "../../environment.yml"
+if DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method:
+    LOCALBALANCE = "python -m localbalance"
+else:
+    LOCALBALANCE = f"{shlex.quote(sys.executable)} -m localbalance"
 STAMPS = ".snakemake/localbalance-stamps"
 SCRIPTS = f"{workflow.current_basedir}/../scripts"
 MATERIALS = str(DEFAULT_PATH)  # Table 1, package data
@@ -50,8 +56,11 @@ def measured_rows(fig):
     if fig == "validation":
         triples = catalogue.renders(config)
     else:
-        triples = [(scene, seed, name) for scene, name in CATALOGUE[fig].rows()
-                   for seed in catalogue.seeds(BUDGET, scene, name)]
+        triples = [
+            (scene, seed, name)
+            for scene, name in CATALOGUE[fig].rows()
+            for seed in catalogue.seeds(BUDGET, scene, name)
+        ]
     return [
         {
             "scene": scene,

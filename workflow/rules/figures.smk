@@ -51,8 +51,16 @@ def figure_output(kind):
     if kind == "convergence":
         files["gif"] = f"{stem}.gif"
     return {
-        key: path if key == "pdf" else report(path, category="Figures", subcategory="{fig}",
-                                              caption=f"../report/{kind}.rst")
+        key: (
+            path
+            if key == "pdf"
+            else report(
+                path,
+                category="Figures",
+                subcategory="{fig}",
+                caption=f"../report/{kind}.rst",
+            )
+        )
         for key, path in files.items()
     }
 
@@ -70,14 +78,18 @@ for _kind, _what in PLOTS.items():
             f"{LOGS}/figures/{{fig}}_{{slug}}.log",
         wildcard_constraints:
             fig="|".join(f for f, e in CATALOGUE.items() if e.kind == _kind) or "^$",
+        localrule: True
+        conda:
+            CONDA
         params:
             shown=lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
             scenes=SCENES,
-            exposure={s: config["scene_settings"][s].get("exposure", 0.0) for s in SCENES},
+            exposure={
+                s: config["scene_settings"][s].get("exposure", 0.0) for s in SCENES
+            },
             groundtruths=GROUNDTRUTHS,
             material_ids=MATERIAL_IDS,
         message:
             f"Plot {{wildcards.fig}}: {_what}"
-        localrule: True
         script:
             "../scripts/plot.py"

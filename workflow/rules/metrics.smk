@@ -29,6 +29,8 @@ rule measure:
         f"{LOGS}/tables/{{fig}}_{{slug}}.log",
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
+    conda:
+        CONDA
     params:
         rows=lambda w: measured_rows(w.fig),
         summarise=True,
@@ -53,6 +55,8 @@ rule validate:
         tex=f"{FIGURES}/validation.tex",
     log:
         f"{LOGS}/tables/validation.log",
+    conda:
+        CONDA
     params:
         rows=measured_rows("validation"),
         summarise=False,

@@ -21,6 +21,8 @@ rule groundtruth:
         f"{LOGS}/groundtruth/{{scene}}/{{kind}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
+    conda:
+        CONDA
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
@@ -47,11 +49,15 @@ rule render:
         f"{LOGS}/renders/{{scene}}/seed{{seed}}/{{series}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/renders/{{scene}}/seed{{seed}}/{{series}}.tsv"
+    conda:
+        CONDA
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
         config=lambda w: " ".join(catalogue.cli_arguments(w.series, BUDGET)),
-        out=lambda w, output: output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}",
+        out=lambda w, output: (
+            output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}"
+        ),
         spp=BUDGET["spp"],
         resolution=BUDGET["resolution"],
         max_depth=BUDGET["max_depth"],

@@ -14,6 +14,8 @@ rule material_ids:
         f"{RESULTS}/scenes/{{scene}}/material_ids.npy",
     log:
         f"{LOGS}/scenes/{{scene}}/material_ids.log",
+    conda:
+        CONDA
     threads: 1
     params:
         resolution=BUDGET["resolution"],

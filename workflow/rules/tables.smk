@@ -26,6 +26,8 @@ rule table01:
         tex=f"{FIGURES}/table01_materials.tex",
     log:
         f"{LOGS}/tables/table01_materials.log",
+    conda:
+        CONDA
     message:
         "Table 1: the materials of the package's data/materials.yaml"
     script:

@@ -11,10 +11,10 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 # Dr.Jit's default thread pool: with 1 thread, loading the statue's sky.exr deadlocks.
 set_variant(snakemake.params.variant)
-from localbalance.cli import load_scene, resolution  # noqa: E402  (after set_variant)
+from localbalance.scene import load_scene, parse_resolution  # noqa: E402  (after set_variant)
 from localbalance.matid import material_id_map  # noqa: E402
 
-size = resolution(str(snakemake.params.resolution))  # the renders' own reading of R | WxH
+size = parse_resolution(snakemake.params.resolution)  # the renders' own reading of R | WxH
 ids = material_id_map(load_scene(snakemake.input.scene, size))
 with atomic_path(snakemake.output[0]) as tmp:
     np.save(tmp, ids)

@@ -1,0 +1,110 @@
+"""The catalogue (render names, seeds, figures) and the content stamps, as pure functions."""
+
+import os
+from pathlib import Path
+
+import pytest
+import yaml
+
+from localbalance import catalogue, provenance
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+
+
+def config_for(budget, **changes):
+    return {**CONFIG, "budget": budget, **changes}
+
+
+@pytest.mark.parametrize("name", ["s2-none", "s3-none", "s2-global-M32-K8", "s2-direct-M128-K16",
+                                  "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32"])
+def test_names_round_trip(name):
+    assert str(catalogue.parse(name)) == name
+
+
+@pytest.mark.parametrize("name", ["s4-none", "s2-none-K1", "s2-global", "s2-global-K8", "x", "s2-none-M8"])
+def test_bad_names_name_the_grammar(name):
+    with pytest.raises(ValueError, match="does not match"):
+        catalogue.parse(name)
+
+
+def test_series_reference_and_folders():
+    r = catalogue.parse("s2-global-M32-K8-a0.3")
+    assert (r.series, r.reference, r.K, r.alpha0) == ("s2-global-M32-a0.3", "s2-none", 8, 0.3)
+    assert catalogue.render_folder("R", "box", 2, "s2-global-M32-K8") == "R/renders/box/seed2/s2-global-M32/K8"
+    assert catalogue.render_folder("R", "box", 2, "s2-none") == "R/renders/box/seed2/s2-none"
+
+
+def test_cli_arguments_render_every_k_of_the_budget():
+    budget = CONFIG["budgets"]["default"]
+    args = catalogue.cli_arguments("s2-global-M32-a0.1", budget)
+    ks = args[args.index("--iterations") + 1]
+    assert ks == ",".join(map(str, sorted(set(budget["iterations"]) | set(budget["shown_iterations"]))))
+    assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "32"
+    three = catalogue.cli_arguments("s3-none", budget)
+    assert "--alpha0" not in three and three[:4] == ["--strategies", "3", "--learning", "none"]
+
+
+def test_headline_renders_have_every_seed():
+    budget = {**CONFIG["budgets"]["default"], "seeds": {"render": [1, 2, 3], "render_others": 1}}
+    M = catalogue.shown_learn_spp(budget, "statue")
+    assert catalogue.seeds(budget, "statue", "s2-none") == [1, 2, 3]
+    assert catalogue.seeds(budget, "statue", f"s2-global-M{M}-K8") == [1, 2, 3]
+    assert catalogue.seeds(budget, "statue", "s2-global-M32-K8") == [1]
+    assert catalogue.seeds(budget, "statue", f"s2-global-M{M}-K8-a0.1") == [1]
+
+
+def test_figures_follow_the_config():
+    figs = catalogue.figures(config_for("smoke"))
+    assert sorted(figs) == [f"fig{n:02d}" for n in range(1, 15)]
+    assert figs["fig06"].stem == "fig06_renders_cornell_box" and figs["fig06"].kind == "comparison"
+    assert figs["fig10"].stem == "fig10_bathroom_three_strategies"
+    rows = figs["fig06"].rows()
+    assert rows[0] == ("cornell-box", "s2-none") and len(rows) == 1 + 2 * 2
+    # a scene left out drops its figures; a new scene needs only its settings entry
+    only = catalogue.figures(config_for("smoke", scenes=["statue"], convergence_scene="statue"))
+    assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
+    new = config_for("smoke", scenes=["statue", "kitchen"], convergence_scene="statue",
+                     scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig15"}})
+    assert catalogue.figures(new)["fig15"].stem == "fig15_efficiency_kitchen"
+
+
+def test_series_jobs_cover_every_render_once():
+    config = config_for("default")
+    jobs = catalogue.series(config)
+    assert len(jobs) == len(set(jobs))
+    assert {(s, seed, catalogue.parse(n).series) for s, seed, n in catalogue.renders(config)} == set(jobs)
+
+
+def test_budget_check_is_configurations_own():
+    bad = {**CONFIG["budgets"]["smoke"], "spp": 8}
+    with pytest.raises(ValueError, match="budgets.smoke: the total budget N = 8 must be at least the learning budget"):
+        catalogue.check_budget("smoke", bad)
+    for name, budget in CONFIG["budgets"].items():
+        catalogue.check_budget(name, budget)
+
+
+def test_default_budget_keeps_the_learning_to_a_quarter():
+    budget = CONFIG["budgets"]["default"]
+    M = catalogue.shown_learn_spp(budget, "cornell-box")
+    assert M == 128 and 128 in budget["learn_spp"] and 32 in budget["learn_spp"]
+    assert max(budget["learn_spp"]) * max(budget["iterations"]) <= budget["spp"] / 4
+    assert len(budget["seeds"]["render"]) >= 3 and len(CONFIG["budgets"]["smoke"]["seeds"]["render"]) == 1
+
+
+def test_closure_follows_relative_absolute_and_function_level_imports():
+    assert set(provenance.closure("cli")) >= {"cli", "render", "integrator", "passes", "learning", "scene"}
+    assert "integrator" not in provenance.closure(ROOT / "workflow/scripts/material_ids.py")
+    assert {"figures", "analysis"} <= set(provenance.closure(ROOT / "workflow/scripts/plot.py"))
+    assert "render" not in provenance.closure(ROOT / "workflow/scripts/plot.py")
+
+
+def test_stamps_change_only_with_content(tmp_path):
+    first = provenance.stamps(tmp_path, "metrics")
+    assert [Path(p).name for p in first] == ["metrics.sha256"]
+    os.utime(first[0], (1, 1))
+    provenance.stamps(tmp_path, "metrics")
+    assert os.stat(first[0]).st_mtime == 1      # unchanged content: untouched
+    Path(first[0]).write_text("stale")
+    provenance.stamps(tmp_path, "metrics")
+    assert os.stat(first[0]).st_mtime > 1 and Path(first[0]).read_text() != "stale"
