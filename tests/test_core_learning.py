@@ -148,3 +148,29 @@ def test_three_strategies_hessian_positive_definite_and_weights_in_region(cornel
     det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
     assert signal.sum() > P // 2
     assert np.all(det[signal] > 0) and np.all(H[signal, 0, 0] + H[signal, 1, 1] > 0)
+
+
+def test_step_minimises_its_quadratic_model_over_the_region():
+    """newton_three's default step: the minimum of ∇V·d + ½ dᵀHd over the region, against a
+    fine grid of the region, for random positive-definite H (ill-conditioned ones included)."""
+    rng = np.random.default_rng(3)
+    n = 400
+    A = rng.normal(size=(n, 2, 2)) * np.array([1.0, 1e-3])[None, :, None] ** rng.integers(0, 2, (n, 1, 1))
+    H = A @ A.transpose(0, 2, 1) + 1e-6 * np.eye(2)
+    grad = rng.normal(size=(n, 2))
+    x0 = learning.project_weights(rng.dirichlet((1, 1, 1), n))[:, :2]
+    sums = {"F2d1": grad[:, 0], "F2d2": grad[:, 1], "F2d1d1": H[:, 0, 0] / 2,
+            "F2d1d2": H[:, 0, 1] / 2, "F2d2d2": H[:, 1, 1] / 2}        # M = 1
+    w0 = np.concatenate([x0, 1 - x0.sum(axis=1, keepdims=True)], axis=1)
+    out = learning.newton_three(w0, sums, 1)[:, :2]
+    a, b = np.meshgrid(np.linspace(0.1, 0.8, 281), np.linspace(0.1, 0.8, 281))
+    grid = np.stack([a.ravel(), b.ravel()], axis=1)
+    grid = grid[grid.sum(axis=1) <= 0.9 + 1e-12]
+
+    def q(x, i):
+        d = x - x0[i]
+        return d @ grad[i] + 0.5 * np.einsum("...i,ij,...j->...", d, H[i], d)
+
+    for i in range(n):
+        assert q(out[i], i) <= q(grid, i).min() + 1e-9 * (1 + abs(q(grid, i).min()))
+    assert np.all(out >= 0.1 - 1e-12) and np.all(out.sum(axis=1) <= 0.9 + 1e-12)

@@ -334,12 +334,13 @@ def test_three_strategy_newton_reaches_each_pixels_brute_force_minimum(cornell):
     replicates; tolerance 4σ of the learned weights, half the replicates' argmin spread, half a
     grid step), as the two-strategy test of test_core_learning.py asks of 95 % of lit pixels.
 
-    Caught: the gradient's sign flipped in newton_three (weights run away from the minimum).
-    At the time of writing it also fails without a bug: with f concentrated on the light's
-    directions, d₁ and d₂ are nearly collinear and H nearly singular, the step overshoots
-    along the valley of V, and the Euclidean projection onto the region then gives up w_L
-    (learned (0.1, 0.8, 0.1) where the brute-force argmin is (0.8, 0.1, 0.1)). Minimising the
-    quadratic model over the region instead of projecting its unconstrained minimum passes."""
+    Caught: the gradient's sign flipped in newton_three (weights run away from the minimum), and
+    the Euclidean projection of the step's free minimum (method.md §2 as written, region=
+    "project"): with f concentrated on the light's directions, d₁ and d₂ are nearly collinear
+    and H nearly singular, the step overshoots along the valley of V, and the projection gives
+    up w_L (learned (0.1, 0.8, 0.1) where the argmin is (0.8, 0.1, 0.1); 148 of 200 pixels far,
+    median V 10.6 times the minimum). Minimising the step's quadratic model over the region
+    (the default) finds it."""
     step = 0.1
     ticks = np.round(np.arange(0.1, 0.8001, step), 3)
     grid = np.array([(l, bb, 1 - l - bb) for l in ticks for bb in ticks if 1 - l - bb >= 0.1 - 1e-9])

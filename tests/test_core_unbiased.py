@@ -59,6 +59,18 @@ def test_fixed_weights_match_path(scenes, truth, scene_name, depth, strategies):
 
 
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
+def test_bsdf_sampling_only_at_deeper_vertices_matches_path(scenes, truth, scene_name):
+    """``next_event`` off (the indirect Cornell box's experiment): deeper vertices by BSDF
+    sampling alone, still unbiased."""
+    config = render.Configuration(weights0=(0.3, 0.7), spp=4096, max_depth=6, seed=13)
+    integrator = render.make_integrator(config, next_event=False)
+    stats = render.run(scenes[scene_name], config, progress=False, integrator=integrator).stats
+    assert abs(z_score(stats, truth[scene_name, 6])) < Z_MAX
+    with_nee = render.run(scenes[scene_name], config, progress=False).stats
+    assert stats["variance"] != with_nee["variance"], "the flag changes the estimator"
+
+
+@pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("mode", ["direct", "global"])
 def test_learned_weights_match_path(scenes, truth, scene_name, mode):
     config = render.Configuration(learning=mode, iterations=3, learn_spp=64, spp=2048, max_depth=6, seed=11)

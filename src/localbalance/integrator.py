@@ -47,7 +47,11 @@ class LocalBalanceIntegrator(ADIntegrator):
          strategies use 1/3 each. Per-pixel weights come from ``set_weights``. (Default: 0.5)
      * - max_wavefront
        - |int|
-       - Most samples in one pass, so that memory does not grow with spp. (Default: 2^22)
+       - Most samples in one pass, so that memory does not grow with spp. (Default: 2^21)
+     * - next_event
+       - |bool|
+       - Deeper vertices sample the emitters too (next-event estimation, combined with
+         BSDF sampling by the balance heuristic); false: BSDF sampling only. (Default: true)
 
     Only the primary hit uses the per-pixel weights; deeper vertices use one fixed
     strategy shared by every configuration, so that configurations differ only where
@@ -60,7 +64,8 @@ class LocalBalanceIntegrator(ADIntegrator):
         if count not in STRATEGIES:
             raise ValueError(f"strategies: must be 2 or 3, got {count}")
         self.strategies = STRATEGIES[count]
-        self.max_wavefront = props.get("max_wavefront", 1 << 22)
+        self.max_wavefront = props.get("max_wavefront", 1 << 21)
+        self.next_event = props.get("next_event", True)
         alpha = props.get("alpha", 0.5)
         self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
         self.weights: np.ndarray | None = None
@@ -225,7 +230,8 @@ class LocalBalanceIntegrator(ADIntegrator):
         """Radiance leaving ``si`` (the vertex after x) towards x, without its emission.
 
         Mitsuba's path tracer from vertex 2 on: next-event estimation and BSDF sampling,
-        combined by the balance heuristic, Russian roulette from ``rr_depth``.
+        combined by the balance heuristic (BSDF sampling alone without ``next_event``),
+        Russian roulette from ``rr_depth``.
         """
         ctx = mi.BSDFContext()
         L = mi.Spectrum(0.0)
@@ -238,7 +244,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             bsdf = si.bsdf()
 
             # ------------------- Emitter sampling
-            active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
+            active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth) & self.next_event
             ds, em_weight = scene.sample_emitter_direction(si, sampler.next_2d(), True, active_em)
             active_em &= ds.pdf != 0.0
             f_em, p_B_em = bsdf.eval_pdf(ctx, si, si.to_local(ds.d), active_em)
@@ -250,8 +256,8 @@ class LocalBalanceIntegrator(ADIntegrator):
             bs_delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta)
             si_next = scene.ray_intersect(si.spawn_ray(si.to_world(bs.wo)), active_next)
             ds = mi.DirectionSample3f(scene, si_next, si)
-            p_L_next = scene.pdf_emitter_direction(si, ds, active_next & ~bs_delta)
-            mis_bs = dr.select(bs_delta, 1.0, mis_weight(bs.pdf, p_L_next))
+            p_L_next = scene.pdf_emitter_direction(si, ds, active_next & ~bs_delta & self.next_event)
+            mis_bs = dr.select(bs_delta | (not self.next_event), 1.0, mis_weight(bs.pdf, p_L_next))
             β *= bs_weight
             L += dr.select(active_next, β * mis_bs * ds.emitter.eval(si_next, active_next), 0.0)
 

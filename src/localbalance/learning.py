@@ -57,22 +57,67 @@ def gradient_hessian(sums: dict[str, np.ndarray], M: int) -> tuple[np.ndarray, n
     return grad, H
 
 
-def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
-    """One 2-D Newton step on (w_L, w_B), then projection onto {w ≥ 0.1, Σ w = 1}.
+def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M: int,
+                 region: str = "model") -> np.ndarray:
+    """One 2-D Newton step on (w_L, w_B), kept in the region {w ≥ 0.1, Σ w = 1}.
 
     The step is taken only where the Hessian is positive definite (det > 0, trace > 0).
+    ``region="model"``: the minimum of the step's quadratic model over the region (where
+    the model's minimum lies outside it, on the nearest edge in H's metric).
+    ``region="project"``: the model's minimum, then the Euclidean projection onto the
+    region, as method.md §2 writes it. They agree where the minimum is inside; on the
+    boundary, where direct lighting puts every pixel's optimum (w_U = 0.1), a nearly
+    singular H makes the projection give up the light weight (tests/test_core_review.py
+    measures it), so the model's minimum is the default.
     """
     grad, H = gradient_hessian(sums, M)
     det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
     trace = H[:, 0, 0] + H[:, 1, 1]
     informed = (det > 0) & (trace > 0) & np.all(np.isfinite(grad), axis=1)
     safe_det = np.where(informed, det, 1.0)
+    x0 = weights[:, :2].astype(np.float64)
     # H⁻¹ ∇V for a symmetric 2×2 H
     step = np.stack([H[:, 1, 1] * grad[:, 0] - H[:, 0, 1] * grad[:, 1],
                      H[:, 0, 0] * grad[:, 1] - H[:, 0, 1] * grad[:, 0]], axis=1) / safe_det[:, None]
-    ab = weights[:, :2].astype(np.float64) - np.where(informed[:, None], step, 0.0)
+    ab = x0 - np.where(informed[:, None], step, 0.0)
+    if region == "model":
+        ab = minimise_in_region(x0, grad, np.where(informed[:, None, None], H, np.eye(2)), ab)
+    elif region != "project":
+        raise ValueError(f"region: must be 'model' or 'project', got {region!r}")
     stepped = np.concatenate([ab, 1 - ab.sum(axis=1, keepdims=True)], axis=1)
     return np.where(informed[:, None], project_weights(stepped), weights)
+
+
+def minimise_in_region(x0: np.ndarray, grad: np.ndarray, H: np.ndarray, x_free: np.ndarray,
+                       w_min: float = W_MIN) -> np.ndarray:
+    """Per row, the minimum over the region (a triangle in (w_L, w_B)) of the convex quadratic
+    q(x) = ∇V·(x − x0) + ½ (x − x0)ᵀ H (x − x0), whose free minimum is ``x_free``.
+
+    The free minimum where it lies inside; else the best point of the three edges, each
+    the 1-D minimum of q along the edge clamped to it.
+    """
+    hi = 1.0 - 2.0 * w_min
+    corners = np.array([[w_min, w_min], [hi, w_min], [w_min, hi]])
+
+    def q(x):
+        d = x - x0
+        return np.einsum("pi,pi->p", grad, d) + 0.5 * np.einsum("pi,pij,pj->p", d, H, d)
+
+    best, best_q = x_free, np.full(len(x0), np.inf)
+    inside = (x_free >= w_min - 1e-12).all(axis=1) & (x_free.sum(axis=1) <= 1.0 - w_min + 1e-12)
+    best_q = np.where(inside, q(x_free), best_q)
+    for i in range(3):
+        a, b = corners[i], corners[(i + 1) % 3]
+        e = b - a
+        slope = np.einsum("pi,i->p", grad + np.einsum("pij,pj->pi", H, a - x0), e)
+        curvature = np.einsum("i,pij,j->p", e, H, e)
+        t = np.clip(np.divide(-slope, curvature, out=np.zeros_like(slope), where=curvature > 0), 0.0, 1.0)
+        x = a + t[:, None] * e
+        qx = q(x)
+        better = ~inside & (qx < best_q)
+        best = np.where(better[:, None], x, best)
+        best_q = np.where(better, qx, best_q)
+    return best
 
 
 def project_weights(w: np.ndarray, w_min: float = W_MIN) -> np.ndarray:

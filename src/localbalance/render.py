@@ -8,7 +8,7 @@ image and their variances are pooled by sample count.
 
 from __future__ import annotations
 
-import sys
+import contextlib
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -19,6 +19,7 @@ import numpy as np
 
 from . import learning, metrics
 from .outputs import Result
+from .progress import Progress
 from .integrator import LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator
 from .passes import PAIR, accumulate, sample_pixels
 
@@ -95,29 +96,6 @@ class Configuration:
             raise ConfigError("weights0", str(e)) from None
 
 
-class Progress:
-    """Passes done, samples per second and time left, on a terminal only."""
-
-    def __init__(self, total_samples: int, stream=sys.stderr):
-        self.total, self.done, self.start = total_samples, 0, time.perf_counter()
-        self.stream = stream if stream is not None and stream.isatty() else None
-        self.passes = 0
-
-    def update(self, samples: int) -> None:
-        self.done += samples
-        self.passes += 1
-        if self.stream is None:
-            return
-        elapsed = time.perf_counter() - self.start
-        rate = self.done / elapsed if elapsed > 0 else 0.0
-        left = (self.total - self.done) / rate if rate > 0 else float("inf")
-        self.stream.write(f"\r  pass {self.passes}: {100 * self.done / self.total:5.1f} %, "
-                          f"{rate / 1e6:6.2f} M samples/s, {left:6.1f} s left ")
-        if self.done >= self.total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-
 def film_size(scene: mi.Scene) -> tuple[int, int]:
     """(width, height) of the scene's first sensor."""
     w, h = scene.sensors()[0].film().crop_size()
@@ -155,12 +133,14 @@ def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple
                   strategies=strategies, stats=stats)
 
 
-def make_integrator(config: Configuration, cls=LocalBalanceIntegrator) -> LocalBalanceIntegrator:
+def make_integrator(config: Configuration, cls=LocalBalanceIntegrator, **parameters) -> LocalBalanceIntegrator:
     """The integrator (``cls``, a LocalBalanceIntegrator) of a configuration's max_depth
-    and strategy count."""
+    and strategy count, with further plugin ``parameters`` (e.g. ``next_event=False``)."""
     props = mi.Properties()
     props["max_depth"] = config.max_depth
     props["strategies"] = config.strategies
+    for name, value in parameters.items():
+        props[name] = value
     return cls(props)
 
 
@@ -202,46 +182,46 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
         passes(mode, weights)(0xFFFFFFFF, PAIR)
     time_compile = time.perf_counter() - t0
 
-    meter = Progress((ks[-1] * M + sum(config.spp - k * M for k in ks)) * P) if progress else None
     history, learned, counts_learned = [weights], [], []
     time_learn, results = 0.0, []
-
-    for k in range(ks[-1] + 1):
-        if k in ks:
-            # ------------------- Render the rest of the budget with the weights of K = k
+    total = (ks[-1] * M + sum(config.spp - k * M for k in ks)) * P
+    with Progress(total) if progress else contextlib.nullcontext() as meter:
+        for k in range(ks[-1] + 1):
+            if k in ks:
+                # ------------------- Render the rest of the budget with the weights of K = k
+                t0 = time.perf_counter()
+                N_render = config.spp - k * M
+                phases = list(learned) if config.learning_in_image else []
+                counts = list(counts_learned) if config.learning_in_image else []
+                if N_render > 0:
+                    phases.append(accumulate(passes("none", weights), N_render, P, config.max_wavefront,
+                                             config.seed, phase=0, progress=meter))
+                    counts.append(N_render)
+                dr.sync_thread()
+                time_render = time.perf_counter() - t0
+                if not counts or sum(counts) < 4:
+                    raise ConfigError("spp", "fewer than 4 samples per pixel are left for the image; keep the "
+                                             "learning samples in it or raise spp above iterations x learn_spp")
+                results.append(measure(
+                    phases, counts, config.spp, time_learn + time_render, (width, height),
+                    STRATEGIES[config.strategies], weights, history,
+                    time_learn_s=time_learn, time_render_s=time_render, time_compile_s=time_compile,
+                    learn_spp=M, iterations=k, learning=config.learning,
+                    learning_in_image=config.learning_in_image,
+                    alpha0=float(config.initial_weights[1]), weights0=list(map(float, config.initial_weights)),
+                    max_depth=config.max_depth, seed=config.seed, pixel_jitter=config.pixel_jitter))
+            if k == ks[-1]:
+                break
+            # ----------------------- Learning iteration k + 1: M samples, one Newton step
             t0 = time.perf_counter()
-            N_render = config.spp - k * M
-            phases = list(learned) if config.learning_in_image else []
-            counts = list(counts_learned) if config.learning_in_image else []
-            if N_render > 0:
-                phases.append(accumulate(passes("none", weights), N_render, P, config.max_wavefront,
-                                         config.seed, phase=0, progress=meter))
-                counts.append(N_render)
+            sums = accumulate(passes(config.learning, weights), M, P, config.max_wavefront,
+                              config.seed, phase=1 + k, progress=meter)
+            weights = learning.newton_step(weights, sums, M).astype(np.float32)
             dr.sync_thread()
-            time_render = time.perf_counter() - t0
-            if not counts or sum(counts) < 4:
-                raise ConfigError("spp", "fewer than 4 samples per pixel are left for the image; keep the "
-                                         "learning samples in it or raise spp above iterations x learn_spp")
-            results.append(measure(
-                phases, counts, config.spp, time_learn + time_render, (width, height),
-                STRATEGIES[config.strategies], weights, history,
-                time_learn_s=time_learn, time_render_s=time_render, time_compile_s=time_compile,
-                learn_spp=M, iterations=k, learning=config.learning,
-                learning_in_image=config.learning_in_image,
-                alpha0=float(config.initial_weights[1]), weights0=list(map(float, config.initial_weights)),
-                max_depth=config.max_depth, seed=config.seed, pixel_jitter=config.pixel_jitter))
-        if k == ks[-1]:
-            break
-        # ----------------------- Learning iteration k + 1: M samples, one Newton step
-        t0 = time.perf_counter()
-        sums = accumulate(passes(config.learning, weights), M, P, config.max_wavefront,
-                          config.seed, phase=1 + k, progress=meter)
-        weights = learning.newton_step(weights, sums, M).astype(np.float32)
-        dr.sync_thread()
-        time_learn += time.perf_counter() - t0
-        history.append(weights)
-        learned.append(sums)
-        counts_learned.append(M)
+            time_learn += time.perf_counter() - t0
+            history.append(weights)
+            learned.append(sums)
+            counts_learned.append(M)
     return results
 
 
@@ -263,8 +243,8 @@ def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
 
     pass_fn(0xFFFFFFFF, PAIR)
     t0 = time.perf_counter()
-    sums = accumulate(pass_fn, spp, P, max_wavefront, seed, phase=0,
-                      progress=Progress(spp * P) if progress else None)
+    with Progress(spp * P) if progress else contextlib.nullcontext() as meter:
+        sums = accumulate(pass_fn, spp, P, max_wavefront, seed, phase=0, progress=meter)
     dr.sync_thread()
     T = time.perf_counter() - t0
     return measure([sums], [spp], spp, T, (width, height), max_depth=max_depth, seed=seed,

@@ -1,6 +1,7 @@
 # Configuration checks, paths and input functions shared by every rule file. What is
 # rendered and drawn (render names, seeds, the figure catalogue) is localbalance.catalogue.
 
+import os
 import shlex
 import sys
 
@@ -36,7 +37,11 @@ else:
     LOCALBALANCE = f"{shlex.quote(sys.executable)} -m localbalance"
 STAMPS = ".snakemake/localbalance-stamps"
 SCRIPTS = f"{workflow.current_basedir}/../scripts"
-MATERIALS = str(DEFAULT_PATH)  # Table 1, package data
+# Table 1, package data: relative to the working directory where the package lies in it
+# (an editable install), so that the input's name does not depend on where the tree is
+MATERIALS = str(DEFAULT_PATH)
+if not os.path.relpath(MATERIALS).startswith(".."):
+    MATERIALS = os.path.relpath(MATERIALS)
 
 
 def code(*entries):

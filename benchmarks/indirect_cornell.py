@@ -1,0 +1,95 @@
+"""Why the rebuilt indirect Cornell box gains less than the supplemental's: one change at a time.
+
+Global learning's ε_rel per sample, 1/(V·N) with eq. 2's V, over the reference (α = 0.5) of
+the same seed, mean ± standard error over seeds, for the scene as built and with one thing
+changed: deeper vertices without next-event estimation (BSDF sampling only), or the light's
+area scaled (its radiance scaled inversely, so that its power stays). Prints a JSON report.
+
+    python benchmarks/indirect_cornell.py [--resolution 64] [--spp 2048] [--learn-spp 128]
+        [--iterations 8] [--seeds 1 2] [--max-depth 6]
+"""
+
+import argparse
+import json
+import os
+import re
+import statistics
+import sys
+import tempfile
+
+import localbalance  # noqa: F401  (sets up the CPU backend)
+from localbalance.backend import set_variant
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENE = os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml")
+
+
+def scaled_light(text: str, area: float) -> str:
+    """The scene XML with the emitter's rectangle scaled by ``area`` and its radiance by 1/area."""
+    shape = re.search(r'<shape type="rectangle"[^>]*>(?:(?!</shape>).)*<emitter.*?</shape>', text, re.S)
+    block = shape.group(0)
+    m = re.search(r'<matrix value="([^"]+)"', block)
+    v = [float(x) for x in m.group(1).split()]
+    s = area ** 0.5
+    for row in range(3):          # scale the rectangle's two local axes (columns 0 and 1)
+        v[4 * row] *= s
+        v[4 * row + 1] *= s
+    block2 = block.replace(m.group(0), '<matrix value="' + " ".join(f"{x:g}" for x in v) + '"')
+    r = re.search(r'<rgb name="radiance" value="([^"]+)"', block2)
+    rad = ", ".join(f"{float(x) / area:g}" for x in r.group(1).split(","))
+    block2 = block2.replace(r.group(0), f'<rgb name="radiance" value="{rad}"')
+    return text.replace(block, block2)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--resolution", type=int, default=64)
+    p.add_argument("--spp", type=int, default=2048)
+    p.add_argument("--learn-spp", type=int, default=128)
+    p.add_argument("--iterations", type=int, default=8)
+    p.add_argument("--max-depth", type=int, default=6)
+    p.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--variant", default="auto")
+    args = p.parse_args()
+    set_variant(args.variant)
+    import mitsuba as mi
+
+    from localbalance import render
+    from localbalance.scene import load_scene
+
+    text = open(SCENE, encoding="utf-8").read()
+    cases = {"as built": (text, True), "deeper vertices: BSDF sampling only": (text, False)}
+    for area in (0.25, 4.0):
+        cases[f"light area x{area:g}"] = (scaled_light(text, area), True)
+    size = (args.resolution, args.resolution)
+    report = {"resolution": args.resolution, "spp": args.spp, "learn_spp": args.learn_spp,
+              "iterations": args.iterations, "max_depth": args.max_depth, "seeds": args.seeds,
+              "variant": mi.variant(), "cases": {}}
+    for name, (xml, next_event) in cases.items():
+        with tempfile.NamedTemporaryFile("w", suffix=".xml", delete=False) as f:  # no assets
+            f.write(xml)
+        try:
+            scene = load_scene(f.name, size)
+        finally:
+            os.remove(f.name)
+        gains, V_ref = [], []
+        for seed in args.seeds:
+            stats = {}
+            for learning in ("none", "global"):
+                config = render.Configuration(learning=learning, spp=args.spp, max_depth=args.max_depth,
+                                              seed=seed, iterations=args.iterations if learning != "none" else 0,
+                                              learn_spp=args.learn_spp if learning != "none" else 0)
+                integrator = render.make_integrator(config, next_event=next_event)
+                stats[learning] = render.run(scene, config, progress=False, integrator=integrator).stats
+            gains.append(stats["global"]["efficiency_per_sample"] / stats["none"]["efficiency_per_sample"])
+            V_ref.append(stats["none"]["variance"])
+        se = statistics.stdev(gains) / len(gains) ** 0.5 if len(gains) > 1 else float("nan")
+        report["cases"][name] = {"epsilon_rel_per_sample": statistics.mean(gains), "se": se,
+                                 "V_reference": statistics.mean(V_ref)}
+        print(f"{name}: {statistics.mean(gains):.3f} ± {se:.3f}", file=sys.stderr)
+    json.dump(report, sys.stdout, indent=2)
+    print()
+
+
+if __name__ == "__main__":
+    main()
