@@ -254,7 +254,8 @@ RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `f
     "analysis": PLOTS | {"measure", "validate"},
     "tables": PLOTS | {"measure", "validate", "table01"},
     "matid": PLOTS | {"material_ids"},   # figures.py colours the material ids
-    "integrator": PLOTS | {"render", "groundtruth", "measure", "validate"},
+    # the renders, and what reads them (the colour map reads none)
+    "integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
 }
 
 
@@ -291,7 +292,7 @@ def test_failed_render_leaves_no_output(smoke):
     assert proc.returncode != 0
     assert not (smoke / target).exists()
     assert "Nothing to be done" in snakemake(smoke, "-n", "figures", "--config",
-                                             "profile=smoke").stdout
+                                             "budget=smoke").stdout
 
 
 def test_report_has_every_figure_and_table(smoke):
