@@ -194,6 +194,20 @@ def compare(ours: PixelMeans, ref: PixelMeans, tests: int) -> Comparison:
     return Comparison(t, tail, bound, np.sqrt(v), rate, ours, ref)
 
 
+def assert_agrees(ours: PixelMeans, ref: PixelMeans, tests: int, median: float, image: float,
+                  label: str = "") -> None:
+    """Every pixel and the image mean agree (Bonferroni over ``tests`` comparisons), and the
+    comparison resolves a bias of ``median`` of the value at its median pixel and of
+    ``image`` of the image mean (its power)."""
+    c = compare(ours, ref, tests)
+    z, se = c.image_z()
+    print(label, c.summary())
+    assert c.passes(), f"{label} {c.worst()}"
+    assert abs(z) < Z, f"{label} image mean {ours.mean.mean():.5f} vs path {ref.mean.mean():.5f} (z = {z:.2f})"
+    assert np.median(c.resolvable()) < median, f"{label} resolves {np.median(c.resolvable()):.3f} at the median pixel"
+    assert image * ref.mean.mean() > Z * se, f"{label} image-mean standard error {se:.2g}"
+
+
 @pytest.fixture(scope="module")
 def cornell():
     return load_cornell(SIZE)
@@ -223,13 +237,7 @@ def test_fixed_weights_match_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
     for seed, (S, w) in enumerate(FIXED):
         ours = run_replicates(cornell, R_OURS, 3000 + 100 * seed, strategies=S, weights0=w,
                               spp=SPP_OURS, max_depth=DEPTH)
-        c = compare(ours, cornell_path, tests)
-        z, se = c.image_z()
-        print(w, c.summary())
-        assert c.passes(), f"{w}: {c.worst()}"
-        assert abs(z) < Z, f"{w}: image mean {ours.mean.mean():.5f} vs path {cornell_path.mean.mean():.5f} (z = {z:.2f})"
-        assert np.median(c.resolvable()) < 0.35, f"{w}: resolves {np.median(c.resolvable()):.3f} at the median pixel"
-        assert 0.04 * cornell_path.mean.mean() > Z * se, f"{w}: image-mean standard error {se:.2g}"
+        assert_agrees(ours, cornell_path, tests, median=0.35, image=0.04, label=f"{w}:")
 
 
 # ------------------------------------------------ 2. three strategies: the Newton step
@@ -379,12 +387,7 @@ def test_three_strategy_learned_weights_match_mitsuba_path_pixel_by_pixel(cornel
     Power: a bias of 20 % of the value at the median pixel, 3 % of the image mean (asserted)."""
     ours = run_replicates(cornell, R_OURS, 7000, strategies=3, learning="global", iterations=2,
                           learn_spp=32, spp=128, max_depth=DEPTH)
-    c = compare(ours, cornell_path, P)
-    z, se = c.image_z()
-    print(c.summary())
-    assert c.passes(), c.worst()
-    assert abs(z) < Z, f"image mean z = {z:.2f}"
-    assert np.median(c.resolvable()) < 0.20 and 0.03 * cornell_path.mean.mean() > Z * se
+    assert_agrees(ours, cornell_path, P, median=0.20, image=0.03)
 
 
 # ------------------------------------------------ 3. direct learning beyond direct lighting
@@ -571,9 +574,4 @@ def test_thin_lens_matches_mitsuba_path_pixel_by_pixel():
     assert scene.sensors()[0].needs_aperture_sample()
     ref = path_replicates(scene, DEPTH, R_PATH, SPP_PATH, seed=5000)
     ours = run_replicates(scene, R_OURS, 6000, spp=SPP_OURS, max_depth=DEPTH)
-    c = compare(ours, ref, P)
-    z, se = c.image_z()
-    print(c.summary())
-    assert c.passes(), c.worst()
-    assert abs(z) < Z, f"image mean z = {z:.2f}"
-    assert np.median(c.resolvable()) < 0.35 and 0.04 * ref.mean.mean() > Z * se
+    assert_agrees(ours, ref, P, median=0.35, image=0.04)

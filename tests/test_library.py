@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from conftest import write_envmap
-from localbalance.scene import SceneError, load_scene
+from localbalance.scene import SceneLoadError, load_scene
 from localbalance.exr import read_rgb
 from localbalance.progress import Progress
 
@@ -135,7 +135,7 @@ def test_a_broken_scene_is_one_line_with_mitsubas_whole_message(tmp_path):
     assert len(lines) == 1, proc.stderr
     assert str(scene) in lines[0] and "unreferenced properties" in lines[0] and '"bogus2"' in lines[0]
     assert not out.exists()
-    with pytest.raises(SceneError, match="must be a <scene> with a sensor"):
+    with pytest.raises(SceneLoadError, match="must be a <scene> with a sensor"):
         bsdf = tmp_path / "bsdf.xml"
         bsdf.write_text('<bsdf version="3.0.0" type="diffuse"/>')
         load_scene(str(bsdf), None)

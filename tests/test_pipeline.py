@@ -164,6 +164,8 @@ BAD = {
     "M*K above N": ({"budgets": {"smoke": {"spp": 8}}}, ["budgets.smoke", "M*K", "spp"]),
     "misspelt key": ({"budgets": {"smoke": {"sampels": 4}}}, ["sampels", "not allowed"]),
     "misspelt top key": ({"exposur": {"statue": 1}}, ["exposur", "not allowed"]),
+    "alpha0 outside the clamp": ({"budgets": {"smoke": {"alpha0": [0.5, 0.95]}}},
+                                 ["budgets.smoke.alpha0", "0.95", "at least 0.1"]),
     "taken figure": ({"scene_settings": {"statue": {"curves": "fig02"}}}, ["statue", "fig02", "allowed"]),
 }
 

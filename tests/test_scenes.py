@@ -11,14 +11,16 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 import pytest
+import yaml
 
 from localbalance.exr import read_rgb
 from localbalance.materials import EMITTER_ID, MATERIAL_IDS, load_materials
 from localbalance.matid import SceneError, material_id_map, shape_index_map, validate_scene
+from localbalance.metrics import LUMINANCE
 
-SCENES_DIR = Path(__file__).parents[1] / "scenes"
-NAMES = ("cornell-box", "cornell-indirect", "statue", "bathroom")
-LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
+ROOT = Path(__file__).parents[1]
+SCENES_DIR = ROOT / "scenes"
+NAMES = tuple(yaml.safe_load((ROOT / "config/config.yaml").read_text())["scenes"])
 
 
 def scene_file(name: str) -> Path:

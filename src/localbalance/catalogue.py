@@ -18,7 +18,7 @@ import re
 from dataclasses import dataclass, field
 
 from .learning import check_budget as check_learning_budget
-from .learning import reference_weights
+from .learning import check_weights, reference_weights
 
 ALPHA_REF = reference_weights(2)[1]
 MODES = ("direct", "global")
@@ -91,13 +91,18 @@ def cli_arguments(series: str, budget: dict) -> list[str]:
 
 def check_budget(name: str, budget: dict) -> None:
     """ValueError naming the budget when its largest M·K exceeds its N (render.Configuration's
-    own check, for every render the budget asks for)."""
+    own check, for every render the budget asks for), or an α₀ lies outside the region."""
     M = max(budget["learn_spp"] + list(budget["shown_learn_spp"].values()))
     try:
         check_learning_budget(budget["spp"], M, max(series_iterations(budget)))
     except ValueError as e:
         raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= spp (lower learn_spp, "
                          f"shown_learn_spp or iterations, or raise spp)") from None
+    for alpha0 in budget.get("alpha0", ()):
+        try:
+            check_weights((1 - alpha0, alpha0))
+        except ValueError as e:
+            raise ValueError(f"budgets.{name}.alpha0: {alpha0:g}: {e}") from None
 
 
 def shown_learn_spp(budget: dict, scene: str) -> int:

@@ -11,7 +11,8 @@ import os
 import sys
 
 from . import backend
-from .scene import SceneError, load_scene, parse_resolution
+from .learning import W_MIN, reference_weights
+from .scene import SceneLoadError, load_scene, parse_resolution
 
 EXIT_USAGE = 2
 
@@ -113,9 +114,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "into --out with {K} replaced by K")
     r.add_argument("--learn-spp", type=non_negative_int, default=0, help="M, learning samples per pixel per iteration")
     start = r.add_mutually_exclusive_group()
-    start.add_argument("--alpha0", type=float, help="starting BRDF weight, two strategies, in [0.1, 0.9] (default 0.5)")
+    start.add_argument("--alpha0", type=float, help=f"starting BRDF weight, two strategies, in [{W_MIN:g}, "
+                                                    f"{1 - W_MIN:g}] (default {reference_weights(2)[1]:g})")
     start.add_argument("--weights0", type=weight_list,
-                       help="starting weights light,brdf[,uniform], each >= 0.1, summing to 1 (default: equal)")
+                       help=f"starting weights light,brdf[,uniform], each >= {W_MIN:g}, summing to 1 (default: equal)")
     r.add_argument("--spp", type=positive_int, default=64,
                    help="N, total samples per pixel, learning included; even (pairs share a camera ray)")
     r.add_argument("--exclude-learning-samples", action="store_true",
@@ -182,7 +184,7 @@ def _main(argv) -> None:
             results = [groundtruth(scene, args.spp, args.max_depth, args.seed)]
     except ConfigError as e:
         raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
-    except SceneError as e:
+    except SceneLoadError as e:
         raise UsageError(str(e)) from None
     outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-CLAMP = 0.1
+from .learning import W_MIN as CLAMP  # the learning's clamp, drawn hatched
+
 
 
 def weights_to_rgb(weights: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 
 
-class SceneError(ValueError):
+class SceneLoadError(ValueError):
     """A scene file that cannot be loaded, or a bad film size; the message says why."""
 
 
@@ -58,7 +58,7 @@ def load_scene(path: str, size: tuple[int, int] | None):
     import mitsuba as mi
 
     if not os.path.isfile(path):
-        raise SceneError(f"scene: no such file {path!r}")
+        raise SceneLoadError(f"scene: no such file {path!r}")
     config = mi.parser.ParserConfig(mi.variant())
     config.unused_parameters = mi.LogLevel.Debug   # a scene need not declare $resx/$resy
     params = {"resx": str(size[0]), "resy": str(size[1])} if size else {}
@@ -74,9 +74,9 @@ def load_scene(path: str, size: tuple[int, int] | None):
         scene = mi.parser.instantiate(config, state)
     except Exception as e:  # Mitsuba raises RuntimeError, its message often on several lines
         message = " ".join(line.strip() for line in str(e).splitlines() if line.strip()) or type(e).__name__
-        raise SceneError(f"scene: cannot load {path!r}: {message}") from None
+        raise SceneLoadError(f"scene: cannot load {path!r}: {message}") from None
     finally:
         mi.set_file_resolver(resolver)
     if not isinstance(scene, mi.Scene) or not scene.sensors():
-        raise SceneError(f"scene: {path!r} must be a <scene> with a sensor")
+        raise SceneLoadError(f"scene: {path!r} must be a <scene> with a sensor")
     return scene

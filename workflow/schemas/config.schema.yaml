@@ -62,9 +62,11 @@ $defs:
         description: iteration counts K of the columns of Figs. 6-10 (the supplemental's 1, 8, 16)
         $ref: "#/$defs/counts"
       alpha0:
-        description: initial BRDF weights of Fig. 11's convergence study (must include 0.5)
+        description: >-
+          initial BRDF weights of Fig. 11's convergence study (must include 0.5; each in
+          the learning's region, checked by localbalance.catalogue)
         type: array
-        items: {type: number, minimum: 0.1, maximum: 0.9}
+        items: {type: number}
         minItems: 1
         uniqueItems: true
         contains: {const: 0.5}
