@@ -8,7 +8,7 @@ import pytest
 
 from localbalance.analysis import (Render, efficiency_map, mean_weights, measure,
                                    relative_efficiency, z_score, z_threshold)
-from localbalance.outputs import Result, write
+from localbalance.outputs import Result, Stat, write
 from localbalance.metrics import LUMINANCE
 from localbalance.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
 
@@ -19,11 +19,11 @@ def make_render(path, luminance, variance, spp, time_s, learning="none"):
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    stats = {"variance": V, "variance_image": V, "time_s": time_s, "spp": spp, "spp_image": spp,
-             "efficiency": 1 / (V * time_s), "efficiency_per_sample": 1 / (V * spp),
-             "efficiency_image": 1 / (V * time_s), "efficiency_image_per_sample": 1 / (V * spp),
-             "learning": learning, "learn_spp": 0, "iterations": 0, "strategies": ["light", "brdf"],
-             "alpha0": 0.5, "seed": 1}
+    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
+             Stat.EFFICIENCY: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
+             Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
+             Stat.LEARNING: learning, Stat.M: 0, Stat.K: 0, Stat.STRATEGIES: ["light", "brdf"],
+             Stat.ALPHA0: 0.5, Stat.SEED: 1}
     rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()
     write([Result(rgb, var, var, np.zeros((4, 4, 0)), np.zeros((0, 4, 4, 0)), (), stats)], [str(path)])
     return Render(path)

@@ -15,14 +15,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from .metrics import luminance, standard_error_of_mean, variance_of_mean
-from .outputs import Render
+from .outputs import Render, Stat
 
 # ε_rel columns -> the stats key of their ε: eq. 2's V or the image's, timed or per sample
 EFFICIENCIES = {
-    "epsilon_rel": "efficiency",
-    "epsilon_rel_per_sample": "efficiency_per_sample",
-    "epsilon_rel_image": "efficiency_image",
-    "epsilon_rel_image_per_sample": "efficiency_image_per_sample",
+    "epsilon_rel": Stat.EFFICIENCY,
+    "epsilon_rel_per_sample": Stat.EFFICIENCY_PER_SAMPLE,
+    "epsilon_rel_image": Stat.EFFICIENCY_IMAGE,
+    "epsilon_rel_image_per_sample": Stat.EFFICIENCY_IMAGE_PER_SAMPLE,
 }
 
 
@@ -63,8 +63,8 @@ def efficiency_map(render: Render, reference: Render, image: bool = False) -> np
     def variance(r):
         return r.variance_image if image else r.variance
 
-    num = variance(reference) * float(reference.stats["time_s"])
-    den = variance(render) * float(render.stats["time_s"])
+    num = variance(reference) * float(reference.stats[Stat.T])
+    den = variance(render) * float(render.stats[Stat.T])
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = num / den
     ratio[(num <= 0) | (den <= 0) | ~np.isfinite(ratio)] = np.nan
@@ -83,17 +83,17 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
     s = render.stats
     z = z_score(render, groundtruth)
     return {
-        "strategies": len(s["strategies"]),
-        "learning": s["learning"],
-        "learn_spp": int(s["learn_spp"]),
-        "iterations": int(s["iterations"]),
-        "alpha0": s.get("alpha0"),
-        "seed": int(s["seed"]),
+        "strategies": len(s[Stat.STRATEGIES]),
+        "learning": s[Stat.LEARNING],
+        "learn_spp": int(s[Stat.M]),
+        "iterations": int(s[Stat.K]),
+        "alpha0": s.get(Stat.ALPHA0),
+        "seed": int(s[Stat.SEED]),
         "spp": render.spp,
-        "V": float(s["variance"]),
-        "V_image": float(s["variance_image"]),
-        "T": float(s["time_s"]),
-        "epsilon": float(s["efficiency"]),
+        "V": float(s[Stat.V]),
+        "V_image": float(s[Stat.V_IMAGE]),
+        "T": float(s[Stat.T]),
+        "epsilon": float(s[Stat.EFFICIENCY]),
         **{column: relative_efficiency(render, reference, column) for column in EFFICIENCIES},
         "z": z,
         "valid": bool(abs(z) < z_threshold(false_alarm_rate)),

@@ -35,6 +35,26 @@ V_EQ2, V_IMAGE = "Y", "image"          # the channels of variance.exr
 STRATEGY_CHANNELS = STRATEGIES[3]      # weights.exr's channels, a prefix of these
 
 
+class Stat:
+    """The keys of stats.json that the measurements read (render.measure writes them)."""
+
+    V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
+    V_IMAGE = "variance_image"          # the jittered image's per-sample V
+    T = "time_s"                        # learning + rendering, s (compilation apart)
+    N = "spp"                           # total samples per pixel, learning included
+    N_IMAGE = "spp_image"               # samples per pixel averaged into the image
+    EFFICIENCY = "efficiency"           # 1/(V·T)
+    EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
+    EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
+    EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
+    STRATEGIES = "strategies"           # their names, in the order of the weights
+    LEARNING = "learning"               # none, direct or global
+    M = "learn_spp"
+    K = "iterations"
+    ALPHA0 = "alpha0"
+    SEED = "seed"
+
+
 @dataclass
 class Result:
     """What a render produced, as written into its folder; arrays are per pixel, (H, W, ...)."""
@@ -134,4 +154,4 @@ class Render:
     @property
     def spp(self) -> int:
         """Samples per pixel in the image (N, less the learning samples if they were left out)."""
-        return int(self.stats["spp_image"])
+        return int(self.stats[Stat.N_IMAGE])

@@ -18,7 +18,7 @@ import mitsuba as mi
 import numpy as np
 
 from . import learning, metrics
-from .outputs import Result
+from .outputs import Result, Stat
 from .progress import Progress
 from .integrator import LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator
 from .passes import PAIR, accumulate, sample_pixels
@@ -112,17 +112,17 @@ def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple
     V_eq2, V_image = metrics.variances(phases, counts)
     V, V_img = float(V_eq2.mean()), float(V_image.mean())
     stats = {
-        "variance": V, "variance_image": V_img, "time_s": T, "spp": N, "spp_image": N_image,
-        "efficiency": metrics.efficiency(V, T), "efficiency_per_sample": metrics.efficiency(V, N),
-        "efficiency_image": metrics.efficiency(V_img, T),
-        "efficiency_image_per_sample": metrics.efficiency(V_img, N),
+        Stat.V: V, Stat.V_IMAGE: V_img, Stat.T: T, Stat.N: N, Stat.N_IMAGE: N_image,
+        Stat.EFFICIENCY: metrics.efficiency(V, T), Stat.EFFICIENCY_PER_SAMPLE: metrics.efficiency(V, N),
+        Stat.EFFICIENCY_IMAGE: metrics.efficiency(V_img, T),
+        Stat.EFFICIENCY_IMAGE_PER_SAMPLE: metrics.efficiency(V_img, N),
         "resolution": [width, height], "samples_per_camera_ray": PAIR,
         "samples_per_second": N * V_eq2.size / T if T > 0 else None,
         "mean_luminance": float(metrics.luminance(image).mean()),
         "standard_error": metrics.standard_error_of_mean(
             metrics.variance_of_mean(V_eq2, V_image), N_image),
         "invalid_samples": int(sum(p["invalid"].sum() for p in phases)),
-        "strategies": list(strategies), **stats,
+        Stat.STRATEGIES: list(strategies), **stats,
     }
     S = len(strategies)
     return Result(image=image.reshape(height, width, 3), variance=V_eq2.reshape(height, width),
