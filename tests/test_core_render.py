@@ -75,11 +75,24 @@ def test_cli_writes_every_output(tmp_path):
                 "samples_per_second", "invalid_samples", "variant", "seed", "mitsuba", "drjit"):
         assert key in stats, key
     assert stats["resolution"] == [12, 8] and stats["spp"] == 32 and stats["variant"] == "llvm_ad_rgb"
+    assert stats["pixel_jitter"] is True
     assert stats["efficiency"] == pytest.approx(1 / (stats["variance"] * stats["time_s"]))
     assert stats["efficiency_per_sample"] == pytest.approx(1 / (stats["variance"] * 32))
     assert stats["efficiency_image"] == pytest.approx(1 / (stats["variance_image"] * stats["time_s"]))
     assert stats["efficiency_image_per_sample"] == pytest.approx(1 / (stats["variance_image"] * 32))
     assert not [n for n in os.listdir(tmp_path) if "partial" in n]
+
+
+def test_cli_renders_several_k_from_one_learning_run_and_pixel_centres(tmp_path):
+    proc = run_cli("render", CORNELL, "--out", str(tmp_path / "K{K}"), "--learning", "global", "--iterations",
+                   "1,2", "--learn-spp", "8", "--spp", "32", "--resolution", "8", "--pixel-centres")
+    assert proc.returncode == 0, proc.stderr
+    stats = {k: json.loads((tmp_path / f"K{k}" / "stats.json").read_text()) for k in (1, 2)}
+    assert [stats[k]["iterations"] for k in (1, 2)] == [1, 2] and stats[1]["pixel_jitter"] is False
+    proc = run_cli("render", CORNELL, "--out", str(tmp_path / "one"), "--learning", "global", "--iterations",
+                   "1,2", "--learn-spp", "8", "--spp", "32")
+    assert proc.returncode == 2 and "--out" in proc.stderr and "{K}" in proc.stderr
+    assert not (tmp_path / "one").exists()
 
 
 def test_groundtruth_cli(tmp_path):

@@ -120,6 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"starting weights light,brdf[,uniform], each >= {W_MIN:g}, summing to 1 (default: equal)")
     r.add_argument("--spp", type=positive_int, default=64,
                    help="N, total samples per pixel, learning included; even (pairs share a camera ray)")
+    r.add_argument("--pixel-centres", action="store_true",
+                   help="trace every camera sample through its pixel's centre (and the lens centre): an "
+                        "aliased image whose variance is eq. 2's at one primary hit per pixel")
     r.add_argument("--exclude-learning-samples", action="store_true",
                    help="leave the learning samples out of the image (they still count in N and T)")
 
@@ -141,7 +144,8 @@ def _configuration(args):
         weights0 = (1 - args.alpha0, args.alpha0)
     return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
                          learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
-                         seed=args.seed, learning_in_image=not args.exclude_learning_samples)
+                         seed=args.seed, learning_in_image=not args.exclude_learning_samples,
+                         pixel_jitter=not args.pixel_centres)
 
 
 def _option(args, parameter: str) -> str:
