@@ -205,11 +205,12 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                 results.append(measure(
                     phases, counts, config.spp, time_learn + time_render, (width, height),
                     STRATEGIES[config.strategies], weights, history,
+                    **{Stat.M: M, Stat.K: k, Stat.LEARNING: config.learning, Stat.SEED: config.seed,
+                       Stat.ALPHA0: float(config.initial_weights[1])},
                     time_learn_s=time_learn, time_render_s=time_render, time_compile_s=time_compile,
-                    learn_spp=M, iterations=k, learning=config.learning,
                     learning_in_image=config.learning_in_image,
-                    alpha0=float(config.initial_weights[1]), weights0=list(map(float, config.initial_weights)),
-                    max_depth=config.max_depth, seed=config.seed, pixel_jitter=config.pixel_jitter))
+                    weights0=list(map(float, config.initial_weights)),
+                    max_depth=config.max_depth, pixel_jitter=config.pixel_jitter))
             if k == ks[-1]:
                 break
             # ----------------------- Learning iteration k + 1: M samples, one Newton step
