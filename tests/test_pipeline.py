@@ -20,15 +20,13 @@ from pathlib import Path
 import pytest
 import yaml
 
+from localbalance import catalogue
+
 ROOT = Path(__file__).resolve().parents[1]
 BUDGETS = ("smoke", "default", "paper")
-FIGURE_FILES = (
-    "fig01_scenes", "fig02_efficiency_cornell_box", "fig03_efficiency_statue",
-    "fig04_efficiency_cornell_indirect", "fig05_colormap", "fig06_renders_cornell_box",
-    "fig07_renders_statue", "fig08_renders_cornell_indirect", "fig09_renders_bathroom",
-    "fig10_bathroom_three_strategies", "fig11_convergence", "fig12_efficiency_maps",
-    "fig13_efficiency_bathroom", "fig14_variance_decomposition",
-)
+CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+# every figure of the smoke budget, from the catalogue of the configured scenes
+FIGURE_FILES = tuple(f.stem for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values())
 
 
 def _copy_workflow(dest: Path, copy_src: bool = False) -> Path:
