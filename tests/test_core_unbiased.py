@@ -10,6 +10,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 import pytest
+import yaml
 
 from conftest import envmap_scene, load_cornell
 from localbalance import integrator as integ
@@ -153,18 +154,22 @@ def test_scene_files_can_name_the_integrator(scenes, truth):
     assert image.shape == (SIZE, SIZE, 3) and abs(z) < Z_MAX
 
 
-SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")
+ROOT = os.path.join(os.path.dirname(__file__), "..")
+SCENES = os.path.join(ROOT, "scenes")
+CONFIGURED = yaml.safe_load(open(os.path.join(ROOT, "config", "config.yaml"), encoding="utf-8"))["scenes"]
+# (resolution, spp) of the scenes that need more than (24, 8192) to resolve what they test
+COUNTS = {"statue": (24, 16384), "bathroom": (32, 16384)}
 
 
-@pytest.mark.parametrize("name,size,spp", [("cornell-box", 24, 8192), ("cornell-indirect", 24, 8192),
-                                           ("statue", 24, 16384), ("bathroom", 32, 16384)])
-def test_project_scenes_match_path(name, size, spp):
+@pytest.mark.parametrize("name", CONFIGURED)
+def test_project_scenes_match_path(name):
     """The four scenes, light-heavy weights (where failed light samples matter most), both strategy
     counts, image mean and every pixel (Bonferroni over the pixels), and no NaN sample (a
     zero-throughput light sample's continuation from a back face of the statue was NaN, and
     dropped). The bathroom's small sphere lamp caught light samples at grazing directions
     that missed it; its counts resolve that. The statue's sun makes some pixels' variance
     heavy-tailed (estimates from 7 to 183 across seeds at 8192 spp), hence its counts."""
+    size, spp = COUNTS.get(name, (24, 8192))
     scene = mi.load_file(os.path.join(SCENES, name, "scene.xml"), resx=size, resy=size)
     path = render.groundtruth(scene, spp=spp, max_depth=6, seed=21, progress=False)
     z_pixel_max = z_threshold(FALSE_ALARM / (size * size))
