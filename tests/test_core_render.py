@@ -42,6 +42,22 @@ def test_same_seed_same_image_different_seed_different():
     assert not np.array_equal(a.image, c.image)
 
 
+def test_a_series_renders_each_k_as_a_run_of_that_k_alone():
+    """run_series learns once and renders after each K: the result of K is bit for bit the one of
+    a run with that K alone (its own seeds), and its learning time grows with K."""
+    scene = load_cornell(16)
+    config = render.Configuration(learning="global", iterations=4, learn_spp=8, spp=64, seed=9)
+    series = render.run_series(scene, config, [1, 2, 4], progress=False)
+    for result, k in zip(series, (1, 2, 4)):
+        alone = render.run(scene, render.Configuration(learning="global", iterations=k, learn_spp=8,
+                                                       spp=64, seed=9), progress=False)
+        assert result.stats["iterations"] == k
+        assert np.array_equal(result.image, alone.image) and np.array_equal(result.weights, alone.weights)
+        assert np.array_equal(result.variance, alone.variance)
+        assert np.array_equal(result.variance_image, alone.variance_image)
+    assert series[0].stats["time_learn_s"] < series[2].stats["time_learn_s"]
+
+
 def test_memory_bounded_passes_give_the_same_estimate():
     """Splitting the wavefront into passes changes the random numbers, not the expectation."""
     scene = load_cornell(16)
