@@ -129,6 +129,8 @@ BAD = [
     (["--learning", "global", "--iterations", "4", "--learn-spp", "16", "--spp", "32"], "--spp"),
     (["--strategies", "4"], "--strategies"),
     (["--learning", "local"], "--learning"),
+    (["--learning", "global", "--iterations", "4", "--learn-spp", "16", "--spp", "64",
+      "--exclude-learning-samples"], "--spp"),
 ]
 
 

@@ -96,9 +96,9 @@ class LocalBalanceIntegrator(ADIntegrator):
         n_pixels = int(film_size[0] * film_size[1])
         spp = spp or sensor.sampler().sample_count()
         weights = self.pixel_weights(n_pixels)
-        group = 2 if spp % 2 == 0 else 1   # pairs only measure eq. 2's variance; any spp works
-        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n, group=group),
-                          spp, n_pixels, self.max_wavefront, seed, phase=0, multiple=group)
+        # independent camera samples: pairs only serve to measure eq. 2's variance
+        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n, group=1),
+                          spp, n_pixels, self.max_wavefront, seed, phase=0, multiple=1)
         image = (sums["rgb"] / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
         return mi.TensorXf(image.astype(np.float32))
 

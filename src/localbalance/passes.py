@@ -38,9 +38,7 @@ def camera_rays(sensor: mi.Sensor, seed, spp: int, group: int, jitter: bool = Tr
 
     row = pixel // width
     pos = mi.Vector2f(mi.Float(pixel - row * width), mi.Float(row)) + sample_2d()
-    pos += mi.Vector2f(film.crop_offset())
-    scale = dr.rcp(mi.ScalarVector2f(width, height))
-    film_uv = dr.fma(pos, scale, -mi.ScalarVector2f(film.crop_offset()) * scale)
+    film_uv = pos * dr.rcp(mi.ScalarVector2f(width, height))   # over the crop window
     aperture = sample_2d() if sensor.needs_aperture_sample() else mi.Point2f(0.5)
     time = mi.Float(sensor.shutter_open())
     if sensor.shutter_open_time() > 0 and jitter:

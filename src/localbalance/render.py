@@ -32,6 +32,13 @@ class ConfigError(ValueError):
         self.parameter, self.message = parameter, message
 
 
+def check_spp(spp: int) -> None:
+    """Raise ConfigError unless ``spp`` is even and at least 4: pairs of samples share a
+    camera ray, and the image's variance needs a phase of two pairs."""
+    if spp < 4 or spp % PAIR:
+        raise ConfigError("spp", f"must be an even number >= 4 (pairs of samples share a camera ray), got {spp}")
+
+
 @dataclass(frozen=True)
 class Configuration:
     """What one render does; ``weights0`` in the order of integrator.STRATEGIES.
@@ -69,9 +76,7 @@ class Configuration:
             raise ConfigError("strategies", f"must be 2 or 3, got {self.strategies}")
         if self.learning not in LEARNING_MODES:
             raise ConfigError("learning", f"must be one of {', '.join(LEARNING_MODES)}, got {self.learning!r}")
-        if self.spp < 4 or self.spp % PAIR:
-            raise ConfigError("spp", f"must be an even number >= 4 (pairs of samples share a camera ray), "
-                                     f"got {self.spp}")
+        check_spp(self.spp)
         if self.iterations < 0:
             raise ConfigError("iterations", f"must be a non-negative integer, got {self.iterations}")
         if self.learn_spp < 0 or self.learn_spp % PAIR:
@@ -164,6 +169,9 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
         raise ConfigError("iterations", f"must be 0 without learning, got {','.join(map(str, ks))}")
     for k in ks:
         replace(config, iterations=k).validate()
+        if not config.learning_in_image and config.spp - k * config.learn_spp < 4:
+            raise ConfigError("spp", "fewer than 4 samples per pixel are left for the image; keep the "
+                                     "learning samples in it or raise spp above iterations x learn_spp")
     integrator = integrator or make_integrator(config)
     sensor = scene.sensors()[0]
     width, height = film_size(scene)
@@ -199,9 +207,6 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                     counts.append(N_render)
                 dr.sync_thread()
                 time_render = time.perf_counter() - t0
-                if not counts or sum(counts) < 4:
-                    raise ConfigError("spp", "fewer than 4 samples per pixel are left for the image; keep the "
-                                             "learning samples in it or raise spp above iterations x learn_spp")
                 results.append(measure(
                     phases, counts, config.spp, time_learn + time_render, (width, height),
                     STRATEGIES[config.strategies], weights, history,
@@ -229,8 +234,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
 def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
                 max_wavefront: int = 1 << 21, progress: bool = True) -> Result:
     """Mitsuba's own ``path`` integrator, with the same per-pixel sums and measurements."""
-    if spp < 4 or spp % PAIR:
-        raise ConfigError("spp", f"must be an even number >= 4 (pairs of samples share a camera ray), got {spp}")
+    check_spp(spp)
     path = mi.load_dict({"type": "path", "max_depth": max_depth})
     sensor = scene.sensors()[0]
     width, height = film_size(scene)
