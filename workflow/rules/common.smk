@@ -1,6 +1,7 @@
 # Configuration checks, paths and input functions shared by every rule file. What is
 # rendered and drawn (render names, seeds, the figure catalogue) is localbalance.catalogue.
 
+import functools
 import os
 import shlex
 import sys
@@ -44,8 +45,10 @@ if not os.path.relpath(MATERIALS).startswith(".."):
     MATERIALS = os.path.relpath(MATERIALS)
 
 
+@functools.cache
 def code(*entries):
-    """Content stamps of the package modules a job runs (its script's or module's imports)."""
+    """Content stamps of the package modules a job runs (its script's or module's imports);
+    once per DAG build, as every job of a rule asks for the same."""
     return provenance.stamps(
         STAMPS, *(f"{SCRIPTS}/{e}" if e.endswith(".py") else e for e in entries)
     )
