@@ -16,8 +16,8 @@ import mitsuba as mi
 import numpy as np
 from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
 
-from .learning import STRATEGIES, derivative_terms, reference_weights
-from .passes import accumulate, sample_pixels
+from .learning import STRATEGIES, LearningSample, reference_weights, sample_terms
+from .passes import PAIR, accumulate, sample_pixels
 
 LEARNING_MODES = ("none", "direct", "global")
 
@@ -106,26 +106,26 @@ class LocalBalanceIntegrator(ADIntegrator):
 
     def sample_pass(self, scene: mi.Scene, sensor: mi.Sensor, weights: np.ndarray,
                     seed: int, spp: int, learning: str = "none", group: int = 2,
-                    jitter: bool = True) -> dict[str, np.ndarray]:
+                    jitter: bool = True, sums=frozenset()) -> dict[str, np.ndarray]:
         """Render ``spp`` samples per pixel with fixed per-pixel ``weights``: per-pixel sums.
 
         See ``passes.sample_pixels`` (``group``, ``jitter``); for ``learning`` =
-        direct/global the sums of ``learning.derivative_terms`` over that mode's
-        integrand are added.
+        direct/global the sums of ``learning.sample_terms`` over that mode's integrand
+        are added: the Newton sums, and the further groups of ``sums`` that a learner
+        asks for (learning.SUM_GROUPS).
         """
         if learning not in LEARNING_MODES:
             raise ValueError(f"learning: must be one of {LEARNING_MODES}, got {learning!r}")
 
         def estimate(sampler, ray, pixel):
             w = [dr.gather(mi.Float, mi.Float(weights[:, i]), pixel) for i in range(weights.shape[1])]
-            L, F_learn, r = self._sample_paths(scene, sampler, ray, w, learning)
-            terms = derivative_terms(dr.square(mi.luminance(F_learn)), r) if learning != "none" else {}
-            return L, terms
+            L, sample = self._sample_paths(scene, sampler, ray, w, learning)
+            return L, (sample_terms(sample, sums) if learning != "none" else {})
 
         return sample_pixels(scene, sensor, seed, spp, estimate, group, jitter)
 
     def _sample_paths(self, scene, sampler, ray, w, learning):
-        """Per sample: the RGB estimate, the learning integrand F and the density ratios r."""
+        """Per sample: the RGB estimate and what it tells the learners (a LearningSample)."""
         ctx = mi.BSDFContext()
         three = len(self.strategies) == 3
         w_L, w_B = w[0], w[1]
@@ -177,7 +177,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         ray_x = si.spawn_ray(ω)
         si_z = scene.ray_intersect(ray_x, active)
         Le_z = dr.select(active, si_z.emitter(scene).eval(si_z, active), 0.0)
-        L_z = self._reflected(scene, sampler, si_z, active)
+        L_z, rays_z = self._reflected(scene, sampler, si_z, active)
 
         F_direct = β * Le_z
         F_global = F_direct + β * L_z
@@ -188,7 +188,22 @@ class LocalBalanceIntegrator(ADIntegrator):
         else:       # r = (p_B − p_L) / p_α
             r = ((p_B - p_L) * dr.rcp(p),)
         r = tuple(dr.select(active & ~delta, ri, 0.0) for ri in r)
-        return Le_x + F_global, F_learn, r
+
+        # ----------------------- What the learners read: densities, cost, the hit's features
+        Y_learn = mi.luminance(F_learn)
+        valid = si.is_valid()
+        facing = dr.mulsign(1.0, si.wi.z)   # the normal on the side the camera sees
+        sample = LearningSample(
+            F2=dr.square(Y_learn), Y=Y_learn, r=r,
+            p_s=(p_L, p_B, p_U) if three else (p_L, p_B), p=p, delta=delta,
+            pick=dr.select(pick_B, mi.UInt32(1), dr.select(pick_L, mi.UInt32(0), mi.UInt32(2))),
+            # camera ray (shared by a pair), the emitter-scene ray of p_L, x → z, then the path
+            rays=1.0 / PAIR + dr.select(valid, 1.0, 0.0) + dr.select(active, 1.0, 0.0) + rays_z,
+            normal=dr.select(valid, si.sh_frame.n * facing, 0.0),
+            albedo=dr.select(valid, bsdf.eval_diffuse_reflectance(si, valid), 0.0),
+            depth=dr.select(valid, si.t, 0.0),
+            lit=pick_L & active & dr.any(Le_z > 0.0))
+        return Le_x + F_global, sample
 
     def _light_density(self, scene, si, ω, ds_L, pick_L, active):
         """p_L(ω) for every ω, blocked or not, and whether the light sample ``ds_L`` succeeded.
@@ -227,7 +242,8 @@ class LocalBalanceIntegrator(ADIntegrator):
 
     @dr.syntax
     def _reflected(self, scene, sampler, si, active):
-        """Radiance leaving ``si`` (the vertex after x) towards x, without its emission.
+        """Radiance leaving ``si`` (the vertex after x) towards x, without its emission,
+        and the number of rays traced for it.
 
         Mitsuba's path tracer from vertex 2 on: next-event estimation and BSDF sampling,
         combined by the balance heuristic (BSDF sampling alone without ``next_event``),
@@ -236,6 +252,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         ctx = mi.BSDFContext()
         L = mi.Spectrum(0.0)
         β = mi.Spectrum(1.0)
+        rays = mi.Float(0.0)
         depth = mi.UInt32(1)
         active = mi.Bool(active)
 
@@ -260,6 +277,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             mis_bs = dr.select(bs_delta | (not self.next_event), 1.0, mis_weight(bs.pdf, p_L_next))
             β *= bs_weight
             L += dr.select(active_next, β * mis_bs * ds.emitter.eval(si_next, active_next), 0.0)
+            rays += dr.select(active_em, 1.0, 0.0) + dr.select(active_next, 1.0, 0.0)
 
             # ------------------- Russian roulette
             si = si_next
@@ -270,7 +288,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             rr_continue = sampler.next_1d() < rr_prob
             β[rr_active] *= dr.rcp(rr_prob)
             active = active_next & (~rr_active | rr_continue) & (β_max != 0.0)
-        return L
+        return L, rays
 
 
 mi.register_integrator("localbalance", lambda props: LocalBalanceIntegrator(props))

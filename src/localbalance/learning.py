@@ -1,10 +1,13 @@
-"""Per-pixel Newton steps on the variance of the one-sample mixture (method.md §2).
+"""Per-pixel Newton steps on the variance of the one-sample mixture (method.md §2), and the
+per-pixel sums of a learning pass that every learner (learners.py) reads.
 
-Inputs are the per-pixel sums of a learning pass of M samples (``derivative_terms``,
-named after what they sum); weights are (P, S) arrays in the order (light, BRDF[, uniform]).
+Inputs are the per-pixel sums of a learning pass of M samples (``sample_terms``, named
+after what they sum); weights are (P, S) arrays in the order (light, BRDF[, uniform]).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,41 +28,135 @@ def reference_weights(strategies: int) -> tuple[float, ...]:
 DERIVATIVE_SUMS = {2: ("F2r", "F2rr"), 3: ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "F2d2d2")}
 
 
-def derivative_terms(F2, r) -> dict[str, list]:
-    """Per-sample terms of DERIVATIVE_SUMS from F² and the density ratios r (Dr.Jit arrays)."""
+# Further sums a learner may ask a learning pass for (``sample_terms``), by group:
+#   grid:   Σ F² p_w / p_g per candidate g of ``candidates`` (the second moment at g, reused),
+#   guides: Σ normal, Σ albedo, Σ depth at the primary hit, Σ [light sample reached its emitter].
+# Every learning pass also sums F², Y (the luminance of F), and per strategy s the samples
+# that picked it (picks) and the rays they traced (rays).
+SUM_GROUPS = {"grid": ("grid",), "guides": ("normal", "albedo", "depth", "lit")}
+
+# The candidate grid's spacing: 17 values of α for two strategies, 36 weight triples for three.
+GRID_STEP = {2: 0.05, 3: 0.1}
+
+
+@dataclass
+class LearningSample:
+    """What one primary-hit sample tells the learners: Dr.Jit arrays, one lane per sample."""
+
+    F2: object       # (luminance of the learning integrand F)²
+    Y: object        # the luminance of F
+    r: tuple         # the density ratios of DERIVATIVE_SUMS (0 for delta lobes, failed samples)
+    p_s: tuple       # each strategy's density of the sampled direction, order of STRATEGIES
+    p: object        # the mixture's density, p_w = Σ_s w_s p_s
+    delta: object    # a delta lobe at x: BSDF sampling only, the weights do not act
+    pick: object     # the index of the strategy that sampled
+    rays: object     # the rays the sample traced: its cost
+    normal: object   # at the primary hit, on the camera's side (0 for a miss)
+    albedo: object   # the BSDF's diffuse reflectance there
+    depth: object    # the distance to it
+    lit: object      # a light sample that reached its emitter
+
+
+def candidates(strategies: int) -> tuple[np.ndarray, np.ndarray]:
+    """The candidate weights (G, S) of the grid learners, and their integer grid coordinates:
+    (G, 1) for two strategies (of α = w_B), (G, 2) for three (of (w_L, w_B); w_U the rest)."""
+    h = GRID_STEP[strategies]
+    n = int(round((1 - strategies * W_MIN) / h))
+    if strategies == 2:
+        index = np.arange(n + 1)[:, None]
+        α = W_MIN + h * index[:, 0]
+        return np.stack([1 - α, α], axis=1), index
+    index = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)])
+    w = W_MIN + h * index
+    return np.concatenate([w, 1 - w.sum(axis=1, keepdims=True)], axis=1), index
+
+
+def sample_terms(sample: LearningSample, groups=frozenset()) -> dict[str, list]:
+    """Per-sample terms of a learning pass (Dr.Jit arrays): DERIVATIVE_SUMS, F2, Y, picks and
+    rays, and those of the ``groups`` of SUM_GROUPS."""
+    import drjit as dr   # the sums' arithmetic only; this module stays importable without a variant
+
+    F2, r = sample.F2, sample.r
     if len(r) == 1:
-        return {"F2r": [F2 * r[0]], "F2rr": [F2 * r[0] * r[0]]}
-    d1, d2 = r
-    return {"F2d1": [F2 * d1], "F2d2": [F2 * d2],
-            "F2d1d1": [F2 * d1 * d1], "F2d1d2": [F2 * d1 * d2], "F2d2d2": [F2 * d2 * d2]}
+        terms = {"F2r": [F2 * r[0]], "F2rr": [F2 * r[0] * r[0]]}
+    else:
+        d1, d2 = r
+        terms = {"F2d1": [F2 * d1], "F2d2": [F2 * d2],
+                 "F2d1d1": [F2 * d1 * d1], "F2d1d2": [F2 * d1 * d2], "F2d2d2": [F2 * d2 * d2]}
+    S = len(sample.p_s)
+    picked = [sample.pick == s for s in range(S)]
+    terms |= {"F2": [F2], "Y": [sample.Y],
+              "picks": [dr.select(k, 1.0, 0.0) for k in picked],
+              "rays": [dr.select(k, sample.rays, 0.0) for k in picked]}
+    if "grid" in groups:
+        grid = []
+        for w_g in candidates(S)[0]:
+            p_g = sum(float(w) * p for w, p in zip(w_g, sample.p_s))
+            grid.append(F2 * dr.select(sample.delta, 1.0, dr.select(p_g > 0, sample.p * dr.rcp(p_g), 0.0)))
+        terms["grid"] = grid
+    if "guides" in groups:
+        terms |= {"normal": list(sample.normal), "albedo": list(sample.albedo),
+                  "depth": [sample.depth], "lit": [dr.select(sample.lit, 1.0, 0.0)]}
+    return terms
 
 
-def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
-    """One 1-D Newton step on α = w_B: α − V'/V'', clamped to [0.1, 0.9].
+def variance(sums: dict[str, np.ndarray], M) -> np.ndarray:
+    """V at the pass's weights, per pixel, from its F² and F sums over M samples."""
+    return sums["F2"] / M - (sums["Y"] / M) ** 2
 
-    V' ≈ −(1/M) Σ F² r and V'' ≈ (2/M) Σ F² r²; pixels with V'' = 0 (no information)
-    keep their α.
+
+def cost_per_strategy(sums: dict[str, np.ndarray]) -> np.ndarray:
+    """c_s (P, S): the mean rays of a sample that picked strategy s, per pixel; the image's
+    mean for s where a pixel has no such sample."""
+    picks, rays = np.atleast_2d(sums["picks"]), np.atleast_2d(sums["rays"])
+    overall = rays.sum(axis=0) / np.maximum(picks.sum(axis=0), 1)
+    return np.where(picks > 0, rays / np.maximum(picks, 1e-300), overall)
+
+
+def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M, cost: np.ndarray | None = None) -> np.ndarray:
+    """One 1-D Newton step on α = w_B: α − J'/J'', clamped to [0.1, 0.9].
+
+    J = V, with V' ≈ −(1/M) Σ F² r and V'' ≈ (2/M) Σ F² r²; with ``cost`` (P, 2), the
+    efficiency objective J = V·c, c(α) = (1 − α) c_L + α c_B: J' = c V' + V c',
+    J'' = c V'' + 2 V' c'. Pixels with J'' ≤ 0 (no information) keep their α. M is a
+    sample count, per pixel or for all.
     """
     α = weights[:, 1].astype(np.float64)
-    dV = -sums["F2r"] / M
-    d2V = 2.0 * sums["F2rr"] / M
-    informed = np.isfinite(dV) & np.isfinite(d2V) & (d2V > 0)
-    step = np.divide(dV, d2V, out=np.zeros_like(α), where=informed)
+    dJ = -sums["F2r"] / M
+    d2J = 2.0 * sums["F2rr"] / M
+    if cost is not None:
+        c, dc = (1 - α) * cost[:, 0] + α * cost[:, 1], cost[:, 1] - cost[:, 0]
+        dJ, d2J = c * dJ + variance(sums, M) * dc, c * d2J + 2 * dJ * dc
+    informed = np.isfinite(dJ) & np.isfinite(d2J) & (d2J > 0)
+    step = np.divide(dJ, d2J, out=np.zeros_like(α), where=informed)
     α_next = np.where(informed, np.clip(α - step, W_MIN, 1 - W_MIN), α)
     return np.stack([1 - α_next, α_next], axis=1)
 
 
-def gradient_hessian(sums: dict[str, np.ndarray], M: int) -> tuple[np.ndarray, np.ndarray]:
-    """∇V (P, 2) and H (P, 2, 2) in (α, β) = (w_L, w_B), w_U = 1 − α − β."""
+def gradient_hessian(sums: dict[str, np.ndarray], M, weights: np.ndarray | None = None,
+                     cost: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """∇J (P, 2) and its Hessian H (P, 2, 2) in (α, β) = (w_L, w_B), w_U = 1 − α − β.
+
+    J = V; with ``cost`` (P, 3) and the pass's ``weights``, J = V·c with c = Σ_s w_s c_s:
+    ∇J = c ∇V + V ∇c, H_J = c H + ∇V ∇cᵀ + ∇c ∇Vᵀ.
+    """
+    M = np.asarray(M, dtype=np.float64).reshape(-1, 1)
     grad = np.stack([sums["F2d1"], sums["F2d2"]], axis=1) / M
-    H = 2.0 / M * np.stack([np.stack([sums["F2d1d1"], sums["F2d1d2"]], axis=1),
-                            np.stack([sums["F2d1d2"], sums["F2d2d2"]], axis=1)], axis=1)
+    H = 2.0 / M[:, :, None] * np.stack([np.stack([sums["F2d1d1"], sums["F2d1d2"]], axis=1),
+                                       np.stack([sums["F2d1d2"], sums["F2d2d2"]], axis=1)], axis=1)
+    if cost is not None:
+        c = np.einsum("ps,ps->p", weights, cost)[:, None]
+        dc = cost[:, :2] - cost[:, 2:3]
+        V = variance(sums, M[:, 0])[:, None]
+        outer = grad[:, :, None] * dc[:, None, :]
+        grad, H = c * grad + V * dc, c[:, :, None] * H + outer + outer.transpose(0, 2, 1)
     return grad, H
 
 
-def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M: int,
-                 region: str = "model") -> np.ndarray:
-    """One 2-D Newton step on (w_L, w_B), kept in the region {w ≥ 0.1, Σ w = 1}.
+def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M,
+                 region: str = "model", cost: np.ndarray | None = None) -> np.ndarray:
+    """One 2-D Newton step on (w_L, w_B), kept in the region {w ≥ 0.1, Σ w = 1}; on J = V,
+    or on J = V·c with ``cost`` (gradient_hessian).
 
     The step is taken only where the Hessian is positive definite (det > 0, trace > 0).
     ``region="model"``: the minimum of the step's quadratic model over the region (where
@@ -70,7 +167,7 @@ def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M: int,
     singular H makes the projection give up the light weight (tests/test_core_review.py
     measures it), so the model's minimum is the default.
     """
-    grad, H = gradient_hessian(sums, M)
+    grad, H = gradient_hessian(sums, M, weights, cost)
     det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
     trace = H[:, 0, 0] + H[:, 1, 1]
     informed = (det > 0) & (trace > 0) & np.all(np.isfinite(grad), axis=1)
@@ -138,10 +235,11 @@ def project_weights(w: np.ndarray, w_min: float = W_MIN) -> np.ndarray:
     return w_min + np.maximum(v - θ[:, None], 0.0)
 
 
-def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
-    """The Newton step for the strategy count of ``weights`` (2 or 3 columns)."""
-    step = newton_two if weights.shape[1] == 2 else newton_three
-    return step(weights, sums, M)
+def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M, cost: np.ndarray | None = None) -> np.ndarray:
+    """The Newton step for the strategy count of ``weights`` (2 or 3 columns); on V·c with ``cost``."""
+    if weights.shape[1] == 2:
+        return newton_two(weights, sums, M, cost)
+    return newton_three(weights, sums, M, cost=cost)
 
 
 def check_budget(spp: int, learn_spp: int, iterations: int) -> None:

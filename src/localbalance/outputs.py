@@ -40,6 +40,7 @@ class Stat:
 
     V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
     V_IMAGE = "variance_image"          # the jittered image's per-sample V
+    V_RENDER = "variance_render"        # eq. 2's V of the final render alone: the learned weights'
     T = "time_s"                        # learning + rendering, s (compilation apart)
     N = "spp"                           # total samples per pixel, learning included
     N_IMAGE = "spp_image"               # samples per pixel averaged into the image
@@ -53,6 +54,8 @@ class Stat:
     K = "iterations"
     ALPHA0 = "alpha0"
     SEED = "seed"
+    LEARNER = "learner"                 # learners.LEARNERS
+    OBJECTIVE = "objective"             # learners.OBJECTIVES
 
 
 @dataclass

@@ -17,7 +17,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
-from . import learning, metrics
+from . import learners, learning, metrics
 from .outputs import Result, Stat
 from .progress import Progress
 from .integrator import LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator
@@ -58,6 +58,8 @@ class Configuration:
     learning_in_image: bool = True
     max_wavefront: int = 1 << 21
     pixel_jitter: bool = True
+    learner: str = "newton"
+    objective: str = "variance"
 
     @property
     def initial_weights(self) -> tuple[float, ...]:
@@ -76,6 +78,9 @@ class Configuration:
             raise ConfigError("strategies", f"must be 2 or 3, got {self.strategies}")
         if self.learning not in LEARNING_MODES:
             raise ConfigError("learning", f"must be one of {', '.join(LEARNING_MODES)}, got {self.learning!r}")
+        for field, allowed in (("learner", learners.LEARNERS), ("objective", learners.OBJECTIVES)):
+            if getattr(self, field) not in allowed:
+                raise ConfigError(field, f"must be one of {', '.join(allowed)}, got {getattr(self, field)!r}")
         check_spp(self.spp)
         if self.iterations < 0:
             raise ConfigError("iterations", f"must be a non-negative integer, got {self.iterations}")
@@ -108,16 +113,22 @@ def film_size(scene: mi.Scene) -> tuple[int, int]:
 
 
 def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple[int, int],
-            strategies: tuple[str, ...] = (), weights=None, history=None, **stats) -> Result:
+            strategies: tuple[str, ...] = (), weights=None, history=None, rendered: bool = True,
+            **stats) -> Result:
     """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (method.md §3);
-    ``stats`` are added to the measurements (``strategies`` as their names)."""
+    ``stats`` are added to the measurements (``strategies`` as their names). ``rendered``:
+    the last phase is a render with the final weights, whose own V is measured apart (the
+    weights without the learning samples)."""
     width, height = size
     N_image = sum(counts)
     image = sum(p["rgb"] for p in phases) / N_image
     V_eq2, V_image = metrics.variances(phases, counts)
     V, V_img = float(V_eq2.mean()), float(V_image.mean())
+    V_render = (float(metrics.variances(phases[-1:], counts[-1:])[0].mean())
+                if rendered and counts and counts[-1] >= 4 else None)
     stats = {
-        Stat.V: V, Stat.V_IMAGE: V_img, Stat.T: T, Stat.N: N, Stat.N_IMAGE: N_image,
+        Stat.V: V, Stat.V_IMAGE: V_img, Stat.V_RENDER: V_render,
+        Stat.T: T, Stat.N: N, Stat.N_IMAGE: N_image,
         Stat.EFFICIENCY: metrics.efficiency(V, T), Stat.EFFICIENCY_PER_SAMPLE: metrics.efficiency(V, N),
         Stat.EFFICIENCY_IMAGE: metrics.efficiency(V_img, T),
         Stat.EFFICIENCY_IMAGE_PER_SAMPLE: metrics.efficiency(V_img, N),
@@ -178,9 +189,12 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
     P = width * height
     M = config.learn_spp
 
+    learner = learners.Learner(config.learner, config.strategies, (width, height), config.objective)
+
     def passes(mode, weights):
+        groups = learner.groups if mode != "none" else frozenset()
         return lambda seed, spp: integrator.sample_pass(scene, sensor, weights, seed, spp, mode,
-                                                         jitter=config.pixel_jitter)
+                                                         jitter=config.pixel_jitter, sums=groups)
 
     weights = np.tile(np.asarray(config.initial_weights, np.float32), (P, 1))
 
@@ -209,20 +223,21 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                 time_render = time.perf_counter() - t0
                 results.append(measure(
                     phases, counts, config.spp, time_learn + time_render, (width, height),
-                    STRATEGIES[config.strategies], weights, history,
+                    STRATEGIES[config.strategies], weights, history, N_render > 0,
                     **{Stat.M: M, Stat.K: k, Stat.LEARNING: config.learning, Stat.SEED: config.seed,
-                       Stat.ALPHA0: float(config.initial_weights[1])},
+                       Stat.ALPHA0: float(config.initial_weights[1]), Stat.LEARNER: config.learner,
+                       Stat.OBJECTIVE: config.objective},
                     time_learn_s=time_learn, time_render_s=time_render, time_compile_s=time_compile,
                     learning_in_image=config.learning_in_image,
                     weights0=list(map(float, config.initial_weights)),
                     max_depth=config.max_depth, pixel_jitter=config.pixel_jitter))
             if k == ks[-1]:
                 break
-            # ----------------------- Learning iteration k + 1: M samples, one Newton step
+            # ----------------------- Learning iteration k + 1: M samples, one learner step
             t0 = time.perf_counter()
             sums = accumulate(passes(config.learning, weights), M, P, config.max_wavefront,
                               config.seed, phase=1 + k, progress=meter)
-            weights = learning.newton_step(weights, sums, M).astype(np.float32)
+            weights = learner.step(weights, sums, M)
             dr.sync_thread()
             time_learn += time.perf_counter() - t0
             history.append(weights)

@@ -1,0 +1,174 @@
+"""The learners: how each pixel's weights follow from the learning samples (README, "Learners").
+
+Every learner reads the same learning passes (per-pixel sums, learning.sample_terms) and
+takes one step per iteration; they differ in what they estimate from the sums and which
+samples they use:
+
+- newton: the paper's Newton step on V, from the iteration's M samples, per pixel.
+- grid: the second moment E[F²] at every candidate weight of a grid
+  (learning.candidates), estimated from the iteration's samples drawn at the current
+  weights w by E_w[F² p_w / p_g] = ∫ f² / p_g, and its minimum (refined between grid
+  points by a parabola per axis).
+- reuse: a sample drawn with any earlier weights w_k estimates ∫ f²/p_g just as well, so
+  ``*-reuse`` adds every iteration's grid sums: iteration k uses all k·M samples.
+- pooling: ``*-pooled`` adds the neighbours' sums, cross-bilaterally weighted (pooling.py).
+- adam: the path-guiding baseline: the weights as softmax(θ) (logistic for two
+  strategies), one Adam step per iteration on ∇_θ J from the iteration's samples.
+
+The objective J is V (``variance``, the paper's) or V·c (``efficiency``), c(w) = Σ_s w_s c_s
+with c_s the mean number of rays traced by a sample that picked strategy s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import learning, pooling
+
+OBJECTIVES = ("variance", "efficiency")
+
+# Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
+# logistic(θ_B − θ_L) crosses from 0.5 to the clamp (θ_B − θ_L = ±2.2) in about 8 steps.
+ADAM_RATE, ADAM_BETAS, ADAM_EPSILON = 0.15, (0.9, 0.999), 1e-8
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One learner: its estimate (newton, grid or adam), whether it reuses earlier
+    iterations and pools neighbours, and a line for --help."""
+
+    estimate: str
+    reuse: bool = False
+    pooled: bool = False
+    summary: str = ""
+
+
+LEARNERS = {
+    "newton": Spec("newton", summary="the paper's Newton step, per pixel, on the iteration's samples"),
+    "newton-pooled": Spec("newton", pooled=True, summary="Newton on the sums pooled over similar neighbours"),
+    "grid": Spec("grid", summary="the best of a grid of candidate weights, on the iteration's samples"),
+    "grid-reuse": Spec("grid", reuse=True, summary="the grid on every iteration's samples, reweighted"),
+    "grid-reuse-pooled": Spec("grid", reuse=True, pooled=True,
+                              summary="the grid on every iteration's samples, pooled over similar neighbours"),
+    "adam": Spec("adam", summary="Adam on softmax(θ) (Müller et al.'s BSDF-sampling fraction)"),
+}
+
+# Sums added over every iteration: those that do not depend on the weights (the guides,
+# the cost per strategy) whatever the learner; with reuse also the grid's and the mean's.
+_COST = ("picks", "rays")
+_ALWAYS_ADDED = ("count",) + _COST + learning.SUM_GROUPS["guides"]
+_REUSED = ("grid", "Y")
+
+
+def check(learner: str, objective: str) -> None:
+    """Raise ValueError unless the names are those of a learner and an objective."""
+    if learner not in LEARNERS:
+        raise ValueError(f"must be one of {', '.join(LEARNERS)}, got {learner!r}")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+
+
+class Learner:
+    """One learner's state over the iterations of one run (P pixels, ``size`` = (W, H))."""
+
+    def __init__(self, name: str, strategies: int, size: tuple[int, int], objective: str = "variance"):
+        check(name, objective)
+        self.name, self.spec, self.objective = name, LEARNERS[name], objective
+        self.strategies, self.size = strategies, size
+        self.candidates, self.coordinates = learning.candidates(strategies)
+        self.added: dict[str, np.ndarray] = {}   # sums over every iteration
+        self.adam = None
+
+    @property
+    def groups(self) -> frozenset:
+        """The sum groups (learning.SUM_GROUPS) its learning passes must compute."""
+        return frozenset({"grid"} if self.spec.estimate == "grid" else set()) | \
+            frozenset({"guides"} if self.spec.pooled else set())
+
+    def step(self, weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
+        """The weights (P, S) after an iteration of M samples per pixel at ``weights``."""
+        sums = dict(sums, count=np.full(len(weights), float(M)))
+        for key in _ALWAYS_ADDED + (_REUSED if self.spec.reuse else ()):
+            if key in sums:
+                self.added[key] = self.added.get(key, 0.0) + sums[key]
+        # the cost per strategy does not depend on the weights: from every iteration's samples
+        data = dict(sums, **{k: v for k, v in self.added.items() if self.spec.reuse or k in _COST})
+        if self.spec.pooled:
+            data = pooling.pool(data, pooling.kernel(pooling.guides(self.added), self.size), self.size)
+        cost = learning.cost_per_strategy(data) if self.objective == "efficiency" else None
+        if self.spec.estimate == "newton":
+            out = learning.newton_step(weights, data, data["count"], cost)
+        elif self.spec.estimate == "grid":
+            out = self._grid_step(weights, data, cost)
+        else:
+            out = self._adam_step(weights, data, cost)
+        return out.astype(np.float32)
+
+    # ------------------------------------------------------------------ grid
+
+    def _grid_step(self, weights, data, cost):
+        """The candidate of least J, moved to the vertex of the parabola through it and its
+        two neighbours along each axis of the grid."""
+        n = data["count"][:, None]
+        J = data["grid"] / n
+        if cost is not None:
+            V = np.maximum(J - (data["Y"][:, None] / n) ** 2, 0.0)
+            J = V * (cost @ self.candidates.T)
+        informed = np.all(np.isfinite(J), axis=1) & (J.max(axis=1) > J.min(axis=1))
+        J = np.where(informed[:, None], J, 0.0)
+        best = np.argmin(J, axis=1)
+        # a table from grid coordinates (offset by 1, so that every neighbour has a cell) to g
+        table = np.full((self.coordinates.max() + 3,) * self.coordinates.shape[1], -1)
+        table[tuple((self.coordinates + 1).T)] = np.arange(len(self.coordinates))
+        free = slice(1, 2) if self.strategies == 2 else slice(0, 2)   # (w_B) or (w_L, w_B)
+        x = self.candidates[best][:, free].copy()
+        rows = np.arange(len(J))
+        for axis, step in enumerate(np.eye(self.coordinates.shape[1], dtype=int)):
+            lower = table[tuple((self.coordinates[best] + 1 - step).T)]
+            upper = table[tuple((self.coordinates[best] + 1 + step).T)]
+            both = (lower >= 0) & (upper >= 0)
+            a, b, c = J[rows, np.where(both, lower, best)], J[rows, best], J[rows, np.where(both, upper, best)]
+            curvature = a - 2 * b + c
+            x[:, axis] += np.divide(0.5 * learning.GRID_STEP[self.strategies] * (a - c), curvature,
+                                    out=np.zeros(len(J)), where=both & (curvature > 0))
+        if self.strategies == 2:
+            α = np.clip(x[:, 0], learning.W_MIN, 1 - learning.W_MIN)
+            out = np.stack([1 - α, α], axis=1)
+        else:
+            out = learning.project_weights(np.concatenate([x, 1 - x.sum(axis=1, keepdims=True)], axis=1))
+        return np.where(informed[:, None], out, weights)
+
+    # ------------------------------------------------------------------ adam
+
+    def _adam_step(self, weights, data, cost):
+        """One Adam step on θ, w = softmax(θ), with ∂J/∂θ_j = w_j (g_j − Σ_i w_i g_i)."""
+        n = data["count"]
+        if self.strategies == 2:
+            α = weights[:, 1].astype(np.float64)
+            dJ = -data["F2r"] / n
+            if cost is not None:
+                c = (1 - α) * cost[:, 0] + α * cost[:, 1]
+                dJ = c * dJ + learning.variance(data, n) * (cost[:, 1] - cost[:, 0])
+            g = np.stack([np.zeros_like(dJ), dJ], axis=1)
+        else:
+            grad, _ = learning.gradient_hessian(data, n, weights, cost)
+            g = np.concatenate([grad, np.zeros((len(grad), 1))], axis=1)
+        # dimensionless: the same rate for every pixel, whatever its brightness
+        scale = data["F2"] / n
+        g = np.divide(g, scale[:, None], out=np.zeros_like(g), where=scale[:, None] > 0)
+        w = weights.astype(np.float64)
+        g_θ = w * (g - np.sum(w * g, axis=1, keepdims=True))
+        if self.adam is None:
+            self.adam = {"θ": np.log(w), "m": np.zeros_like(w), "v": np.zeros_like(w), "t": 0}
+        s, (β1, β2) = self.adam, ADAM_BETAS
+        s["t"] += 1
+        s["m"] = β1 * s["m"] + (1 - β1) * g_θ
+        s["v"] = β2 * s["v"] + (1 - β2) * g_θ ** 2
+        m_hat, v_hat = s["m"] / (1 - β1 ** s["t"]), s["v"] / (1 - β2 ** s["t"])
+        θ = s["θ"] - ADAM_RATE * m_hat / (np.sqrt(v_hat) + ADAM_EPSILON)
+        e = np.exp(θ - θ.max(axis=1, keepdims=True))
+        out = learning.project_weights(e / e.sum(axis=1, keepdims=True))
+        s["θ"] = np.log(out)
+        return out
