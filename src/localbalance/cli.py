@@ -11,6 +11,7 @@ import os
 import sys
 
 from . import backend
+from .learners import LEARNERS, OBJECTIVES
 from .learning import W_MIN, reference_weights
 from .scene import SceneLoadError, load_scene, parse_resolution
 
@@ -80,7 +81,8 @@ VARIANCES = ("Two variances of one sample's luminance are measured, as two sampl
 
 # Library parameters (render.ConfigError.parameter) -> the options that set them
 OPTIONS = {"strategies": "--strategies", "learning": "--learning", "iterations": "--iterations",
-           "learn_spp": "--learn-spp", "spp": "--spp", "max_depth": "--max-depth"}
+           "learn_spp": "--learn-spp", "spp": "--spp", "max_depth": "--max-depth", "learner": "--learner",
+           "objective": "--objective"}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -100,7 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     r = sub.add_parser("render", help="learn per-pixel balance weights and render (method.md §1-3)",
-                       description="Learn the per-pixel MIS balance weights by Newton steps, render, and write "
+                       description="Learn the per-pixel MIS balance weights (by Newton steps, or another --learner), render, and write "
                                    "image.exr, variance.exr, weights.exr, weights_history.npz, stats.json. "
                                    + VARIANCES)
     _common(r)
@@ -110,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="none: fixed weights; direct: learn on direct lighting (Lu et al., Sbert et al.); "
                         "global: learn on the full integrand (the paper's method)")
     r.add_argument("--iterations", type=iteration_list, default=(0,),
-                   help="K, Newton iterations; a list K1,K2,... renders each from one learning run, "
+                   help="K, learning iterations; a list K1,K2,... renders each from one learning run, "
                         "into --out with {K} replaced by K")
     r.add_argument("--learn-spp", type=non_negative_int, default=0, help="M, learning samples per pixel per iteration")
     start = r.add_mutually_exclusive_group()
@@ -125,6 +127,12 @@ def build_parser() -> argparse.ArgumentParser:
                         "aliased image whose variance is eq. 2's at one primary hit per pixel")
     r.add_argument("--exclude-learning-samples", action="store_true",
                    help="leave the learning samples out of the image (they still count in N and T)")
+    r.add_argument("--learner", choices=tuple(LEARNERS), default="newton", metavar="NAME",
+                   help="how the weights follow from the learning samples (default newton): " + "; ".join(
+                       f"{name}: {spec.summary}" for name, spec in LEARNERS.items()))
+    r.add_argument("--objective", choices=OBJECTIVES, default="variance",
+                   help="what the learner minimises: variance, V (the paper's), or efficiency, V times the "
+                        "expected rays of a sample, c(w) = sum of w_s c_s (default variance)")
 
     g = sub.add_parser("groundtruth", help="Mitsuba's path integrator, with per-pixel variance",
                        description="Render with Mitsuba's own path integrator; write image.exr, variance.exr, "
@@ -145,7 +153,7 @@ def _configuration(args):
     return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
                          learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
                          seed=args.seed, learning_in_image=not args.exclude_learning_samples,
-                         pixel_jitter=not args.pixel_centres)
+                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective)
 
 
 def _option(args, parameter: str) -> str:

@@ -80,6 +80,9 @@ class Learner:
         self.candidates, self.coordinates = learning.candidates(strategies)
         self.added: dict[str, np.ndarray] = {}   # sums over every iteration
         self.adam = None
+        # the sums its step reads (those that pooling filters)
+        estimate = ("grid",) if self.spec.estimate == "grid" else learning.DERIVATIVE_SUMS[strategies] + ("F2",)
+        self._read = estimate + ("count", "Y") + (_COST if objective == "efficiency" else ())
 
     @property
     def groups(self) -> frozenset:
@@ -96,7 +99,8 @@ class Learner:
         # the cost per strategy does not depend on the weights: from every iteration's samples
         data = dict(sums, **{k: v for k, v in self.added.items() if self.spec.reuse or k in _COST})
         if self.spec.pooled:
-            data = pooling.pool(data, pooling.kernel(pooling.guides(self.added), self.size), self.size)
+            used = {k: data[k] for k in self._read}
+            data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
         cost = learning.cost_per_strategy(data) if self.objective == "efficiency" else None
         if self.spec.estimate == "newton":
             out = learning.newton_step(weights, data, data["count"], cost)

@@ -34,48 +34,65 @@ def guides(sums: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
             "lit": (sums["lit"] + 0.5) / (lights + 1.0)}
 
 
-def _shift(array: np.ndarray, dy: int, dx: int) -> tuple[np.ndarray, np.ndarray]:
-    """``array`` (H, W, ...) moved so that [y, x] holds [y + dy, x + dx], and where that exists."""
-    H, W = array.shape[:2]
-    out = np.zeros_like(array)
-    inside = np.zeros((H, W), dtype=bool)
-    ys, yd = slice(max(dy, 0), H + min(dy, 0)), slice(max(-dy, 0), H + min(-dy, 0))
-    xs, xd = slice(max(dx, 0), W + min(dx, 0)), slice(max(-dx, 0), W + min(-dx, 0))
-    out[yd, xd] = array[ys, xs]
-    inside[yd, xd] = True
-    return out, inside
-
-
-def kernel(features: dict[str, np.ndarray], size: tuple[int, int]) -> list[tuple[int, int, np.ndarray]]:
-    """(dy, dx, weight per pixel) for every offset of the window; the weight of the pixel
-    itself is 1."""
-    width, height = size
-    grid = {k: v.reshape(height, width, -1) for k, v in features.items()}
-    depth = grid["depth"][..., 0]
-    out = []
+def _windows(planes: np.ndarray):
+    """For every offset (dy, dx) of the window, ``planes`` (C, H, W) moved by it: a view
+    (C, H·(W + 2R)) whose [:, y·(W + 2R) + R + x] is ``planes[:, y + dy, x + dx]`` (zero
+    beyond the image; the other columns are padding). Flat rows keep numpy's inner loops long."""
+    C, H, W = planes.shape
+    stride = W + 2 * RADIUS
+    # a row more of padding above and below, so that every moved view lies inside
+    flat = np.pad(planes, ((0, 0), (RADIUS + 1, RADIUS + 1), (RADIUS, RADIUS))).reshape(C, -1)
+    start, length = (RADIUS + 1) * stride, H * stride
     for dy in range(-RADIUS, RADIUS + 1):
         for dx in range(-RADIUS, RADIUS + 1):
-            exponent = np.zeros((height, width))
-            for name, scale in SCALE.items():
-                moved, inside = _shift(grid[name], dy, dx)
-                diff = np.sum((moved - grid[name]) ** 2, axis=-1)
-                if name == "depth":
-                    diff /= np.maximum(np.maximum(depth, moved[..., 0]), 1e-12) ** 2
-                exponent += diff / scale ** 2
-            out.append((dy, dx, np.where(inside, np.exp(-0.5 * exponent), 0.0).ravel()))
+            o = start + dy * stride + dx
+            yield flat[:, o:o + length]
+
+
+def _pixels(windowed: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """The (C, H, W) pixels of a ``_windows``-shaped (C, H·(W + 2R)) array."""
+    width, height = size
+    return windowed.reshape(len(windowed), height, width + 2 * RADIUS)[:, :, RADIUS:RADIUS + width]
+
+
+def _planes(arrays, size):
+    """Per-pixel arrays (P,) or (P, C) as one (C, H, W) float32 stack, channel first (single
+    precision: the filter's weights are themselves approximate, and it halves the time)."""
+    width, height = size
+    return np.concatenate([a.reshape(height * width, -1).T.reshape(-1, height, width)
+                           for a in arrays]).astype(np.float32)
+
+
+def kernel(features: dict[str, np.ndarray], size: tuple[int, int]) -> list[np.ndarray]:
+    """The weight of every offset of the window, in ``_windows``' order and layout; a
+    pixel's own weight is 1, and 0 beyond the image."""
+    # the guides in units of their scales, then the depth (its scale is relative), then
+    # a plane of ones that marks the image
+    scaled = _planes([features[k] / SCALE[k] for k in SCALE if k != "depth"], size)
+    depth = _planes([features["depth"]], size)
+    windows = list(_windows(np.concatenate([scaled, depth, np.ones_like(depth)])))
+    centre = windows[len(windows) // 2]   # the offset (0, 0)
+    out = []
+    for moved in windows:
+        d, d_moved = centre[-2], moved[-2]
+        exponent = np.square((d_moved - d) / (SCALE["depth"] * np.maximum(np.maximum(d, d_moved), 1e-12)))
+        exponent += np.sum(np.square(moved[:-2] - centre[:-2]), axis=0)
+        out.append(moved[-1] * np.exp(-0.5 * exponent))
     return out
 
 
-def pool(sums: dict[str, np.ndarray], weights: list[tuple[int, int, np.ndarray]],
-         size: tuple[int, int]) -> dict[str, np.ndarray]:
+def pool(sums: dict[str, np.ndarray], weights: list[np.ndarray], size: tuple[int, int]) -> dict[str, np.ndarray]:
     """Every per-pixel sum replaced by the kernel-weighted sum over its window."""
-    width, height = size
-    out = {}
-    for name, value in sums.items():
-        grid = value.reshape(height, width, -1)
-        total = np.zeros_like(grid)
-        for dy, dx, w in weights:
-            moved, _ = _shift(grid, dy, dx)
-            total += w.reshape(height, width, 1) * moved
-        out[name] = total.reshape(value.shape)
+    names = list(sums)
+    total, term = None, None
+    for w, moved in zip(weights, _windows(_planes([sums[k] for k in names], size))):
+        if total is None:
+            total, term = np.zeros_like(moved), np.empty_like(moved)
+        total += np.multiply(w, moved, out=term)
+    total = _pixels(total, size)
+    out, start = {}, 0
+    for k in names:
+        C = 1 if sums[k].ndim == 1 else sums[k].shape[1]
+        out[k] = total[start:start + C].reshape(C, -1).T.reshape(sums[k].shape).astype(np.float64)
+        start += C
     return out
