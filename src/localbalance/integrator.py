@@ -200,7 +200,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             # camera ray (shared by a pair), the emitter-scene ray of p_L, x → z, then the path
             rays=1.0 / PAIR + dr.select(valid, 1.0, 0.0) + dr.select(active, 1.0, 0.0) + rays_z,
             normal=dr.select(valid, si.sh_frame.n * facing, 0.0),
-            albedo=dr.select(valid, bsdf.eval_diffuse_reflectance(si, valid), 0.0),
+            material=mi.Float(dr.reinterpret_array(mi.UInt32, bsdf)),   # the BSDF's registry id
             depth=dr.select(valid, si.t, 0.0),
             lit=pick_L & active & dr.any(Le_z > 0.0))
         return Le_x + F_global, sample

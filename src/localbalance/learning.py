@@ -30,10 +30,10 @@ DERIVATIVE_SUMS = {2: ("F2r", "F2rr"), 3: ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "
 
 # Further sums a learner may ask a learning pass for (``sample_terms``), by group:
 #   grid:   Σ F² p_w / p_g per candidate g of ``candidates`` (the second moment at g, reused),
-#   guides: Σ normal, Σ albedo, Σ depth at the primary hit, Σ [light sample reached its emitter].
+#   guides: Σ normal, Σ BSDF id, Σ depth at the primary hit, Σ [light sample reached its emitter].
 # Every learning pass also sums F², Y (the luminance of F), and per strategy s the samples
 # that picked it (picks) and the rays they traced (rays).
-SUM_GROUPS = {"grid": ("grid",), "guides": ("normal", "albedo", "depth", "lit")}
+SUM_GROUPS = {"grid": ("grid",), "guides": ("normal", "material", "depth", "lit")}
 
 # The candidate grid's spacing: 17 values of α for two strategies, 36 weight triples for three.
 GRID_STEP = {2: 0.05, 3: 0.1}
@@ -52,7 +52,7 @@ class LearningSample:
     pick: object     # the index of the strategy that sampled
     rays: object     # the rays the sample traced: its cost
     normal: object   # at the primary hit, on the camera's side (0 for a miss)
-    albedo: object   # the BSDF's diffuse reflectance there
+    material: object # the BSDF's id there (0 for a miss)
     depth: object    # the distance to it
     lit: object      # a light sample that reached its emitter
 
@@ -95,7 +95,7 @@ def sample_terms(sample: LearningSample, groups=frozenset()) -> dict[str, list]:
             grid.append(F2 * dr.select(sample.delta, 1.0, dr.select(p_g > 0, sample.p * dr.rcp(p_g), 0.0)))
         terms["grid"] = grid
     if "guides" in groups:
-        terms |= {"normal": list(sample.normal), "albedo": list(sample.albedo),
+        terms |= {"normal": list(sample.normal), "material": [sample.material],
                   "depth": [sample.depth], "lit": [dr.select(sample.lit, 1.0, 0.0)]}
     return terms
 

@@ -3,7 +3,7 @@
 Neighbouring pixels that see the same surface under the same light want nearly the same
 weights, so a pixel may add its neighbours' sums to its own. The filter's weight of a
 neighbour falls with the difference of what the renderer knows at the primary hit: the
-normal, the albedo, the depth, and the fraction of light samples that reached their
+normal, the material (the BSDF's id), the depth, and the fraction of light samples that reached their
 emitter, which jumps at a shadow boundary, where the best α jumps too. None of these
 depend on the weights, so they are summed over every learning iteration. The image stays
 unbiased: pooling only changes which density each pixel samples with.
@@ -18,17 +18,17 @@ RADIUS = 2   # a (2R + 1)² window
 # The filter's scale per guide: a neighbour whose guide differs by one scale has weight e^(−½).
 SCALE = {
     "normal": 0.2,   # |Δn| of unit normals (about 11°)
-    "albedo": 0.1,   # |Δ albedo| over RGB
+    "material": 0.05,  # of the pixel's mean BSDF id: only the same material, or the same mix
     "depth": 0.05,   # relative: |Δd| / d
     "lit": 0.2,      # Δ of the fraction of light samples that reached their emitter
 }
 
 
 def guides(sums: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Per pixel: the mean normal, albedo, depth and lit fraction of the learning samples."""
+    """Per pixel: the mean normal, BSDF id, depth and lit fraction of the learning samples."""
     n = sums["count"]
     lights = np.atleast_2d(sums["picks"])[:, 0]
-    return {"normal": sums["normal"] / n[:, None], "albedo": sums["albedo"] / n[:, None],
+    return {"normal": sums["normal"] / n[:, None], "material": sums["material"] / n,
             "depth": sums["depth"] / n,
             # a prior of one half-lit sample keeps pixels without light samples finite
             "lit": (sums["lit"] + 0.5) / (lights + 1.0)}
