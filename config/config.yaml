@@ -17,7 +17,16 @@ scene_settings:
   cornell-box: {exposure: 0.0, curves: fig02, renders: fig06}
   statue: {exposure: 0.0, curves: fig03, renders: fig07}
   cornell-indirect: {exposure: 1.0, curves: fig04, renders: fig08}
-  bathroom: {exposure: 0.0, curves: fig13, renders: fig09, three_strategies: fig10}
+  bathroom: {exposure: 0.0, curves: fig13, renders: fig09, three_strategies: fig10, learner_strategies: 3}
+
+# The learners' figure (fig15, beyond the paper): every learner fed the same learning
+# samples, per scene at `learner_strategies` strategies (default 2), against the
+# converged ceiling; and the efficiency objective of one learner against its variance
+# objective, timed. Its sample counts are each budget's `learner_comparison`.
+learner_comparison:
+  figure: fig15
+  learners: [newton, grid, grid-reuse, grid-reuse-pooled, adam]   # newton-pooled too, at will
+  objective_learner: grid-reuse-pooled
 
 # Mitsuba variant of every render: auto (CUDA where usable, else LLVM), llvm_ad_rgb, cuda_ad_rgb.
 variant: auto
@@ -42,6 +51,7 @@ budgets:
     iterations: [1, 2]
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
+    learner_comparison: {learn_spp: [4, 8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
     alpha0: [0.1, 0.5, 0.9]
     seeds: {render: [1], render_others: 1, groundtruth: 1001}
   # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. Eq. 2's
@@ -56,6 +66,8 @@ budgets:
     iterations: [1, 2, 4, 8, 16]
     shown_learn_spp: {default: 128}
     shown_iterations: [1, 8, 16]
+    # the ceiling leaves N - 6*1024 = 2048 samples to measure its weights
+    learner_comparison: {learn_spp: [32, 128], iterations: [1, 8, 16], ceiling: {learn_spp: 1024, iterations: 6}}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 1, groundtruth: 1001}
   # The supplemental's counts, for a GPU (cuda_ad_rgb) or a cluster (profiles/slurm).
@@ -68,5 +80,6 @@ budgets:
     iterations: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
     shown_learn_spp: {default: 128, bathroom: 512}
     shown_iterations: [1, 8, 16]
+    learner_comparison: {learn_spp: [32, 128], iterations: [1, 8, 16], ceiling: {learn_spp: 1024, iterations: 6}}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 3, groundtruth: 1001}

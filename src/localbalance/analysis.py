@@ -71,6 +71,13 @@ def efficiency_map(render: Render, reference: Render, image: bool = False) -> np
     return ratio
 
 
+def weights_efficiency(render: Render, reference: Render) -> float:
+    """ε_rel of the learned weights alone, per sample: V_reference / V of the final render
+    (eq. 2's V, the learning samples left out); NaN where the render has no final phase."""
+    V = render.stats.get(Stat.V_RENDER)
+    return float(reference.stats[Stat.V]) / float(V) if V else math.nan
+
+
 def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
     """(K+1, S) mean weight per iteration over the pixels of ``mask`` (all when None)."""
     if mask is None:
@@ -88,6 +95,8 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
         "learn_spp": int(s[Stat.M]),
         "iterations": int(s[Stat.K]),
         "alpha0": s.get(Stat.ALPHA0),
+        "learner": s.get(Stat.LEARNER, "newton") if s[Stat.LEARNING] != "none" else "",
+        "objective": s.get(Stat.OBJECTIVE, "variance") if s[Stat.LEARNING] != "none" else "",
         "seed": int(s[Stat.SEED]),
         "spp": render.spp,
         "V": float(s[Stat.V]),
@@ -95,12 +104,13 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
         "T": float(s[Stat.T]),
         "epsilon": float(s[Stat.EFFICIENCY]),
         **{column: relative_efficiency(render, reference, column) for column in EFFICIENCIES},
+        "epsilon_rel_weights": weights_efficiency(render, reference),
         "z": z,
         "valid": bool(abs(z) < z_threshold(false_alarm_rate)),
     }
 
 
-SUMMARISED = ("V", "V_image", "T", "epsilon", *EFFICIENCIES)
+SUMMARISED = ("V", "V_image", "T", "epsilon", *EFFICIENCIES, "epsilon_rel_weights")
 
 
 def summarise(rows: Sequence[dict]) -> list[dict]:

@@ -1,11 +1,14 @@
 """What the pipeline renders and draws, as pure functions of the configuration.
 
-- Render names: ``s{S}-none`` (a reference, equal weights) and ``s{S}-{mode}-M{M}-K{K}[-a{α₀}]``
-  (α₀ only when not 0.5). A learned render is one K of a *series*: one learning run
-  ``s{S}-{mode}-M{M}[-a{α₀}]`` renders every K of the budget from its weights
-  (``render.run_series``), into ``<series folder>/K{K}``.
-- Seeds: every reference and every render at a scene's shown M (α₀ = 0.5) has all of the
-  budget's render seeds; the others have the first ``render_others`` of them.
+- Render names: ``s{S}-none`` (a reference, equal weights) and
+  ``s{S}-{mode}-M{M}-K{K}[-a{α₀}][-{learner}][-efficiency]`` (α₀ only when not 0.5, the
+  learner only when not newton, the objective only when not variance). A learned render
+  is one K of a *series*: one learning run ``s{S}-{mode}-M{M}[-a{α₀}][-{learner}][-efficiency]``
+  renders every K that the figures ask of it from its weights (``render.run_series``),
+  into ``<series folder>/K{K}``.
+- Seeds: every reference, every render at a scene's shown M (α₀ = 0.5) and every render
+  of the learners' figure has all of the budget's render seeds; the others have the first
+  ``render_others`` of them.
 - The figure catalogue: ``figures(config)``, name -> Figure.
 
 ``config`` is the validated pipeline configuration (config/config.yaml); a budget is
@@ -15,17 +18,22 @@ one entry of its ``budgets``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from .learners import LEARNERS, OBJECTIVES
 from .learning import check_budget as check_learning_budget
 from .learning import check_weights, reference_weights
 
 ALPHA_REF = reference_weights(2)[1]
 MODES = ("direct", "global")
-RENDER_NAME = r"s[23]-(none|(direct|global)-M[0-9]+-K[0-9]+(-a0\.[0-9]+)?)"
-SERIES_NAME = r"s[23]-(none|(direct|global)-M[0-9]+(-a0\.[0-9]+)?)"
+NEWTON, VARIANCE = "newton", OBJECTIVES[0]   # the paper's: left out of the names
+_LEARNER = "|".join(sorted((n for n in LEARNERS if n != NEWTON), key=len, reverse=True))
+_SUFFIX = rf"(-a0\.[0-9]+)?(-({_LEARNER}))?(-{OBJECTIVES[1]})?"
+RENDER_NAME = rf"s[23]-(none|(direct|global)-M[0-9]+-K[0-9]+{_SUFFIX})"
+SERIES_NAME = rf"s[23]-(none|(direct|global)-M[0-9]+{_SUFFIX})"
 _PARTS = re.compile(r"s(?P<S>[23])-(?P<learning>none|direct|global)"
-                    r"(?:-M(?P<M>[0-9]+))?(?:-K(?P<K>[0-9]+))?(?:-a(?P<a0>0\.[0-9]+))?")
+                    r"(?:-M(?P<M>[0-9]+))?(?:-K(?P<K>[0-9]+))?(?:-a(?P<a0>0\.[0-9]+))?"
+                    rf"(?:-(?P<learner>{_LEARNER}))?(?:-(?P<objective>{OBJECTIVES[1]}))?")
 
 
 @dataclass(frozen=True)
@@ -37,18 +45,22 @@ class RenderName:
     M: int | None = None
     K: int | None = None
     alpha0: float = ALPHA_REF
+    learner: str = NEWTON
+    objective: str = VARIANCE
 
     def __str__(self) -> str:
         if self.learning == "none":
             return f"s{self.strategies}-none"
         name = f"s{self.strategies}-{self.learning}-M{self.M}"
         name += "" if self.K is None else f"-K{self.K}"
-        return name + ("" if self.alpha0 == ALPHA_REF else f"-a{self.alpha0:g}")
+        name += "" if self.alpha0 == ALPHA_REF else f"-a{self.alpha0:g}"
+        name += "" if self.learner == NEWTON else f"-{self.learner}"
+        return name + ("" if self.objective == VARIANCE else f"-{self.objective}")
 
     @property
     def series(self) -> str:
         """The series this render is one K of (a reference is its own series)."""
-        return str(RenderName(self.strategies, self.learning, self.M, None, self.alpha0))
+        return str(replace(self, K=None))
 
     @property
     def reference(self) -> str:
@@ -59,45 +71,61 @@ class RenderName:
 def parse(name: str) -> RenderName:
     """RenderName of a render or series name; ValueError naming the grammar otherwise."""
     m = _PARTS.fullmatch(name)
-    if m is None or (m["learning"] == "none") != (m["M"] is None) or (m["learning"] == "none" and m["K"]):
+    if m is None or (m["learning"] == "none") != (m["M"] is None) or (
+            m["learning"] == "none" and (m["K"] or m["learner"] or m["objective"])):
         raise ValueError(f"render name {name!r} does not match {RENDER_NAME} (or a series, {SERIES_NAME})")
     return RenderName(int(m["S"]), m["learning"], int(m["M"]) if m["M"] else None,
-                      int(m["K"]) if m["K"] else None, float(m["a0"]) if m["a0"] else ALPHA_REF)
+                      int(m["K"]) if m["K"] else None, float(m["a0"]) if m["a0"] else ALPHA_REF,
+                      m["learner"] or NEWTON, m["objective"] or VARIANCE)
 
 
 def render_name(strategies: int, learning: str = "none", M: int | None = None, K: int | None = None,
-                alpha0: float = ALPHA_REF) -> str:
-    return str(RenderName(strategies, learning, M, K, alpha0))
+                alpha0: float = ALPHA_REF, learner: str = NEWTON, objective: str = VARIANCE) -> str:
+    return str(RenderName(strategies, learning, M, K, alpha0, learner, objective))
 
 
-def series_iterations(budget: dict) -> list[int]:
-    """Every K a series renders: those of the curves and those shown."""
-    return sorted(set(budget["iterations"]) | set(budget["shown_iterations"]))
+def series_iterations(config: dict) -> dict[str, list[int]]:
+    """Every K each series renders: those that the figures ask of it, in any scene."""
+    out: dict[str, set[int]] = {}
+    for _, _, name in renders(config):
+        r = parse(name)
+        out.setdefault(r.series, set()).add(r.K or 0)
+    return {series: sorted(ks) for series, ks in out.items()}
 
 
-def cli_arguments(series: str, budget: dict) -> list[str]:
-    """`localbalance render` arguments of one series (or reference) under a budget."""
+def cli_arguments(series: str, config: dict) -> list[str]:
+    """`localbalance render` arguments of one series (or reference) of the configuration."""
     r = parse(series)
     if r.learning == "none":
         args = ["--strategies", str(r.strategies), "--learning", "none"]
     else:
-        ks = ",".join(map(str, series_iterations(budget)))
+        ks = ",".join(map(str, series_iterations(config)[series]))
         args = ["--strategies", str(r.strategies), "--learning", r.learning,
                 "--iterations", ks, "--learn-spp", str(r.M)]
+        args += [] if r.learner == NEWTON else ["--learner", r.learner]
+        args += [] if r.objective == VARIANCE else ["--objective", r.objective]
     if r.strategies == 2:
         args += ["--alpha0", f"{r.alpha0:g}"]
     return args
 
 
 def check_budget(name: str, budget: dict) -> None:
-    """ValueError naming the budget when its largest M·K exceeds its N (render.Configuration's
-    own check, for every render the budget asks for), or an α₀ lies outside the region."""
-    M = max(budget["learn_spp"] + list(budget["shown_learn_spp"].values()))
-    try:
-        check_learning_budget(budget["spp"], M, max(series_iterations(budget)))
-    except ValueError as e:
-        raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= spp (lower learn_spp, "
-                         f"shown_learn_spp or iterations, or raise spp)") from None
+    """ValueError naming the budget when one of its learning budgets M·K exceeds its N
+    (render.Configuration's own check, for every render the budget asks for), or an α₀
+    lies outside the region."""
+    comparison = budget["learner_comparison"]
+    budgets = {"learn_spp, shown_learn_spp, iterations": (
+                   max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
+                   max(budget["iterations"] + budget["shown_iterations"])),
+               "learner_comparison": (max(comparison["learn_spp"]), max(comparison["iterations"])),
+               "learner_comparison.ceiling": (comparison["ceiling"]["learn_spp"],
+                                              comparison["ceiling"]["iterations"])}
+    for keys, (M, K) in budgets.items():
+        try:
+            check_learning_budget(budget["spp"], M, K)
+        except ValueError as e:
+            raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= spp (lower {keys}, "
+                             f"or raise spp)") from None
     for alpha0 in budget.get("alpha0", ()):
         try:
             check_weights((1 - alpha0, alpha0))
@@ -110,10 +138,11 @@ def shown_learn_spp(budget: dict, scene: str) -> int:
     return budget["shown_learn_spp"].get(scene, budget["shown_learn_spp"]["default"])
 
 
-def seeds(budget: dict, scene: str, name: str) -> list[int]:
-    """Render seeds of one render: all for references and the shown M, else the first few."""
+def seeds(budget: dict, scene: str, name: str, every_seed: bool = False) -> list[int]:
+    """Render seeds of one render: all for references, the shown M (α₀ = 0.5) and where
+    ``every_seed`` (a figure that compares all its renders over the seeds), else the first few."""
     r = parse(name)
-    headline = r.learning == "none" or (r.M == shown_learn_spp(budget, scene) and r.alpha0 == ALPHA_REF)
+    headline = every_seed or r.learning == "none" or (r.M == shown_learn_spp(budget, scene) and r.alpha0 == ALPHA_REF)
     every = budget["seeds"]["render"]
     return list(every) if headline else list(every[: budget["seeds"]["render_others"]])
 
@@ -121,13 +150,15 @@ def seeds(budget: dict, scene: str, name: str) -> list[int]:
 @dataclass(frozen=True)
 class Figure:
     """One figure: its file slug, the kind of drawing, its scenes and the renders it measures
-    (per scene, references included, in drawing order)."""
+    (per scene, references included, in drawing order); ``every_seed``: each of them on
+    every seed of the budget."""
 
     name: str
     slug: str
     kind: str
     scenes: tuple[str, ...]
     renders: dict[str, list[str]] = field(default_factory=dict)
+    every_seed: bool = False
 
     @property
     def stem(self) -> str:
@@ -152,11 +183,26 @@ def _comparison(budget, scene, strategies=2, modes=MODES):
     return [render_name(strategies, mode, M, K) for mode in modes for K in budget["shown_iterations"]]
 
 
+def _learners(config, budget, scene):
+    """The learners' figure of one scene: every learner at each M and K, the converged
+    ceiling (Newton at a large M), and the efficiency objective of one learner."""
+    comparison, counts = config["learner_comparison"], budget["learner_comparison"]
+    S = config["scene_settings"][scene].get("learner_strategies", 2)
+    names = [render_name(S, "global", M, K, learner=learner) for learner in comparison["learners"]
+             for M in counts["learn_spp"] for K in counts["iterations"]]
+    ceiling = counts["ceiling"]
+    names.append(render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"]))
+    names += [render_name(S, "global", max(counts["learn_spp"]), K, learner=comparison["objective_learner"],
+                          objective="efficiency") for K in counts["iterations"]]
+    return names
+
+
 def figures(config: dict) -> dict[str, Figure]:
     """Every figure of the configured scenes, by name (fig01 ...), in name order.
 
-    The numbers are the supplemental's; fig11 to fig14 go beyond it (convergence video,
-    per-pixel efficiency maps, the bathroom's curves, the variance decomposition). Each
+    The numbers are the supplemental's; fig11 to fig15 go beyond it (convergence video,
+    per-pixel efficiency maps, the bathroom's curves, the variance decomposition, the
+    learners). Each
     scene's entry in ``scene_settings`` names its curves, renders and three-strategy
     figures.
     """
@@ -195,6 +241,16 @@ def figures(config: dict) -> dict[str, Figure]:
         s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in MODES] for s in scenes})
     cat["fig14"] = Figure("fig14", "variance_decomposition", "decomposition", scenes,
                           {s: _comparison(budget, s) for s in scenes})
+    comparison = config["learner_comparison"]
+    for name in comparison["learners"] + [comparison["objective_learner"]]:
+        if name not in LEARNERS:
+            raise ValueError(f"config learner_comparison: unknown learner {name!r}; allowed: {', '.join(LEARNERS)}")
+    fig = comparison["figure"]
+    if fig in cat:
+        raise ValueError(f"config learner_comparison.figure: {fig} is taken by {cat[fig].slug}; "
+                         f"allowed: a figure name no other entry uses")
+    cat[fig] = Figure(fig, "learners", "learners", scenes,
+                      {s: _learners(config, budget, s) for s in scenes}, every_seed=True)
     return dict(sorted(cat.items()))
 
 
@@ -204,7 +260,7 @@ def renders(config: dict) -> list[tuple[str, int, str]]:
     seen = {}
     for fig in figures(config).values():
         for scene, name in fig.rows():
-            for seed in seeds(budget, scene, name):
+            for seed in seeds(budget, scene, name, fig.every_seed):
                 seen.setdefault((scene, seed, name), None)
     return list(seen)
 

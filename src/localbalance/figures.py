@@ -305,3 +305,77 @@ def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render])
             axes[i, 2].set_title("what the definition of V does to ε_rel", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, Render]) -> plt.Figure:
+    """Fig. 15: per scene, (a) ε_rel per sample of each learner's weights alone (eq. 2's V,
+    the learning samples left out) per K, solid at the largest M and dashed at the
+    smallest, against the converged ceiling (Newton at the largest M of the table, a
+    line); (b) timed ε_rel of one learner's efficiency objective against its variance
+    objective; (c, d) the weight maps of Newton and of the best other learner at the
+    largest M and K. Bands and bars: ± one standard error over the seeds."""
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    fig, axes = plt.subplots(len(scenes), 4, figsize=(16, 3.4 * len(scenes)), squeeze=False,
+                             gridspec_kw={"width_ratios": [2, 1.2, 1, 1]})
+    for i, scene in enumerate(scenes):
+        learned = [r for r in rows if r["scene"] == scene and not r["reference"]]
+        ceiling = max(learned, key=lambda r: r["learn_spp"])
+        compared = [r for r in learned if r["learn_spp"] != ceiling["learn_spp"]]
+        by_variance = [r for r in compared if r["objective"] == "variance"]
+        counts = sorted({r["learn_spp"] for r in by_variance})
+        K_max = max(r["iterations"] for r in by_variance)
+
+        # ------------------- (a) every learner's weights against the ceiling
+        ax = axes[i, 0]
+        learners = list(dict.fromkeys(r["learner"] for r in by_variance))
+        colors = dict(zip(learners, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+        for learner in learners:
+            for M, ls in zip(counts, (":", "--", "-")[-len(counts):]):
+                pts = sorted((r for r in by_variance if r["learner"] == learner and r["learn_spp"] == M),
+                             key=lambda r: r["iterations"])
+                k = np.array([r["iterations"] for r in pts])
+                mean, se = (np.array(v) for v in zip(*(_percent(r, "epsilon_rel_weights") for r in pts)))
+                ax.plot(k, mean, ls=ls, marker="o", ms=3, color=colors[learner],
+                        label=f"{learner}, M = {M}")
+                ax.fill_between(k, mean - se, mean + se, color=colors[learner], alpha=0.12, lw=0)
+        top, top_se = _percent(ceiling, "epsilon_rel_weights")
+        ax.axhline(top, color="k", lw=1.2, label=f"ceiling: newton, M = {ceiling['learn_spp']}, "
+                                                f"K = {ceiling['iterations']}")
+        ax.axhspan(top - top_se, top + top_se, color="k", alpha=0.1, lw=0)
+        ax.axhline(100, color="0.5", lw=0.8, ls="--")
+        ax.set_ylabel(f"{scene}, {ceiling['strategies']} strategies\nε_rel per sample, weights alone (%)")
+        ax.set_xlabel("iterations K")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.grid(alpha=0.3)
+
+        # ------------------- (b) the efficiency objective against the variance objective, timed
+        ax = axes[i, 1]
+        efficient = sorted((r for r in compared if r["objective"] == "efficiency"), key=lambda r: r["iterations"])
+        if efficient:
+            learner, M = efficient[0]["learner"], efficient[0]["learn_spp"]
+            x = np.arange(len(efficient))
+            for offset, objective in ((-0.2, "variance"), (0.2, "efficiency")):
+                pts = [next(r for r in compared if r["learner"] == learner and r["learn_spp"] == M and
+                            r["objective"] == objective and r["iterations"] == e["iterations"]) for e in efficient]
+                mean, se = zip(*(_percent(r, "epsilon_rel") for r in pts))
+                ax.bar(x + offset, mean, 0.4, yerr=se, capsize=2, label=f"--objective {objective}")
+            ax.axhline(100, color="0.5", lw=0.8, ls="--")
+            ax.set_xticks(x, [f"K = {r['iterations']}" for r in efficient])
+            ax.set_ylabel("timed ε_rel = ε / ε_ref (%)")
+            ax.set_title(f"{learner}, M = {M}", fontsize=9)
+
+        # ------------------- (c, d) Newton's weights and the best other learner's
+        final = [r for r in by_variance if r["learn_spp"] == counts[-1] and r["iterations"] == K_max]
+        newton = next(r for r in final if r["learner"] == "newton")
+        best = max((r for r in final if r["learner"] != "newton"), key=lambda r: r["epsilon_rel_weights"],
+                   default=newton)
+        for ax, row in zip(axes[i, 2:], (newton, best)):
+            _imshow(ax, weights_to_rgb(renders[scene, row["name"]].weights))
+            ax.set_title(f"{row['learner']}, M = {row['learn_spp']}, K = {K_max}", fontsize=9)
+            ax.set_xlabel(f"ε_rel (weights) = {100 * row['epsilon_rel_weights']:.1f} %", fontsize=8)
+        if i == 0:
+            axes[i, 0].legend(fontsize=7, ncol=2)
+            axes[i, 1].legend(fontsize=7)
+            axes[i, 0].set_title("(a) the learners, fed the same samples", fontsize=9)
+    fig.tight_layout()
+    return fig

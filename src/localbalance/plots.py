@@ -84,4 +84,13 @@ def decomposition(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     figures.save(figures.decomposition_figure(rows, references), outputs["pdf"], outputs["png"])
 
 
-PLOTS = {f.__name__: f for f in (scenes, colormap, curves, comparison, convergence, maps, decomposition)}
+def learners(inputs, outputs, shown: Mapping[str, str], **_) -> None:
+    """Fig. 15: the learners against Newton and the converged ceiling, the efficiency
+    objective, and the weight maps of Newton and of the best learner."""
+    rows = read_table(inputs["table"])
+    renders = {(r["scene"], r["name"]): _render(shown, r) for r in rows}
+    figures.save(figures.learners_figure(rows, renders), outputs["pdf"], outputs["png"])
+
+
+PLOTS = {f.__name__: f for f in (scenes, colormap, curves, comparison, convergence, maps, decomposition,
+                                 learners)}

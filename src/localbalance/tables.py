@@ -71,6 +71,8 @@ _CONFIGURATION = (
     Column("learn_spp", "M"),
     Column("iterations", "K"),
     Column("alpha0", "α₀", _number("g")),
+    Column("learner", "learner"),
+    Column("objective", "objective"),
     Column("spp", "N"),
 )
 
@@ -83,6 +85,7 @@ MEASURE_COLUMNS = (
     Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent),
     Column("epsilon_rel_image", "ε_rel, image V", _percent),
     Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent),
+    Column("epsilon_rel_weights", "ε_rel, weights alone (per sample)", _percent),
     Column("V", "V (eq. 2)", _number(".3g")),
     Column("V_image", "V (image)", _number(".3g")),
     Column("T", "T (s)", _number(".2f")),
@@ -100,6 +103,7 @@ SUMMARY_COLUMNS = (
     Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent, se=True),
     Column("epsilon_rel_image", "ε_rel, image V", _percent, se=True),
     Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent, se=True),
+    Column("epsilon_rel_weights", "ε_rel, weights alone (per sample)", _percent, se=True),
     Column("V", "V (eq. 2)", _number(".3g"), se=True),
     Column("V_image", "V (image)", _number(".3g"), se=True),
     Column("T", "T (s)", _number(".2f"), se=True),

@@ -67,7 +67,7 @@ def measured_rows(fig):
         triples = [
             (scene, seed, name)
             for scene, name in CATALOGUE[fig].rows()
-            for seed in catalogue.seeds(BUDGET, scene, name)
+            for seed in catalogue.seeds(BUDGET, scene, name, CATALOGUE[fig].every_seed)
         ]
     return [
         {

@@ -14,6 +14,7 @@ PLOTS = {
     "convergence": "convergence from every alpha0, and its animation",
     "maps": "per-pixel relative efficiency maps",
     "decomposition": "eq. 2's variance against the image's",
+    "learners": "the learners against Newton and the converged ceiling",
 }
 
 

@@ -1,6 +1,6 @@
 # Renders: the ground truth (Mitsuba's path integrator) and, per scene and seed, every
 # series of `localbalance render`: a reference, or one learning run that renders each K
-# of the budget into K{K}/ (localbalance.catalogue). Each job takes all cores so that no
+# the figures ask of it into K{K}/ (localbalance.catalogue). Each job takes all cores so that no
 # two renders share them and pollute each other's timings; the CLI writes its folders
 # whole or not at all.
 
@@ -54,7 +54,7 @@ rule render:
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
-        config=lambda w: " ".join(catalogue.cli_arguments(w.series, BUDGET)),
+        config=lambda w: " ".join(catalogue.cli_arguments(w.series, config)),
         out=lambda w, output: (
             output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}"
         ),

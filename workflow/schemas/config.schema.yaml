@@ -24,7 +24,8 @@ $defs:
   budget:
     type: object
     additionalProperties: false
-    required: [resolution, spp, groundtruth_spp, learn_spp, iterations, shown_learn_spp, shown_iterations]
+    required: [resolution, spp, groundtruth_spp, learn_spp, iterations, shown_learn_spp, shown_iterations,
+               learner_comparison]
     properties:
       resolution:
         description: image size, a width in pixels (the scene's aspect ratio) or WIDTHxHEIGHT
@@ -71,6 +72,27 @@ $defs:
         uniqueItems: true
         contains: {const: 0.5}
         default: [0.1, 0.3, 0.5, 0.7, 0.9]
+      learner_comparison:
+        description: the sample counts of the learners' figure (every render of it has every seed)
+        type: object
+        additionalProperties: false
+        required: [learn_spp, iterations, ceiling]
+        properties:
+          learn_spp:
+            description: learning-sample counts M per iteration of every learner (even)
+            type: array
+            items: {$ref: "#/$defs/even"}
+            minItems: 1
+            uniqueItems: true
+          iterations: {description: iteration counts K of every learner, $ref: "#/$defs/counts"}
+          ceiling:
+            description: the converged ceiling, Newton at a large M (learn_spp) after `iterations`
+            type: object
+            additionalProperties: false
+            required: [learn_spp, iterations]
+            properties:
+              learn_spp: {$ref: "#/$defs/even"}
+              iterations: {$ref: "#/$defs/count"}
       seeds:
         description: seeds of the renders and of the ground truth (kept apart so they are independent)
         type: object
@@ -115,6 +137,30 @@ properties:
         curves: {description: "figure of epsilon_rel per iteration (Figs. 2-4)", $ref: "#/$defs/figure"}
         renders: {description: "figure of the reference and learned renders (Figs. 6-9)", $ref: "#/$defs/figure"}
         three_strategies: {description: figure of three strategies (Fig. 10), $ref: "#/$defs/figure"}
+        learner_strategies:
+          description: strategy count of the scene's renders in the learners' figure
+          type: integer
+          enum: [2, 3]
+          default: 2
+  learner_comparison:
+    description: >-
+      the learners' figure (its counts are each budget's learner_comparison); learner
+      names are those of `localbalance render --help`, checked by localbalance.catalogue
+    type: object
+    additionalProperties: false
+    required: [figure, learners, objective_learner]
+    properties:
+      figure: {description: its figure name, $ref: "#/$defs/figure"}
+      learners:
+        description: the learners it compares, newton among them
+        type: array
+        items: {type: string}
+        minItems: 1
+        uniqueItems: true
+        contains: {const: newton}
+      objective_learner:
+        description: the learner whose two objectives (variance, efficiency) its second panel compares, timed
+        type: string
   variant:
     description: Mitsuba variant of every render job
     type: string
@@ -144,4 +190,4 @@ properties:
       smoke: {$ref: "#/$defs/budget"}
       default: {$ref: "#/$defs/budget"}
       paper: {$ref: "#/$defs/budget"}
-required: [budgets, scenes, scene_settings]
+required: [budgets, scenes, scene_settings, learner_comparison]
