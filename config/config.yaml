@@ -51,7 +51,7 @@ budgets:
     iterations: [1, 2]
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
-    learner_comparison: {learn_spp: [4, 8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
+    learner_comparison: {learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
     alpha0: [0.1, 0.5, 0.9]
     seeds: {render: [1], render_others: 1, groundtruth: 1001}
   # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. Eq. 2's

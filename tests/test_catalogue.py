@@ -17,12 +17,16 @@ def config_for(budget, **changes):
 
 
 @pytest.mark.parametrize("name", ["s2-none", "s3-none", "s2-global-M32-K8", "s2-direct-M128-K16",
-                                  "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32"])
+                                  "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32",
+                                  "s2-global-M32-K8-grid", "s2-global-M32-K8-grid-reuse-pooled",
+                                  "s2-global-M32-a0.1-newton-pooled-efficiency", "s3-direct-M8-K1-efficiency"])
 def test_names_round_trip(name):
     assert str(catalogue.parse(name)) == name
 
 
-@pytest.mark.parametrize("name", ["s4-none", "s2-none-K1", "s2-global", "s2-global-K8", "x", "s2-none-M8"])
+@pytest.mark.parametrize("name", ["s4-none", "s2-none-K1", "s2-global", "s2-global-K8", "x", "s2-none-M8",
+                                  "s2-none-grid", "s2-global-M8-K2-newton", "s2-global-M8-K2-foo",
+                                  "s2-global-M8-K2-efficiency-grid", "s2-global-M8-K2-variance"])
 def test_bad_names_name_the_grammar(name):
     with pytest.raises(ValueError, match="does not match"):
         catalogue.parse(name)
@@ -35,14 +39,42 @@ def test_series_reference_and_folders():
     assert catalogue.render_folder("R", "box", 2, "s2-none") == "R/renders/box/seed2/s2-none"
 
 
-def test_cli_arguments_render_every_k_of_the_budget():
+def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
+    config = config_for("default")
     budget = CONFIG["budgets"]["default"]
-    args = catalogue.cli_arguments("s2-global-M32-a0.1", budget)
+    args = catalogue.cli_arguments("s2-global-M128-a0.1", config)
     ks = args[args.index("--iterations") + 1]
-    assert ks == ",".join(map(str, sorted(set(budget["iterations"]) | set(budget["shown_iterations"]))))
-    assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "32"
-    three = catalogue.cli_arguments("s3-none", budget)
+    assert ks == ",".join(map(str, sorted(set(budget["iterations"]))))
+    assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "128"
+    assert "--learner" not in args and "--objective" not in args
+    three = catalogue.cli_arguments("s3-none", config)
     assert "--alpha0" not in three and three[:4] == ["--strategies", "3", "--learning", "none"]
+    # the converged ceiling renders its one K; a learner's series names its learner and objective
+    ceiling = budget["learner_comparison"]["ceiling"]
+    args = catalogue.cli_arguments(f"s2-global-M{ceiling['learn_spp']}", config)
+    assert args[args.index("--iterations") + 1] == str(ceiling["iterations"])
+    args = catalogue.cli_arguments("s2-global-M128-grid-reuse-pooled-efficiency", config)
+    assert args[args.index("--learner") + 1] == "grid-reuse-pooled"
+    assert args[args.index("--objective") + 1] == "efficiency"
+    assert args[args.index("--iterations") + 1] == ",".join(map(str, budget["learner_comparison"]["iterations"]))
+    with pytest.raises(ValueError, match="no figure renders s2-global-M6"):
+        catalogue.cli_arguments("s2-global-M6", config)
+
+
+def test_learners_figure_has_every_learner_on_every_seed():
+    config = config_for("default")
+    budget = CONFIG["budgets"]["default"]
+    fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]
+    assert fig.kind == "learners" and fig.every_seed and list(fig.renders) == CONFIG["scenes"]
+    learners = {catalogue.parse(n).learner for n in fig.renders["cornell-box"]}
+    assert learners == set(CONFIG["learner_comparison"]["learners"])
+    assert {catalogue.parse(n).strategies for n in fig.renders["bathroom"]} == {3}
+    triples = set(catalogue.renders(config))
+    every = budget["seeds"]["render"]
+    for scene, name in fig.rows():
+        assert {(scene, seed, name) for seed in every} <= triples
+    with pytest.raises(ValueError, match="unknown learner 'nope'"):
+        catalogue.figures({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
 
 
 def test_headline_renders_have_every_seed():
@@ -56,7 +88,7 @@ def test_headline_renders_have_every_seed():
 
 def test_figures_follow_the_config():
     figs = catalogue.figures(config_for("smoke"))
-    assert sorted(figs) == [f"fig{n:02d}" for n in range(1, 15)]
+    assert sorted(figs) == [f"fig{n:02d}" for n in range(1, 16)]
     assert figs["fig06"].stem == "fig06_renders_cornell_box" and figs["fig06"].kind == "comparison"
     assert figs["fig10"].stem == "fig10_bathroom_three_strategies"
     rows = figs["fig06"].rows()
@@ -65,8 +97,8 @@ def test_figures_follow_the_config():
     only = catalogue.figures(config_for("smoke", scenes=["statue"], convergence_scene="statue"))
     assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
     new = config_for("smoke", scenes=["statue", "kitchen"], convergence_scene="statue",
-                     scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig15"}})
-    assert catalogue.figures(new)["fig15"].stem == "fig15_efficiency_kitchen"
+                     scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig16"}})
+    assert catalogue.figures(new)["fig16"].stem == "fig16_efficiency_kitchen"
 
 
 def test_series_jobs_cover_every_render_once():
@@ -80,6 +112,11 @@ def test_budget_check_is_configurations_own():
     bad = {**CONFIG["budgets"]["smoke"], "spp": 8}
     with pytest.raises(ValueError, match="budgets.smoke: the total budget N = 8 must be at least the learning budget"):
         catalogue.check_budget("smoke", bad)
+    comparison = CONFIG["budgets"]["default"]["learner_comparison"]
+    bad = {**CONFIG["budgets"]["default"], "learner_comparison": {
+        **comparison, "ceiling": {"learn_spp": 4096, "iterations": 6}}}
+    with pytest.raises(ValueError, match=r"M\*K = 4096\*6 = 24576.*learner_comparison.ceiling"):
+        catalogue.check_budget("default", bad)
     for name, budget in CONFIG["budgets"].items():
         catalogue.check_budget(name, budget)
 

@@ -208,7 +208,10 @@ def test_every_table_has_its_rows(smoke):
     expected = {"fig02_efficiency_cornell_box": 1 + 2 * 2 * 2, "fig06_renders_cornell_box": 1 + 2 * 2,
                 "fig09_renders_bathroom": 5, "fig10_bathroom_three_strategies": 1 + 2,
                 "fig11_convergence": 1 + 3 * 2, "fig12_efficiency_maps": 4 * 3,
-                "fig13_efficiency_bathroom": 9, "fig14_variance_decomposition": 4 * 5}
+                "fig13_efficiency_bathroom": 9, "fig14_variance_decomposition": 4 * 5,
+                # per scene: a reference, each learner at M 8 and K {1, 2}, the ceiling, the
+                # efficiency objective at K {1, 2}
+                "fig15_learners": 4 * (1 + len(CONFIG["learner_comparison"]["learners"]) * 2 + 1 + 2)}
     for stem, n in expected.items():
         rows = _rows(folder / f"{stem}.csv")
         assert len(rows) == n, stem
@@ -219,6 +222,10 @@ def test_every_table_has_its_rows(smoke):
         assert (folder / f"{stem}.tex").read_text().count(r"\\") == n + 1
     refs = [r for r in _rows(folder / "fig10_bathroom_three_strategies.csv") if r["reference"] == "True"]
     assert [r["name"] for r in refs] == ["s3-none"] and float(refs[0]["epsilon_rel"]) == 1.0
+    learners = _rows(folder / "fig15_learners.csv")
+    assert {r["learner"] for r in learners if r["reference"] != "True"} == set(CONFIG["learner_comparison"]["learners"])
+    assert all(float(r["epsilon_rel_weights"]) > 0 for r in learners)
+    assert {float(r["epsilon_rel_weights"]) for r in learners if r["reference"] == "True"} == {1.0}
 
 
 def test_every_render_agrees_with_the_ground_truth(smoke):

@@ -99,7 +99,10 @@ def cli_arguments(series: str, config: dict) -> list[str]:
     if r.learning == "none":
         args = ["--strategies", str(r.strategies), "--learning", "none"]
     else:
-        ks = ",".join(map(str, series_iterations(config)[series]))
+        ks = series_iterations(config).get(series)
+        if ks is None:
+            raise ValueError(f"no figure renders {series}")
+        ks = ",".join(map(str, ks))
         args = ["--strategies", str(r.strategies), "--learning", r.learning,
                 "--iterations", ks, "--learn-spp", str(r.M)]
         args += [] if r.learner == NEWTON else ["--learner", r.learner]
