@@ -100,7 +100,8 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
 
 def test_tables_target_draws_nothing(workdir):
     jobs = planned(snakemake(workdir, "-n", "tables", "--config", "budget=smoke"))
-    assert jobs["measure"] == 12 and jobs["validate"] == 1 and jobs["table01"] == 1
+    measured = sum(1 for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values() if f.renders)
+    assert jobs["measure"] == measured == 13 and jobs["validate"] == 1 and jobs["table01"] == 1
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 
