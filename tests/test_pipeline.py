@@ -254,8 +254,7 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
     assert (smoke / "figures/smoke/fig06_renders_cornell_box.pdf").exists()
 
 
-PLOTS = {"plot_scenes", "plot_colormap", "plot_curves", "plot_comparison", "plot_convergence",
-         "plot_maps", "plot_decomposition"}
+PLOTS = {f"plot_{f.kind}" for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values()}
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
     "figures": PLOTS,
     "colormap": PLOTS,
@@ -280,7 +279,7 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
     jobs = planned(snakemake(wd, "-n", "figures", "--config", "budget=smoke"))
     assert set(jobs) == RERUNS[module] | {"figures"}, jobs
     if "render" in jobs:
-        assert jobs["render"] == 24 and jobs["groundtruth"] == 8
+        assert jobs["render"] == len(catalogue.series({**CONFIG, "budget": "smoke"})) and jobs["groundtruth"] == 8
     wd2 = tmp_path / "wf2"   # the same content in a newer file: the stamp keeps its time
     shutil.copytree(smoke, wd2, symlinks=True)
     (wd2 / "src/localbalance" / f"{module}.py").write_text(original)
