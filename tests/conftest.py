@@ -66,3 +66,26 @@ def envmap_path(tmp_path_factory):
     path = str(tmp_path_factory.mktemp("env") / "sky.exr")
     write_envmap(path)
     return path
+
+
+UNBIASED_SIZE = 16   # the image size of the scenes of the unbiasedness tests
+
+
+def z_score(a, b):
+    """(mean a − mean b) over the combined standard error of two renders' stats."""
+    return (a["mean_luminance"] - b["mean_luminance"]) / np.hypot(a["standard_error"], b["standard_error"])
+
+
+@pytest.fixture(scope="session")
+def scenes(envmap_path):
+    """The unbiasedness tests' scenes: the Cornell box and the environment-lit one, 16²."""
+    return {"cornell": load_cornell(UNBIASED_SIZE), "envmap": envmap_scene(envmap_path, UNBIASED_SIZE)}
+
+
+@pytest.fixture(scope="session")
+def truth(scenes):
+    """Mitsuba's own path integrator on each of them, by (scene, max_depth 2 or 6)."""
+    from localbalance import render
+
+    return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
+            for name, scene in scenes.items() for depth in (2, 6)}

@@ -6,37 +6,19 @@ Tolerance: 4 combined standard errors, both measured by the renders themselves
 
 import os
 
-import drjit as dr
 import mitsuba as mi
 import numpy as np
 import pytest
 import yaml
 
-from conftest import envmap_scene, load_cornell
+from conftest import UNBIASED_SIZE as SIZE
+from conftest import z_score
 from localbalance import integrator as integ
 from localbalance import metrics, render
 from localbalance.analysis import z_threshold
 
 Z_MAX = 4.0
 FALSE_ALARM = 6.3e-5     # two-sided, of |z| > 4
-
-SIZE = 16
-
-
-def z_score(a, b):
-    return (a["mean_luminance"] - b["mean_luminance"]) / np.hypot(a["standard_error"], b["standard_error"])
-
-
-@pytest.fixture(scope="module")
-def scenes(envmap_path):
-    return {"cornell": load_cornell(SIZE), "envmap": envmap_scene(envmap_path, SIZE)}
-
-
-@pytest.fixture(scope="module")
-def truth(scenes):
-    return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
-            for name, scene in scenes.items() for depth in (2, 6)}
-
 
 def weights_for(strategies, α):
     """Two strategies: (1 − α, α); three: BRDF weight α, the rest split between light and uniform

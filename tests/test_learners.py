@@ -16,12 +16,11 @@ import mitsuba as mi
 import numpy as np
 import pytest
 
-from conftest import CORNELL, envmap_scene, load_cornell
+from conftest import CORNELL, load_cornell, z_score
 from localbalance import integrator as integ
 from localbalance import learners, learning, pooling, render
 
 Z = 4.0
-SIZE = 16
 
 # Learning budget of the unbiasedness renders: enough iterations for every learner to move
 # the weights (asserted), few samples, so that 60 renders fit the time budget.
@@ -29,22 +28,6 @@ SPP, LEARN_SPP, ITERATIONS = 1024, 32, 3
 # The bias that the unbiasedness renders resolve at Z combined standard errors, relative to
 # the image mean (asserted; measured 6.1–6.4 % on the Cornell box, 1.5–1.9 % on the envmap).
 RESOLVED = 0.08
-
-
-def z_score(a, b):
-    return (a["mean_luminance"] - b["mean_luminance"]) / np.hypot(a["standard_error"], b["standard_error"])
-
-
-@pytest.fixture(scope="module")
-def scenes(envmap_path):
-    return {"cornell": load_cornell(SIZE), "envmap": envmap_scene(envmap_path, SIZE)}
-
-
-@pytest.fixture(scope="module")
-def truth(scenes):
-    """Mitsuba's own path integrator (mi.load_dict({"type": "path"}), Mitsuba's sampling)."""
-    return {name: render.groundtruth(scene, spp=8192, max_depth=6, seed=1, progress=False).stats
-            for name, scene in scenes.items()}
 
 
 def assert_unbiased(result, reference, initial):
@@ -82,7 +65,7 @@ def test_every_learner_matches_path(scenes, truth, name, strategies, mode, scene
                                   learn_spp=LEARN_SPP, spp=SPP, max_depth=6, seed=11, learner=name)
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["learner"] == name and result.stats["objective"] == "variance"
-    assert_unbiased(result, truth[scene_name], config.initial_weights)
+    assert_unbiased(result, truth[scene_name, 6], config.initial_weights)
 
 
 @pytest.mark.parametrize("scene_name,strategies", [("cornell", 2), ("envmap", 3)])
@@ -99,7 +82,7 @@ def test_every_learner_matches_path_with_the_efficiency_objective(scenes, truth,
                                   objective="efficiency")
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["objective"] == "efficiency"
-    assert_unbiased(result, truth[scene_name], config.initial_weights)
+    assert_unbiased(result, truth[scene_name, 6], config.initial_weights)
 
 
 # ------------------------------------------------------------ 2. the grid on known functions
