@@ -46,14 +46,17 @@ def main() -> None:
     weights = np.tile(np.asarray(config.initial_weights, np.float32), (P, 1))
 
     def iteration(name, seed):
+        """Seconds of the whole iteration, and of the learner's step alone."""
         learner = learners.Learner(name, args.strategies, size)
         t0 = time.perf_counter()
         sums = accumulate(lambda s, n: integrator.sample_pass(scene, sensor, weights, s, n, "global",
                                                               sums=learner.groups),
                           args.learn_spp, P, config.max_wavefront, seed, phase=1)
-        learner.step(weights, sums, args.learn_spp)
         dr.sync_thread()
-        return time.perf_counter() - t0
+        t1 = time.perf_counter()
+        learner.step(weights, sums, args.learn_spp)
+        t2 = time.perf_counter()
+        return t2 - t0, t2 - t1
 
     names = list(learners.LEARNERS)
     for name in names:   # compile every kernel
@@ -62,13 +65,17 @@ def main() -> None:
     for r in range(args.repeats):
         for name in names:
             times[name].append(iteration(name, 1 + r))
-    base = statistics.median(times["newton"])
+    base = statistics.median(t for t, _ in times["newton"])
     print(f"{args.scene} {size[0]}x{size[1]}, M = {args.learn_spp}, {args.strategies} strategies, "
-          f"{args.repeats} interleaved repeats; Newton's iteration {1e3 * base:.1f} ms (median)")
-    print(f"{'learner':<20} {'median ms':>10} {'overhead':>9}")
+          f"{args.repeats} interleaved repeats; Newton's iteration {1e3 * base:.1f} ms (median). "
+          f"Overhead: the median over repeats of the iteration over Newton's of the same repeat; the "
+          f"step alone over Newton's iteration")
+    print(f"{'learner':<20} {'iteration ms':>12} {'overhead':>9} {'step ms':>8} {'step':>7}")
     for name in names:
-        t = statistics.median(times[name])
-        print(f"{name:<20} {1e3 * t:10.1f} {100 * (t / base - 1):8.1f}%")
+        t = statistics.median(t for t, _ in times[name])
+        paired = statistics.median(a / b for (a, _), (b, _) in zip(times[name], times["newton"]))
+        step = statistics.median(s for _, s in times[name])
+        print(f"{name:<20} {1e3 * t:12.1f} {100 * (paired - 1):8.1f}% {1e3 * step:8.2f} {100 * step / base:6.2f}%")
 
 
 if __name__ == "__main__":

@@ -82,7 +82,7 @@ class Learner:
         self.adam = None
         # the sums its step reads (those that pooling filters)
         estimate = ("grid",) if self.spec.estimate == "grid" else learning.DERIVATIVE_SUMS[strategies] + ("F2",)
-        self._read = estimate + ("count", "Y") + (_COST if objective == "efficiency" else ())
+        self._read = estimate + ("count",) + (("Y",) + _COST if objective == "efficiency" else ())
 
     @property
     def groups(self) -> frozenset:
