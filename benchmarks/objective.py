@@ -5,7 +5,8 @@ turn, so that the machine's load falls on all alike. Two timed efficiencies:
 
 - the weights alone: 1 / (V_render · t), V_render eq. 2's V of the final render and t
   its time per sample (the learning samples left out);
-- the paper's: 1 / (V · T), the whole run (learning in the image and in T).
+- the whole run's: 1 / (V · T/N), V of the image (learning in it) and T/N the run's time
+  per sample, learning included (per sample, as the reference has fewer samples).
 
 Both relative to the reference of the same seed; mean ± standard error over the repeats.
 
@@ -29,10 +30,11 @@ from localbalance.scene import load_scene  # noqa: E402
 
 
 def efficiencies(stats: dict) -> tuple[float, float]:
-    """(1/(V_render·t_render per sample), 1/(V·T)) of one render."""
+    """(1/(V_render·t_render per sample), 1/(V·T/N)) of one render."""
     N_render = stats["spp"] - (stats["iterations"] * stats["learn_spp"] if stats["learning"] != "none" else 0)
     per_sample = stats["time_render_s"] / N_render
-    return 1.0 / (stats["variance_render"] * per_sample), 1.0 / (stats["variance"] * stats["time_s"])
+    return (1.0 / (stats["variance_render"] * per_sample),
+            1.0 / (stats["variance"] * stats["time_s"] / stats["spp"]))
 
 
 def main() -> None:
