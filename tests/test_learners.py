@@ -327,7 +327,7 @@ def synthetic_two(α0, V, dV, d2V, μ, cost, M=32):
 @pytest.mark.parametrize("name", ["grid", "newton"])
 def test_efficiency_moves_the_weights_towards_the_cheaper_strategy(name):
     """V(α) = 1 + ½ (α − 0.55)², flat-ish, μ = 1, two strategies; costs (c_L, c_B) = (2, 6): with
-    "efficiency" α lies below "variance"'s (0.55), on the edge 0.1 where V·c is least; with
+    "efficiency" α lies below "variance"'s (0.55), on the edge 0.1 where c̄·V + V̄·c is least; with
     (6, 2) above, on 0.9; with equal costs on it.
     Three strategies: a flat-ish bowl in (w_L, w_B) and the BRDF the expensive strategy: w_B lower.
 
@@ -341,7 +341,7 @@ def test_efficiency_moves_the_weights_towards_the_cheaper_strategy(name):
     α = {objective: learners.Learner(name, 2, (3, 1), objective).step(w0, sums, M)[:, 1]
          for objective in learners.OBJECTIVES}
     np.testing.assert_allclose(α["variance"], 0.55, atol=2e-6)
-    # V·c is monotonic in α over the region for these costs: the optimum is the region's edge
+    # c̄·V + V̄·c is monotonic in α over the region for these costs: the optimum is the region's edge
     assert α["efficiency"][0] < α["variance"][0] - 0.1, α
     assert α["efficiency"][1] > α["variance"][1] + 0.1, α
     np.testing.assert_allclose(α["efficiency"][:2], [learning.W_MIN, 1 - learning.W_MIN], atol=1e-6)

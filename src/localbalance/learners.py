@@ -15,8 +15,9 @@ samples they use:
 - adam: the path-guiding baseline: the weights as softmax(θ) (logistic for two
   strategies), one Adam step per iteration on ∇_θ J from the iteration's samples.
 
-The objective J is V (``variance``, the paper's) or V·c (``efficiency``), c(w) = Σ_s w_s c_s
-with c_s the mean number of rays traced by a sample that picked strategy s.
+The objective J is V (``variance``, the paper's) or, for ``efficiency``, the pixel's share of
+the image's V̄·c̄ (learning.Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
+mean number of rays traced by a sample that picked strategy s.
 """
 
 from __future__ import annotations
@@ -56,10 +57,10 @@ LEARNERS = {
 }
 
 # Sums added over every iteration: those that do not depend on the weights (the guides,
-# the cost per strategy) whatever the learner; with reuse also the grid's and the mean's.
+# the cost per strategy) whatever the learner; with reuse also the grid's.
 _COST = ("picks", "rays")
 _ALWAYS_ADDED = ("count",) + _COST + learning.SUM_GROUPS["guides"]
-_REUSED = ("grid", "Y")
+_REUSED = ("grid",)
 
 
 def check(learner: str, objective: str) -> None:
@@ -82,7 +83,7 @@ class Learner:
         self.adam = None
         # the sums its step reads (those that pooling filters)
         estimate = ("grid",) if self.spec.estimate == "grid" else learning.DERIVATIVE_SUMS[strategies] + ("F2",)
-        self._read = estimate + ("count",) + (("Y",) + _COST if objective == "efficiency" else ())
+        self._read = estimate + ("count",) + (_COST if objective == "efficiency" else ())
 
     @property
     def groups(self) -> frozenset:
@@ -101,25 +102,25 @@ class Learner:
         if self.spec.pooled:
             used = {k: data[k] for k in self._read}
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
-        cost = learning.cost_per_strategy(data) if self.objective == "efficiency" else None
+        efficiency = (learning.Efficiency.of(weights, sums, M, learning.cost_per_strategy(data))
+                      if self.objective == "efficiency" else None)
         if self.spec.estimate == "newton":
-            out = learning.newton_step(weights, data, data["count"], cost)
+            out = learning.newton_step(weights, data, data["count"], efficiency)
         elif self.spec.estimate == "grid":
-            out = self._grid_step(weights, data, cost)
+            out = self._grid_step(weights, data, efficiency)
         else:
-            out = self._adam_step(weights, data, cost)
+            out = self._adam_step(weights, data, efficiency)
         return out.astype(np.float32)
 
     # ------------------------------------------------------------------ grid
 
-    def _grid_step(self, weights, data, cost):
+    def _grid_step(self, weights, data, efficiency):
         """The candidate of least J, moved to the vertex of the parabola through it and its
-        two neighbours along each axis of the grid."""
-        n = data["count"][:, None]
-        J = data["grid"] / n
-        if cost is not None:
-            V = np.maximum(J - (data["Y"][:, None] / n) ** 2, 0.0)
-            J = V * (cost @ self.candidates.T)
+        two neighbours along each axis of the grid. J = E[F²] (V but for I², the same for
+        every candidate), or c̄·E[F²] + V̄·c for the efficiency objective."""
+        J = data["grid"] / data["count"][:, None]
+        if efficiency is not None:
+            J = efficiency.c_mean * J + efficiency.V_mean * (efficiency.cost @ self.candidates.T)
         informed = np.all(np.isfinite(J), axis=1) & (J.max(axis=1) > J.min(axis=1))
         J = np.where(informed[:, None], J, 0.0)
         best = np.argmin(J, axis=1)
@@ -146,21 +147,19 @@ class Learner:
 
     # ------------------------------------------------------------------ adam
 
-    def _adam_step(self, weights, data, cost):
+    def _adam_step(self, weights, data, efficiency):
         """One Adam step on θ, w = softmax(θ), with ∂J/∂θ_j = w_j (g_j − Σ_i w_i g_i)."""
         n = data["count"]
         if self.strategies == 2:
-            α = weights[:, 1].astype(np.float64)
             dJ = -data["F2r"] / n
-            if cost is not None:
-                c = (1 - α) * cost[:, 0] + α * cost[:, 1]
-                dJ = c * dJ + learning.variance(data, n) * (cost[:, 1] - cost[:, 0])
+            if efficiency is not None:
+                dJ = efficiency.c_mean * dJ + efficiency.gradient()[:, 0]
             g = np.stack([np.zeros_like(dJ), dJ], axis=1)
         else:
-            grad, _ = learning.gradient_hessian(data, n, weights, cost)
+            grad, _ = learning.gradient_hessian(data, n, efficiency)
             g = np.concatenate([grad, np.zeros((len(grad), 1))], axis=1)
         # dimensionless: the same rate for every pixel, whatever its brightness
-        scale = data["F2"] / n
+        scale = data["F2"] / n * (1.0 if efficiency is None else efficiency.c_mean)
         g = np.divide(g, scale[:, None], out=np.zeros_like(g), where=scale[:, None] > 0)
         w = weights.astype(np.float64)
         g_θ = w * (g - np.sum(w * g, axis=1, keepdims=True))

@@ -113,50 +113,67 @@ def cost_per_strategy(sums: dict[str, np.ndarray]) -> np.ndarray:
     return np.where(picks > 0, rays / np.maximum(picks, 1e-300), overall)
 
 
-def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M, cost: np.ndarray | None = None) -> np.ndarray:
+@dataclass(frozen=True)
+class Efficiency:
+    """The efficiency objective. The image's ε = 1/(V̄·c̄) (means over the pixels of V and of
+    a sample's cost c) changes with a pixel's weights by c̄·dV + V̄·dc, so each pixel
+    minimises J(w) = c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s; V̄ and c̄ at the current weights."""
+
+    cost: np.ndarray      # c_s (P, S): rays per sample of each strategy
+    V_mean: float         # V̄
+    c_mean: float         # c̄
+
+    @classmethod
+    def of(cls, weights: np.ndarray, sums: dict[str, np.ndarray], M: int,
+           cost: np.ndarray) -> Efficiency:
+        """The objective at ``weights``, from an iteration's own sums of M samples per pixel."""
+        return cls(cost, float(np.mean(variance(sums, M))), float(np.mean(np.sum(weights * cost, axis=1))))
+
+    def gradient(self) -> np.ndarray:
+        """V̄ ∇c (P, S − 1): in α = w_B (two strategies) or in (w_L, w_B), w_U = the rest."""
+        c = self.cost
+        return self.V_mean * (c[:, 1:2] - c[:, :1] if c.shape[1] == 2 else c[:, :2] - c[:, 2:3])
+
+
+def newton_two(weights: np.ndarray, sums: dict[str, np.ndarray], M,
+               efficiency: Efficiency | None = None) -> np.ndarray:
     """One 1-D Newton step on α = w_B: α − J'/J'', clamped to [0.1, 0.9].
 
-    J = V, with V' ≈ −(1/M) Σ F² r and V'' ≈ (2/M) Σ F² r²; with ``cost`` (P, 2), the
-    efficiency objective J = V·c, c(α) = (1 − α) c_L + α c_B: J' = c V' + V c',
-    J'' = c V'' + 2 V' c'. Pixels with J'' ≤ 0 (no information) keep their α. M is a
-    sample count, per pixel or for all.
+    J = V, with V' ≈ −(1/M) Σ F² r and V'' ≈ (2/M) Σ F² r²; or the ``efficiency``
+    objective, J' = c̄ V' + V̄ c', J'' = c̄ V'' (c is linear). Pixels with J'' ≤ 0 (no
+    information) keep their α. M is a sample count, per pixel or for all.
     """
     α = weights[:, 1].astype(np.float64)
     dJ = -sums["F2r"] / M
     d2J = 2.0 * sums["F2rr"] / M
-    if cost is not None:
-        c, dc = (1 - α) * cost[:, 0] + α * cost[:, 1], cost[:, 1] - cost[:, 0]
-        dJ, d2J = c * dJ + variance(sums, M) * dc, c * d2J + 2 * dJ * dc
+    if efficiency is not None:
+        c = efficiency.c_mean
+        dJ, d2J = c * dJ + efficiency.gradient()[:, 0], c * d2J
     informed = np.isfinite(dJ) & np.isfinite(d2J) & (d2J > 0)
     step = np.divide(dJ, d2J, out=np.zeros_like(α), where=informed)
     α_next = np.where(informed, np.clip(α - step, W_MIN, 1 - W_MIN), α)
     return np.stack([1 - α_next, α_next], axis=1)
 
 
-def gradient_hessian(sums: dict[str, np.ndarray], M, weights: np.ndarray | None = None,
-                     cost: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def gradient_hessian(sums: dict[str, np.ndarray], M,
+                     efficiency: Efficiency | None = None) -> tuple[np.ndarray, np.ndarray]:
     """∇J (P, 2) and its Hessian H (P, 2, 2) in (α, β) = (w_L, w_B), w_U = 1 − α − β.
 
-    J = V; with ``cost`` (P, 3) and the pass's ``weights``, J = V·c with c = Σ_s w_s c_s:
-    ∇J = c ∇V + V ∇c, H_J = c H + ∇V ∇cᵀ + ∇c ∇Vᵀ.
+    J = V; or the ``efficiency`` objective: ∇J = c̄ ∇V + V̄ ∇c, H_J = c̄ H.
     """
     M = np.asarray(M, dtype=np.float64).reshape(-1, 1)
     grad = np.stack([sums["F2d1"], sums["F2d2"]], axis=1) / M
     H = 2.0 / M[:, :, None] * np.stack([np.stack([sums["F2d1d1"], sums["F2d1d2"]], axis=1),
                                        np.stack([sums["F2d1d2"], sums["F2d2d2"]], axis=1)], axis=1)
-    if cost is not None:
-        c = np.einsum("ps,ps->p", weights, cost)[:, None]
-        dc = cost[:, :2] - cost[:, 2:3]
-        V = variance(sums, M[:, 0])[:, None]
-        outer = grad[:, :, None] * dc[:, None, :]
-        grad, H = c * grad + V * dc, c[:, :, None] * H + outer + outer.transpose(0, 2, 1)
+    if efficiency is not None:
+        grad, H = efficiency.c_mean * grad + efficiency.gradient(), efficiency.c_mean * H
     return grad, H
 
 
 def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M,
-                 region: str = "model", cost: np.ndarray | None = None) -> np.ndarray:
+                 region: str = "model", efficiency: Efficiency | None = None) -> np.ndarray:
     """One 2-D Newton step on (w_L, w_B), kept in the region {w ≥ 0.1, Σ w = 1}; on J = V,
-    or on J = V·c with ``cost`` (gradient_hessian).
+    or on the ``efficiency`` objective (gradient_hessian).
 
     The step is taken only where the Hessian is positive definite (det > 0, trace > 0).
     ``region="model"``: the minimum of the step's quadratic model over the region (where
@@ -167,7 +184,7 @@ def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M,
     singular H makes the projection give up the light weight (tests/test_core_review.py
     measures it), so the model's minimum is the default.
     """
-    grad, H = gradient_hessian(sums, M, weights, cost)
+    grad, H = gradient_hessian(sums, M, efficiency)
     det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
     trace = H[:, 0, 0] + H[:, 1, 1]
     informed = (det > 0) & (trace > 0) & np.all(np.isfinite(grad), axis=1)
@@ -235,11 +252,13 @@ def project_weights(w: np.ndarray, w_min: float = W_MIN) -> np.ndarray:
     return w_min + np.maximum(v - θ[:, None], 0.0)
 
 
-def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M, cost: np.ndarray | None = None) -> np.ndarray:
-    """The Newton step for the strategy count of ``weights`` (2 or 3 columns); on V·c with ``cost``."""
+def newton_step(weights: np.ndarray, sums: dict[str, np.ndarray], M,
+                efficiency: Efficiency | None = None) -> np.ndarray:
+    """The Newton step for the strategy count of ``weights`` (2 or 3 columns), on V or on
+    the ``efficiency`` objective."""
     if weights.shape[1] == 2:
-        return newton_two(weights, sums, M, cost)
-    return newton_three(weights, sums, M, cost=cost)
+        return newton_two(weights, sums, M, efficiency)
+    return newton_three(weights, sums, M, efficiency=efficiency)
 
 
 def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
