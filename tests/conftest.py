@@ -89,3 +89,20 @@ def truth(scenes):
 
     return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
             for name, scene in scenes.items() for depth in (2, 6)}
+
+
+@pytest.fixture(scope="session")
+def mitsuba_path(scenes):
+    """Mitsuba's own path integrator run by Mitsuba (mi.render, max_depth 6) on each of them:
+    the image-mean luminance of 64 renders of 128 spp and its standard error from their
+    spread (63 degrees of freedom), as the keys of a render's stats."""
+    from localbalance import metrics
+
+    path = mi.load_dict({"type": "path", "max_depth": 6})
+    out = {}
+    for name, scene in scenes.items():
+        means = np.array([metrics.luminance(mi.render(scene, integrator=path, spp=128, seed=5000 + r).numpy()
+                                            .astype(np.float64)).mean() for r in range(64)])
+        out[name] = {"mean_luminance": float(means.mean()),
+                     "standard_error": float(means.std(ddof=1) / np.sqrt(len(means)))}
+    return out

@@ -1,9 +1,10 @@
 """The learners (learners.py), their sums (learning.sample_terms' grid group) and the pooling
-filter (pooling.py): real renders against Mitsuba's own ``path``, and synthetic sums whose
-answer is known.
+filter (pooling.py): real renders against Mitsuba's own ``path`` run by ``mi.render``, and
+synthetic sums whose answer is known.
 
-Statistics. Seeds are fixed; image means are compared within Z = 4 combined standard errors,
-each render's own (``stats["standard_error"]``; false-alarm rate about 6e-5 per comparison),
+Statistics. Seeds are fixed; image means are compared within Z = 4 combined standard errors:
+each learned render's own (``stats["standard_error"]``) and that of 64 ``mi.render(path)``
+replicates (conftest's ``mitsuba_path``; false-alarm rate about 1e-4 per comparison),
 and every test that looks for the absence of a bias asserts the bias it resolves. Each test's
 docstring names the deliberate bug it was seen to catch.
 """
@@ -34,7 +35,7 @@ def assert_unbiased(result, reference, initial):
     stats = result.stats
     for s in (stats, reference):
         assert np.isfinite(s["standard_error"]) and s["standard_error"] > 0, "z needs each render's own SE"
-        assert s["invalid_samples"] == 0
+    assert stats["invalid_samples"] == 0
     se = np.hypot(stats["standard_error"], reference["standard_error"])
     assert Z * se < RESOLVED * reference["mean_luminance"], f"resolves only {Z * se / reference['mean_luminance']:.1%}"
     # every iteration's weights in the region {w ≥ 0.1, Σ w = 1}: what the estimator's unbiasedness needs
@@ -53,7 +54,7 @@ def assert_unbiased(result, reference, initial):
 @pytest.mark.parametrize("mode", ["direct", "global"])
 @pytest.mark.parametrize("strategies", [2, 3])
 @pytest.mark.parametrize("name", list(learners.LEARNERS))
-def test_every_learner_matches_path(scenes, truth, name, strategies, mode, scene_name):
+def test_every_learner_matches_path(scenes, mitsuba_path, name, strategies, mode, scene_name):
     """Every learner, both strategy counts and learning modes: the learned render (learning
     samples in the image, max_depth 6) has path's image mean within 4 combined standard errors,
     no invalid sample, and weights in the region at every iteration.
@@ -65,12 +66,12 @@ def test_every_learner_matches_path(scenes, truth, name, strategies, mode, scene
                                   learn_spp=LEARN_SPP, spp=SPP, max_depth=6, seed=11, learner=name)
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["learner"] == name and result.stats["objective"] == "variance"
-    assert_unbiased(result, truth[scene_name, 6], config.initial_weights)
+    assert_unbiased(result, mitsuba_path[scene_name], config.initial_weights)
 
 
 @pytest.mark.parametrize("scene_name,strategies", [("cornell", 2), ("envmap", 3)])
 @pytest.mark.parametrize("name", list(learners.LEARNERS))
-def test_every_learner_matches_path_with_the_efficiency_objective(scenes, truth, name, scene_name, strategies):
+def test_every_learner_matches_path_with_the_efficiency_objective(scenes, mitsuba_path, name, scene_name, strategies):
     """objective="efficiency" (J = V·c), global learning: as above.
 
     Caught: the Newton step not clamped to [0.1, 0.9] (newton_two): with the efficiency
@@ -82,7 +83,7 @@ def test_every_learner_matches_path_with_the_efficiency_objective(scenes, truth,
                                   objective="efficiency")
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["objective"] == "efficiency"
-    assert_unbiased(result, truth[scene_name, 6], config.initial_weights)
+    assert_unbiased(result, mitsuba_path[scene_name], config.initial_weights)
 
 
 # ------------------------------------------------------------ 2. the grid on known functions
