@@ -41,24 +41,25 @@ def test_series_reference_and_folders():
 
 def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
     config = config_for("default")
+    ks_of = catalogue.series_iterations(config)
     budget = CONFIG["budgets"]["default"]
-    args = catalogue.cli_arguments("s2-global-M128-a0.1", config)
+    args = catalogue.cli_arguments("s2-global-M128-a0.1", ks_of)
     ks = args[args.index("--iterations") + 1]
     assert ks == ",".join(map(str, sorted(set(budget["iterations"]))))
     assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "128"
     assert "--learner" not in args and "--objective" not in args
-    three = catalogue.cli_arguments("s3-none", config)
+    three = catalogue.cli_arguments("s3-none", ks_of)
     assert "--alpha0" not in three and three[:4] == ["--strategies", "3", "--learning", "none"]
     # the converged ceiling renders its one K; a learner's series names its learner and objective
     ceiling = budget["learner_comparison"]["ceiling"]
-    args = catalogue.cli_arguments(f"s2-global-M{ceiling['learn_spp']}", config)
+    args = catalogue.cli_arguments(f"s2-global-M{ceiling['learn_spp']}", ks_of)
     assert args[args.index("--iterations") + 1] == str(ceiling["iterations"])
-    args = catalogue.cli_arguments("s2-global-M128-grid-reuse-pooled-efficiency", config)
+    args = catalogue.cli_arguments("s2-global-M128-grid-reuse-pooled-efficiency", ks_of)
     assert args[args.index("--learner") + 1] == "grid-reuse-pooled"
     assert args[args.index("--objective") + 1] == "efficiency"
     assert args[args.index("--iterations") + 1] == ",".join(map(str, budget["learner_comparison"]["iterations"]))
     with pytest.raises(ValueError, match="no figure renders s2-global-M6"):
-        catalogue.cli_arguments("s2-global-M6", config)
+        catalogue.cli_arguments("s2-global-M6", ks_of)
 
 
 def test_learners_figure_has_every_learner_on_every_seed():

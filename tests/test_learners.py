@@ -409,7 +409,7 @@ def test_unknown_learner_or_objective_is_refused(field, tmp_path):
     on stderr naming the option, and writes nothing.
 
     Caught: validate without its learner/objective check (render.run would fail later, with
-    learners.check's bare ValueError); the CLI creating --out before it parses the options."""
+    the Learner's bare ValueError); the CLI creating --out before it parses the options."""
     with pytest.raises(render.ConfigError) as e:
         render.Configuration(**{field: "nope"}).validate()
     assert e.value.parameter == field and "nope" in str(e.value)

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .learners import PAPER_LEARNER, PAPER_OBJECTIVE
 from .metrics import luminance, standard_error_of_mean, variance_of_mean
 from .outputs import Render, Stat
 
@@ -95,8 +96,8 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
         "learn_spp": int(s[Stat.M]),
         "iterations": int(s[Stat.K]),
         "alpha0": s.get(Stat.ALPHA0),
-        "learner": s.get(Stat.LEARNER, "newton") if s[Stat.LEARNING] != "none" else "",
-        "objective": s.get(Stat.OBJECTIVE, "variance") if s[Stat.LEARNING] != "none" else "",
+        "learner": s.get(Stat.LEARNER, PAPER_LEARNER) if s[Stat.LEARNING] != "none" else "",
+        "objective": s.get(Stat.OBJECTIVE, PAPER_OBJECTIVE) if s[Stat.LEARNING] != "none" else "",
         "seed": int(s[Stat.SEED]),
         "spp": render.spp,
         "V": float(s[Stat.V]),

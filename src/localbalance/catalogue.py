@@ -20,13 +20,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 
-from .learners import LEARNERS, OBJECTIVES
+from .learners import LEARNERS, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE
 from .learning import check_budget as check_learning_budget
 from .learning import check_weights, reference_weights
 
 ALPHA_REF = reference_weights(2)[1]
 MODES = ("direct", "global")
-NEWTON, VARIANCE = "newton", OBJECTIVES[0]   # the paper's: left out of the names
+NEWTON, VARIANCE = PAPER_LEARNER, PAPER_OBJECTIVE   # left out of the names
 _LEARNER = "|".join(sorted((n for n in LEARNERS if n != NEWTON), key=len, reverse=True))
 _SUFFIX = rf"(-a0\.[0-9]+)?(-({_LEARNER}))?(-{OBJECTIVES[1]})?"
 RENDER_NAME = rf"s[23]-(none|(direct|global)-M[0-9]+-K[0-9]+{_SUFFIX})"
@@ -93,13 +93,14 @@ def series_iterations(config: dict) -> dict[str, list[int]]:
     return {series: sorted(ks) for series, ks in out.items()}
 
 
-def cli_arguments(series: str, config: dict) -> list[str]:
-    """`localbalance render` arguments of one series (or reference) of the configuration."""
+def cli_arguments(series: str, iterations: dict[str, list[int]]) -> list[str]:
+    """`localbalance render` arguments of one series (or reference), ``iterations`` the
+    configuration's ``series_iterations`` (computed once for every job)."""
     r = parse(series)
     if r.learning == "none":
         args = ["--strategies", str(r.strategies), "--learning", "none"]
     else:
-        ks = series_iterations(config).get(series)
+        ks = iterations.get(series)
         if ks is None:
             raise ValueError(f"no figure renders {series}")
         ks = ",".join(map(str, ks))

@@ -11,7 +11,7 @@ import os
 import sys
 
 from . import backend
-from .learners import LEARNERS, OBJECTIVES
+from .learners import LEARNERS, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE
 from .learning import W_MIN, reference_weights
 from .scene import SceneLoadError, load_scene, parse_resolution
 
@@ -127,12 +127,13 @@ def build_parser() -> argparse.ArgumentParser:
                         "aliased image whose variance is eq. 2's at one primary hit per pixel")
     r.add_argument("--exclude-learning-samples", action="store_true",
                    help="leave the learning samples out of the image (they still count in N and T)")
-    r.add_argument("--learner", choices=tuple(LEARNERS), default="newton", metavar="NAME",
-                   help="how the weights follow from the learning samples (default newton): " + "; ".join(
+    r.add_argument("--learner", choices=tuple(LEARNERS), default=PAPER_LEARNER, metavar="NAME",
+                   help=f"how the weights follow from the learning samples (default {PAPER_LEARNER}): " + "; ".join(
                        f"{name}: {spec.summary}" for name, spec in LEARNERS.items()))
-    r.add_argument("--objective", choices=OBJECTIVES, default="variance",
-                   help="what the learner minimises: variance, V (the paper's), or efficiency, V times the "
-                        "expected rays of a sample, c(w) = sum of w_s c_s (default variance)")
+    r.add_argument("--objective", choices=OBJECTIVES, default=PAPER_OBJECTIVE,
+                   help="what the learner minimises: variance, V (the paper's), or efficiency, each pixel's share "
+                        "of the image's V times its rays per sample, mean(c) V + mean(V) c(w), c(w) the sum of "
+                        f"w_s c_s (default {PAPER_OBJECTIVE})")
 
     g = sub.add_parser("groundtruth", help="Mitsuba's path integrator, with per-pixel variance",
                        description="Render with Mitsuba's own path integrator; write image.exr, variance.exr, "

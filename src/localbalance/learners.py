@@ -29,6 +29,7 @@ import numpy as np
 from . import learning, pooling
 
 OBJECTIVES = ("variance", "efficiency")
+PAPER_LEARNER, PAPER_OBJECTIVE = "newton", OBJECTIVES[0]   # the paper's: every default
 
 # Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
 # logistic(θ_B − θ_L) crosses from 0.5 to the clamp (θ_B − θ_L = ±2.2) in about 8 steps.
@@ -63,22 +64,28 @@ _ALWAYS_ADDED = ("count",) + _COST + learning.SUM_GROUPS["guides"]
 _REUSED = ("grid",)
 
 
-def check(learner: str, objective: str) -> None:
-    """Raise ValueError unless the names are those of a learner and an objective."""
-    if learner not in LEARNERS:
-        raise ValueError(f"must be one of {', '.join(LEARNERS)}, got {learner!r}")
-    if objective not in OBJECTIVES:
-        raise ValueError(f"must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+def unknown(learner: str, objective: str) -> tuple[str, str] | None:
+    """(field, what it allows) for the first of the names that is not a learner or an
+    objective; None when both are."""
+    for field, name, allowed in (("learner", learner, LEARNERS), ("objective", objective, OBJECTIVES)):
+        if name not in allowed:
+            return field, f"must be one of {', '.join(allowed)}, got {name!r}"
+    return None
 
 
 class Learner:
     """One learner's state over the iterations of one run (P pixels, ``size`` = (W, H))."""
 
-    def __init__(self, name: str, strategies: int, size: tuple[int, int], objective: str = "variance"):
-        check(name, objective)
-        self.name, self.spec, self.objective = name, LEARNERS[name], objective
+    def __init__(self, name: str, strategies: int, size: tuple[int, int], objective: str = PAPER_OBJECTIVE):
+        bad = unknown(name, objective)
+        if bad:
+            raise ValueError(": ".join(bad))
+        self.spec, self.objective = LEARNERS[name], objective
         self.strategies, self.size = strategies, size
         self.candidates, self.coordinates = learning.candidates(strategies)
+        # grid coordinates (offset by 1, so that every neighbour has a cell) -> candidate, or −1
+        self._table = np.full((self.coordinates.max() + 3,) * self.coordinates.shape[1], -1)
+        self._table[tuple((self.coordinates + 1).T)] = np.arange(len(self.coordinates))
         self.added: dict[str, np.ndarray] = {}   # sums over every iteration
         self.adam = None
         # the sums its step reads (those that pooling filters)
@@ -124,15 +131,12 @@ class Learner:
         informed = np.all(np.isfinite(J), axis=1) & (J.max(axis=1) > J.min(axis=1))
         J = np.where(informed[:, None], J, 0.0)
         best = np.argmin(J, axis=1)
-        # a table from grid coordinates (offset by 1, so that every neighbour has a cell) to g
-        table = np.full((self.coordinates.max() + 3,) * self.coordinates.shape[1], -1)
-        table[tuple((self.coordinates + 1).T)] = np.arange(len(self.coordinates))
         free = slice(1, 2) if self.strategies == 2 else slice(0, 2)   # (w_B) or (w_L, w_B)
         x = self.candidates[best][:, free].copy()
         rows = np.arange(len(J))
         for axis, step in enumerate(np.eye(self.coordinates.shape[1], dtype=int)):
-            lower = table[tuple((self.coordinates[best] + 1 - step).T)]
-            upper = table[tuple((self.coordinates[best] + 1 + step).T)]
+            lower = self._table[tuple((self.coordinates[best] + 1 - step).T)]
+            upper = self._table[tuple((self.coordinates[best] + 1 + step).T)]
             both = (lower >= 0) & (upper >= 0)
             a, b, c = J[rows, np.where(both, lower, best)], J[rows, best], J[rows, np.where(both, upper, best)]
             curvature = a - 2 * b + c

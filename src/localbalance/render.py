@@ -58,8 +58,8 @@ class Configuration:
     learning_in_image: bool = True
     max_wavefront: int = 1 << 21
     pixel_jitter: bool = True
-    learner: str = "newton"
-    objective: str = "variance"
+    learner: str = learners.PAPER_LEARNER
+    objective: str = learners.PAPER_OBJECTIVE
 
     @property
     def initial_weights(self) -> tuple[float, ...]:
@@ -78,9 +78,9 @@ class Configuration:
             raise ConfigError("strategies", f"must be 2 or 3, got {self.strategies}")
         if self.learning not in LEARNING_MODES:
             raise ConfigError("learning", f"must be one of {', '.join(LEARNING_MODES)}, got {self.learning!r}")
-        for field, allowed in (("learner", learners.LEARNERS), ("objective", learners.OBJECTIVES)):
-            if getattr(self, field) not in allowed:
-                raise ConfigError(field, f"must be one of {', '.join(allowed)}, got {getattr(self, field)!r}")
+        bad = learners.unknown(self.learner, self.objective)
+        if bad:
+            raise ConfigError(*bad)
         check_spp(self.spp)
         if self.iterations < 0:
             raise ConfigError("iterations", f"must be a non-negative integer, got {self.iterations}")

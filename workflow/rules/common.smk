@@ -24,6 +24,7 @@ for _name, _budget in config["budgets"].items():
     except ValueError as e:
         raise ValueError(f"config {e}") from None
 CATALOGUE = catalogue.figures(config)
+SERIES_ITERATIONS = catalogue.series_iterations(config)  # every K of each series, once
 SCENES = config["scenes"]
 RESULTS = f"results/{BUDGET_NAME}"
 FIGURES = f"figures/{BUDGET_NAME}"

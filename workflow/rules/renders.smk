@@ -54,7 +54,7 @@ rule render:
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
-        config=lambda w: " ".join(catalogue.cli_arguments(w.series, config)),
+        config=lambda w: " ".join(catalogue.cli_arguments(w.series, SERIES_ITERATIONS)),
         out=lambda w, output: (
             output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}"
         ),
