@@ -40,11 +40,12 @@ def main():
     p.add_argument("--variant", default="auto")
     args = p.parse_args()
     set_variant(args.variant)
-    from localbalance import learning, render
-    from localbalance.scene import load_scene
+    from localbalance.learning import newton
+    from localbalance.method import run as render
+    from localbalance.files.scenes import load_scene
 
     if args.region != "model":   # the step of method.md as written, for this measurement only
-        learning.newton_three = functools.partial(learning.newton_three, region=args.region)
+        newton.newton_three = functools.partial(newton.newton_three, region=args.region)
     report = {**vars(args), "cases": []}
     for resolution in args.resolution:
         scene = load_scene(args.scene, (resolution, resolution))

@@ -54,8 +54,8 @@ def main():
     set_variant(args.variant)
     import mitsuba as mi
 
-    from localbalance import render
-    from localbalance.scene import load_scene
+    from localbalance.method import run as render
+    from localbalance.files.scenes import load_scene
 
     text = open(SCENE, encoding="utf-8").read()
     cases = {"as built": (text, True), "deeper vertices: BSDF sampling only": (text, False)}

@@ -22,9 +22,10 @@ import mitsuba as mi
 
 mi.set_variant("llvm_ad_rgb")
 
-from localbalance import learners, render  # noqa: E402
-from localbalance.passes import accumulate  # noqa: E402
-from localbalance.scene import load_scene  # noqa: E402
+from localbalance.learning import learners
+from localbalance.method import run as render  # noqa: E402
+from localbalance.method.passes import accumulate  # noqa: E402
+from localbalance.files.scenes import load_scene  # noqa: E402
 
 
 def main() -> None:

@@ -23,9 +23,9 @@ import mitsuba as mi
 
 mi.set_variant("llvm_ad_rgb")
 
-from localbalance import learners  # noqa: E402
-from localbalance.render import Configuration, run_series  # noqa: E402
-from localbalance.scene import load_scene  # noqa: E402
+from localbalance.learning import learners  # noqa: E402
+from localbalance.method.run import Configuration, run_series  # noqa: E402
+from localbalance.files.scenes import load_scene  # noqa: E402
 
 SCENES = {"cornell-box": 2, "statue": 2, "cornell-indirect": 2, "bathroom": 3}
 

@@ -24,9 +24,9 @@ import mitsuba as mi
 
 mi.set_variant("llvm_ad_rgb")
 
-from localbalance.learners import OBJECTIVES  # noqa: E402
-from localbalance.render import Configuration, run  # noqa: E402
-from localbalance.scene import load_scene  # noqa: E402
+from localbalance.vocabulary import OBJECTIVES  # noqa: E402
+from localbalance.method.run import Configuration, run  # noqa: E402
+from localbalance.files.scenes import load_scene  # noqa: E402
 
 
 def efficiencies(stats: dict) -> tuple[float, float]:

@@ -34,7 +34,7 @@ def main():
     import drjit as dr
     import mitsuba as mi
 
-    from localbalance import render
+    from localbalance.method import run as render
 
     scene = mi.load_file(args.scene, resx=args.resolution, resy=args.resolution)
     samples = args.resolution**2 * args.spp

@@ -2,7 +2,7 @@
 (binary PLY) and the high-frequency HDR sky (equirectangular EXR).
 
 Both depend only on their parameters and a fixed seed; the PLY is written byte by
-byte here and the EXR through ``localbalance.exr`` (ZIP compressed, float32).
+byte here and the EXR through ``localbalance.files.exr`` (ZIP compressed, float32).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from localbalance.exr import write_rgb
+from localbalance.files.exr import write_rgb
 
 # --- the statue: a draped figure as a displaced surface of revolution ----------------
 

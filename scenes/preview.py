@@ -1,6 +1,6 @@
 """Render a scene's ``preview.png``: material ids | direct (max_depth 2) | global illumination.
 
-Tone mapping: localbalance.tonemap (clip at 1, colour-science's sRGB encoding), 8 bits.
+Tone mapping: localbalance.figures.tonemap (clip at 1, colour-science's sRGB encoding), 8 bits.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from localbalance.backend import set_variant
-from localbalance.tonemap import tonemap
+from localbalance.figures.tonemap import tonemap
 
 SIZE, SPP = 128, 256
 
@@ -20,7 +20,7 @@ def write_preview(scene_file: Path, size: int = SIZE, spp: int = SPP) -> Path:
     set_variant("llvm_ad_rgb")
     import mitsuba as mi
 
-    from localbalance.matid import colour_id_map, material_id_map
+    from localbalance.files.matid import colour_id_map, material_id_map
 
     scene = mi.load_file(str(scene_file), resx=size, resy=size, spp=spp)
     panels = [np.round(255 * colour_id_map(material_id_map(scene))).astype(np.uint8)]

@@ -6,7 +6,8 @@ import os
 import numpy as np
 import pytest
 
-from localbalance import backend, exr  # first: importing localbalance sets up Dr.Jit's CPU backend
+from localbalance import backend
+from localbalance.files import exr  # first: importing localbalance sets up Dr.Jit's CPU backend
 
 import mitsuba as mi
 
@@ -17,7 +18,7 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
-    """Set the variant before collection: test modules import localbalance.integrator."""
+    """Set the variant before collection: test modules import localbalance.method.integrator."""
     try:
         backend.set_variant(config.getoption("variant"), threads=os.cpu_count())
     except backend.BackendError as e:
@@ -85,7 +86,7 @@ def scenes(envmap_path):
 @pytest.fixture(scope="session")
 def truth(scenes):
     """Mitsuba's own path integrator on each of them, by (scene, max_depth 2 or 6)."""
-    from localbalance import render
+    from localbalance.method import run as render
 
     return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
             for name, scene in scenes.items() for depth in (2, 6)}
@@ -96,7 +97,7 @@ def mitsuba_path(scenes):
     """Mitsuba's own path integrator run by Mitsuba (mi.render, max_depth 6) on each of them:
     the image-mean luminance of 64 renders of 128 spp and its standard error from their
     spread (63 degrees of freedom), as the keys of a render's stats."""
-    from localbalance import metrics
+    from localbalance.measure import metrics
 
     path = mi.load_dict({"type": "path", "max_depth": 6})
     out = {}

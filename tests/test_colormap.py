@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from localbalance.colormap import CLAMP, alpha_to_rgb, excluded, simplex, weights_to_rgb
-from localbalance.tonemap import tonemap
+from localbalance.figures.colormap import CLAMP, alpha_to_rgb, excluded, simplex, weights_to_rgb
+from localbalance.figures.tonemap import tonemap
 
 
 def test_corners_and_centre_have_the_supplementals_colours():

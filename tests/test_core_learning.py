@@ -9,8 +9,11 @@ import numpy as np
 import pytest
 
 from conftest import load_cornell
-from localbalance import integrator as integ
-from localbalance import learning, metrics, render
+from localbalance.method import integrator as integ
+from localbalance import defaults
+from localbalance.learning import newton
+from localbalance.measure import metrics
+from localbalance.method import run as render
 
 Z = 4.0
 R = 4          # replicates
@@ -101,7 +104,7 @@ def test_newton_reaches_each_pixels_brute_force_minimum(cornell):
 def test_newton_two_step_clamp_and_no_information():
     w = np.array([[0.5, 0.5]] * 4)
     sums = {"F2r": np.array([0.2, 10.0, -10.0, 0.0]), "F2rr": np.array([1.0, 1.0, 1.0, 0.0])}
-    out = learning.newton_two(w, sums, M=8)
+    out = newton.newton_two(w, sums, M=8)
     # α − V'/V'' = 0.5 + g / (2h)
     np.testing.assert_allclose(out[:, 1], [0.6, 0.9, 0.1, 0.5])
     np.testing.assert_allclose(out.sum(axis=1), 1.0)
@@ -112,16 +115,16 @@ def test_newton_step_minimises_a_quadratic_exactly():
     α, α_star, a, M = 0.3, 0.62, 2.0, 16
     # V' = 2a(α − α*) = −g/M, V'' = 2a = 2h/M
     sums = {"F2r": np.array([-M * 2 * a * (α - α_star)]), "F2rr": np.array([M * a])}
-    np.testing.assert_allclose(learning.newton_two(np.array([[1 - α, α]]), sums, M)[0, 1], α_star)
+    np.testing.assert_allclose(newton.newton_two(np.array([[1 - α, α]]), sums, M)[0, 1], α_star)
 
 
 def test_projection_stays_in_region_and_is_nearest():
     rng = np.random.default_rng(0)
     w = rng.normal(1 / 3, 0.6, size=(2000, 3))
-    proj = learning.project_weights(w)
-    assert np.all(proj >= learning.W_MIN - 1e-12)
+    proj = newton.project_weights(w)
+    assert np.all(proj >= defaults.W_MIN - 1e-12)
     np.testing.assert_allclose(proj.sum(axis=1), 1.0)
-    np.testing.assert_allclose(learning.project_weights(proj), proj, atol=1e-12)
+    np.testing.assert_allclose(newton.project_weights(proj), proj, atol=1e-12)
     # nearest: no point of a fine grid of the region is closer
     a, b = np.meshgrid(np.linspace(0.1, 0.8, 141), np.linspace(0.1, 0.8, 141))
     region = np.stack([a.ravel(), b.ravel(), 1 - a.ravel() - b.ravel()], axis=1)
@@ -135,7 +138,7 @@ def test_three_strategies_hessian_positive_definite_and_weights_in_region(cornel
                                   max_depth=6, seed=1)
     result = render.run(cornell, config, progress=False)
     history = result.history.reshape(4, P, 3)
-    assert np.all(history >= learning.W_MIN - 1e-6)
+    assert np.all(history >= defaults.W_MIN - 1e-6)
     np.testing.assert_allclose(history.sum(axis=2), 1.0, atol=1e-5)
     assert np.any(np.abs(history[-1] - 1 / 3) > 0.05), "learning moved the weights"
 
@@ -143,7 +146,7 @@ def test_three_strategies_hessian_positive_definite_and_weights_in_region(cornel
     props["strategies"] = 3
     sums = integ.LocalBalanceIntegrator(props).sample_pass(
         cornell, cornell.sensors()[0], history[0].astype(np.float32), 5, 64, "global")
-    _, H = learning.gradient_hessian(sums, 64)
+    _, H = newton.gradient_hessian(sums, 64)
     signal = sums["y"] > 0
     det = H[:, 0, 0] * H[:, 1, 1] - H[:, 0, 1] ** 2
     assert signal.sum() > P // 2
@@ -158,11 +161,11 @@ def test_step_minimises_its_quadratic_model_over_the_region():
     A = rng.normal(size=(n, 2, 2)) * np.array([1.0, 1e-3])[None, :, None] ** rng.integers(0, 2, (n, 1, 1))
     H = A @ A.transpose(0, 2, 1) + 1e-6 * np.eye(2)
     grad = rng.normal(size=(n, 2))
-    x0 = learning.project_weights(rng.dirichlet((1, 1, 1), n))[:, :2]
+    x0 = newton.project_weights(rng.dirichlet((1, 1, 1), n))[:, :2]
     sums = {"F2d1": grad[:, 0], "F2d2": grad[:, 1], "F2d1d1": H[:, 0, 0] / 2,
             "F2d1d2": H[:, 0, 1] / 2, "F2d2d2": H[:, 1, 1] / 2}        # M = 1
     w0 = np.concatenate([x0, 1 - x0.sum(axis=1, keepdims=True)], axis=1)
-    out = learning.newton_three(w0, sums, 1)[:, :2]
+    out = newton.newton_three(w0, sums, 1)[:, :2]
     a, b = np.meshgrid(np.linspace(0.1, 0.8, 281), np.linspace(0.1, 0.8, 281))
     grid = np.stack([a.ravel(), b.ravel()], axis=1)
     grid = grid[grid.sum(axis=1) <= 0.9 + 1e-12]

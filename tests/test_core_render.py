@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from conftest import CORNELL, load_cornell
-from localbalance import backend, cli, exr, metrics, outputs, render
+from localbalance import backend
+from localbalance import cli
+from localbalance.files import exr
+from localbalance.measure import metrics
+from localbalance.files import outputs
+from localbalance.method import run as render
 
 Z = 4.0
 
@@ -188,7 +193,8 @@ def test_unknown_variant():
 
 
 def test_passes_bound_the_wavefront():
-    from localbalance.passes import PAIR, pass_sizes
+    from localbalance.defaults import PAIR
+    from localbalance.method.passes import pass_sizes
     for spp, P, bound in ((32768, 128 * 128, 1 << 22), (8, 100, 250), (6, 10**6, 1000), (10, 7, 40)):
         sizes = pass_sizes(spp, P, bound)
         assert sum(sizes) == spp

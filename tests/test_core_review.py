@@ -23,8 +23,10 @@ import numpy as np
 import pytest
 
 from conftest import load_cornell
-from localbalance import integrator as integ
-from localbalance import learning, metrics, render
+from localbalance.method import integrator as integ
+from localbalance.learning import newton
+from localbalance.measure import metrics
+from localbalance.method import run as render
 
 # ------------------------------------------------ names of the per-pass sums (update here)
 # Learning sums by strategy count, in the order two: (Σ F² r, Σ F² r²); three: (Σ F² d1,
@@ -38,7 +40,7 @@ Y_SUM, YY_SUM = "y", "yy"          # Σ luminance, Σ luminance² of a pass
 
 def _public(name):
     """integrator.<name>, or wherever the integrator's pass machinery now lives."""
-    for module in ("localbalance.integrator", "localbalance.passes"):
+    for module in ("localbalance.method.integrator", "localbalance.method.passes"):
         try:
             found = getattr(importlib.import_module(module), name, None)
         except ImportError:
@@ -259,10 +261,10 @@ def test_newton_three_lands_on_the_minimum_of_a_quadratic():
     sums = {g1: M * grad[:, 0], g2: M * grad[:, 1],             # ∇V = Σ F² d / M
             h11: M * H[:, 0, 0] / 2, h12: M * H[:, 0, 1] / 2, h22: M * H[:, 1, 1] / 2}   # H = 2 Σ/M
     weights = np.concatenate([x0, 1 - x0.sum(axis=1, keepdims=True)], axis=1)
-    grad_back, H_back = learning.gradient_hessian(sums, M)
+    grad_back, H_back = newton.gradient_hessian(sums, M)
     np.testing.assert_allclose(grad_back, grad)
     np.testing.assert_allclose(H_back, H)
-    out = learning.newton_step(weights, sums, M)
+    out = newton.newton_step(weights, sums, M)
     np.testing.assert_allclose(out[:3, :2], np.tile(x_star, (3, 1)), atol=1e-12,
                                err_msg="one Newton step on a quadratic lands on its minimum")
     np.testing.assert_allclose(out[3], weights[3], err_msg="H indefinite: the weights stay")
@@ -321,7 +323,7 @@ def test_three_strategy_derivative_sums_match_finite_differences():
                    (Vab[1, 1] - Vab[1, -1] - Vab[-1, 1] + Vab[-1, -1]) / (4 * h**2),
                    richardson((Vb[1] - 2 * V0 + Vb[-1]) / h**2, (Vb[2] - 2 * V0 + Vb[-2]) / (4 * h**2))])
         sums = integrator.sample_pass(scene, sensor, _tile((a, b, 1 - a - b)), 80 + r, spp, "global")
-        grad, H = learning.gradient_hessian(sums, spp)
+        grad, H = newton.gradient_hessian(sums, spp)
         est.append([grad[:, 0].mean(), grad[:, 1].mean(), H[:, 0, 0].mean(), H[:, 0, 1].mean(), H[:, 1, 1].mean()])
     fd, est = np.array(fd), np.array(est)
     se = np.hypot(fd.std(axis=0, ddof=1), est.std(axis=0, ddof=1)) / np.sqrt(R)

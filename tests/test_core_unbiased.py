@@ -13,9 +13,10 @@ import yaml
 
 from conftest import UNBIASED_SIZE as SIZE
 from conftest import z_score
-from localbalance import integrator as integ
-from localbalance import metrics, render
-from localbalance.analysis import z_threshold
+from localbalance.method import integrator as integ
+from localbalance.measure import metrics
+from localbalance.method import run as render
+from localbalance.measure.analysis import z_threshold
 
 Z_MAX = 4.0
 FALSE_ALARM = 6.3e-5     # two-sided, of |z| > 4

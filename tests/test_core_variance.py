@@ -10,7 +10,8 @@ import mitsuba as mi
 import numpy as np
 
 from conftest import load_cornell
-from localbalance import metrics, render
+from localbalance.measure import metrics
+from localbalance.method import run as render
 
 Z = 4.0
 SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")

@@ -1,4 +1,4 @@
-"""The learners (learners.py), their sums (learning.sample_terms' grid group) and the pooling
+"""The learners (learners.py), their sums (learning_sums.sample_terms' grid group) and the pooling
 filter (pooling.py): real renders against Mitsuba's own ``path`` run by ``mi.render``, and
 synthetic sums whose answer is known.
 
@@ -18,8 +18,13 @@ import numpy as np
 import pytest
 
 from conftest import CORNELL, load_cornell, z_score
-from localbalance import integrator as integ
-from localbalance import learners, learning, pooling, render
+from localbalance.method import integrator as integ
+from localbalance.learning import learners
+from localbalance import defaults
+from localbalance.learning import sums as learning_sums
+from localbalance import vocabulary
+from localbalance.learning import pooling
+from localbalance.method import run as render
 
 Z = 4.0
 
@@ -40,7 +45,7 @@ def assert_unbiased(result, reference, initial):
     assert Z * se < RESOLVED * reference["mean_luminance"], f"resolves only {Z * se / reference['mean_luminance']:.1%}"
     # every iteration's weights in the region {w ≥ 0.1, Σ w = 1}: what the estimator's unbiasedness needs
     history = result.history.reshape(ITERATIONS + 1, -1, len(initial))
-    assert np.all(history >= learning.W_MIN - 1e-6)
+    assert np.all(history >= defaults.W_MIN - 1e-6)
     np.testing.assert_allclose(history.sum(axis=2), 1.0, atol=1e-5)
     moved = np.abs(history[-1] - np.asarray(initial)).max(axis=1)
     assert moved.mean() > 0.03, "the learner moved the weights (or the test compares fixed weights)"
@@ -103,9 +108,9 @@ def test_grid_finds_the_minimum_between_grid_points_two_strategies():
     α = 0.1; a flat J keeps the weights.
 
     Caught: the parabola's vertex on the wrong side (a − c → c − a in _grid_step)."""
-    weights, _ = learning.candidates(2)
+    weights, _ = learning_sums.candidates(2)
     α_g = weights[:, 1]
-    h = learning.GRID_STEP[2]
+    h = learning_sums.GRID_STEP[2]
     assert len(α_g) == 17 and np.isclose(α_g[0], 0.1) and np.isclose(α_g[-1], 0.9)
 
     # (a) parabolas
@@ -145,7 +150,7 @@ def test_grid_finds_the_minimum_between_grid_points_two_strategies():
     error = np.abs(out[6:10, 1] - α_two)
     assert np.all(error <= bound), f"|α − α*| = {error}, bound {bound}"
 
-    assert out[10, 1] == pytest.approx(learning.W_MIN, abs=1e-7)
+    assert out[10, 1] == pytest.approx(defaults.W_MIN, abs=1e-7)
     np.testing.assert_array_equal(out[11], np.float32([0.7, 0.3]))
 
 
@@ -155,7 +160,7 @@ def test_grid_finds_the_minimum_of_a_bowl_three_strategies():
     exactly; a minimum beyond the w_L = 0.1 edge lands on the edge at its w_B.
 
     Caught: the parabola's vertex on the wrong side (a − c → c − a in _grid_step)."""
-    weights, coordinates = learning.candidates(3)
+    weights, coordinates = learning_sums.candidates(3)
     assert weights.shape == (36, 3) and coordinates.shape == (36, 2)
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     x_star = np.array([[0.33, 0.27], [0.17, 0.62], [0.52, 0.21], [0.25, 0.25], [0.05, 0.44]])
@@ -167,7 +172,7 @@ def test_grid_finds_the_minimum_of_a_bowl_three_strategies():
     expected = np.array([[0.33, 0.27], [0.17, 0.62], [0.52, 0.21], [0.25, 0.25], [0.1, 0.44]])
     np.testing.assert_allclose(out[:, :2], expected, atol=2e-6)
     np.testing.assert_allclose(out.sum(axis=1), 1.0, atol=1e-6)
-    assert np.all(out >= learning.W_MIN - 1e-6)
+    assert np.all(out >= defaults.W_MIN - 1e-6)
 
 
 # ------------------------------------------------------------ 3. reuse: unbiased, accumulated
@@ -194,15 +199,15 @@ def test_grid_sums_estimate_the_same_moment_whatever_the_weights_drawn_at(strate
     measured from the spread over 16 seeds per side); at g = w the sum is Σ F². Power
     (asserted): a bias of 20 % at any candidate, whose moments differ by more than 4×.
 
-    Caught: the reweighting ratio flipped (p_g/p_w in learning.sample_terms), z ≫ 4."""
+    Caught: the reweighting ratio flipped (p_g/p_w in learning_sums.sample_terms), z ≫ 4."""
     scene = load_cornell(REUSE_SIZE)
-    G = len(learning.candidates(strategies)[0])
+    G = len(learning_sums.candidates(strategies)[0])
     totals = {}
     for w in (w1, w2):
         runs = [grid_pass(scene, strategies, w, seed) for seed in range(REUSE_R)]
         for s in runs:
             assert s["grid"].shape == (REUSE_SIZE ** 2, G) and s["invalid"].sum() == 0
-        own = np.flatnonzero(np.all(np.isclose(learning.candidates(strategies)[0], w), axis=1))
+        own = np.flatnonzero(np.all(np.isclose(learning_sums.candidates(strategies)[0], w), axis=1))
         assert len(own) == 1, "w is a candidate"
         for s in runs:
             np.testing.assert_allclose(s["grid"][:, own[0]], s["F2"], rtol=1e-5)
@@ -226,7 +231,7 @@ def test_grid_reuse_accumulates_every_iteration():
     P = REUSE_SIZE * REUSE_SIZE
     size = (REUSE_SIZE, REUSE_SIZE)
     for strategies in (2, 3):
-        w0 = np.tile(np.float32(learning.reference_weights(strategies)), (P, 1))
+        w0 = np.tile(np.float32(vocabulary.reference_weights(strategies)), (P, 1))
         reuse = learners.Learner("grid-reuse", strategies, size)
         assert reuse.groups == frozenset({"grid"})
         s1 = grid_pass(scene, strategies, w0, 3, "global")
@@ -321,7 +326,7 @@ def synthetic_two(α0, V, dV, d2V, μ, cost, M=32):
     P = len(cost)
     picks = np.full((P, 2), M / 2)
     return {"F2r": -M * dV, "F2rr": M * d2V / 2, "F2": M * (V(α0) + μ ** 2), "Y": M * μ,
-            "grid": M * (V(learning.candidates(2)[0][:, 1])[None, :] + μ[:, None] ** 2),
+            "grid": M * (V(learning_sums.candidates(2)[0][:, 1])[None, :] + μ[:, None] ** 2),
             "picks": picks, "rays": picks * np.asarray(cost, float)}, M
 
 
@@ -332,7 +337,7 @@ def test_efficiency_moves_the_weights_towards_the_cheaper_strategy(name):
     (6, 2) above, on 0.9; with equal costs on it.
     Three strategies: a flat-ish bowl in (w_L, w_B) and the BRDF the expensive strategy: w_B lower.
 
-    Caught: the cost per strategy reversed (learning.cost_per_strategy's columns swapped)."""
+    Caught: the cost per strategy reversed (learning_sums.cost_per_strategy's columns swapped)."""
     V = lambda α: 1 + 0.5 * (α - 0.55) ** 2     # noqa: E731
     α0 = 0.5
     costs = [(2.0, 6.0), (6.0, 2.0), (4.0, 4.0)]
@@ -345,12 +350,12 @@ def test_efficiency_moves_the_weights_towards_the_cheaper_strategy(name):
     # c̄·V + V̄·c is monotonic in α over the region for these costs: the optimum is the region's edge
     assert α["efficiency"][0] < α["variance"][0] - 0.1, α
     assert α["efficiency"][1] > α["variance"][1] + 0.1, α
-    np.testing.assert_allclose(α["efficiency"][:2], [learning.W_MIN, 1 - learning.W_MIN], atol=1e-6)
+    np.testing.assert_allclose(α["efficiency"][:2], [defaults.W_MIN, 1 - defaults.W_MIN], atol=1e-6)
     np.testing.assert_allclose(α["efficiency"][2], α["variance"][2], atol=2e-6)
 
     # three strategies: V = 1 + (k/2)|x − x*|², x = (w_L, w_B), costs (c_L, c_B, c_U) = (2, 6, 2)
     x_star, k = np.array([0.3, 0.4]), 1.0
-    cand = learning.candidates(3)[0]
+    cand = learning_sums.candidates(3)[0]
     x0 = np.full(2, 1 / 3)
     V3 = lambda x: 1 + 0.5 * k * np.sum((x - x_star) ** 2, axis=-1)    # noqa: E731
     picks = np.full((1, 3), M / 3)

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from conftest import write_envmap
-from localbalance.scene import SceneLoadError, load_scene
-from localbalance.exr import read_rgb
-from localbalance.progress import Progress
+from localbalance.files.scenes import SceneLoadError, load_scene
+from localbalance.files.exr import read_rgb
+from localbalance.method.progress import Progress
 
 SRC = Path(__file__).parents[1] / "src"
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from localbalance.materials import MATERIAL_IDS, bsdf_dict, load_materials
+from localbalance.files.materials import MATERIAL_IDS, bsdf_dict, load_materials
 
 AL = ((1.5580, 1.0152, 0.63324), (7.7124, 6.6273, 5.4544))
 # Table 1, typed from the supplemental (the test's independent copy of the numbers).

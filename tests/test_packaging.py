@@ -21,7 +21,7 @@ from packaging.requirements import Requirement
 from packaging.specifiers import SpecifierSet
 from packaging.utils import canonicalize_name
 
-from localbalance.exr import read_rgb
+from localbalance.files.exr import read_rgb
 
 ROOT = Path(__file__).parents[1]
 PACKAGE = ROOT / "src" / "localbalance"
@@ -80,7 +80,7 @@ def test_every_third_party_import_is_declared():
     declared = set(pyproject_requirements())
     distributions = importlib.metadata.packages_distributions()
     undeclared = {}
-    for path in PACKAGE.glob("*.py"):
+    for path in PACKAGE.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
             if isinstance(node, ast.Import):
                 tops = [alias.name.split(".")[0] for alias in node.names]
@@ -93,7 +93,7 @@ def test_every_third_party_import_is_declared():
                     continue
                 names = {canonicalize_name(d) for d in distributions.get(top, [top])}
                 if not names & declared:
-                    undeclared[f"{path.name}: import {top}"] = sorted(names)
+                    undeclared[f"{path.relative_to(PACKAGE)}: import {top}"] = sorted(names)
     assert not undeclared, f"not in pyproject.toml's dependencies: {undeclared}"
 
 
@@ -111,7 +111,7 @@ SCENE = """<scene version="3.0.0">
 
 LIBRARY = """
 import json, os, localbalance
-from localbalance.materials import MATERIAL_IDS, load_materials
+from localbalance.files.materials import MATERIAL_IDS, load_materials
 import mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
 scene = mi.load_dict({"type": "scene", "ball": {"type": "sphere", "center": [0, 0, 3]}, "sky": {"type": "constant"},

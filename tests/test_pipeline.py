@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from localbalance import catalogue
+from localbalance.pipeline import catalogue
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGETS = ("smoke", "default", "paper")
@@ -256,13 +256,15 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
 
 PLOTS = {f"plot_{f.kind}" for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values()}
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
-    "figures": PLOTS,
-    "colormap": PLOTS,
-    "analysis": PLOTS | {"measure", "validate"},
-    "tables": PLOTS | {"measure", "validate", "table01"},
-    "matid": PLOTS | {"material_ids"},   # figures.py colours the material ids
+    "figures/draw": PLOTS,
+    "figures/colormap": PLOTS,
+    "measure/analysis": PLOTS | {"measure", "validate"},
+    "pipeline/tables": PLOTS | {"measure", "validate", "table01"},
+    "files/matid": PLOTS | {"material_ids"},   # figures/draw.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
-    "integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    # a package's __init__ runs before its modules
+    "method/__init__": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
 }
 
 

@@ -6,11 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from localbalance.analysis import (Render, efficiency_map, mean_weights, measure,
+from localbalance.measure.analysis import (Render, efficiency_map, mean_weights, measure
                                    relative_efficiency, z_score, z_threshold)
-from localbalance.outputs import Result, Stat, write
-from localbalance.metrics import LUMINANCE
-from localbalance.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
+from localbalance.files.outputs import Result, write
+from localbalance.vocabulary import Stat
+from localbalance.measure.metrics import LUMINANCE
+from localbalance.pipeline.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
 
 
 def make_render(path, luminance, variance, spp, time_s, learning="none"):

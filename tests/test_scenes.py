@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 import yaml
 
-from localbalance.exr import read_rgb
-from localbalance.materials import EMITTER_ID, MATERIAL_IDS, load_materials
-from localbalance.matid import SceneError, material_id_map, shape_index_map, validate_scene
-from localbalance.metrics import LUMINANCE
+from localbalance.files.exr import read_rgb
+from localbalance.files.materials import EMITTER_ID, MATERIAL_IDS, load_materials
+from localbalance.files.matid import SceneError, material_id_map, shape_index_map, validate_scene
+from localbalance.measure.metrics import LUMINANCE
 
 ROOT = Path(__file__).parents[1]
 SCENES_DIR = ROOT / "scenes"

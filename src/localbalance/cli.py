@@ -11,9 +11,11 @@ import os
 import sys
 
 from . import backend
-from .learners import LEARNERS, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE
-from .learning import W_MIN, reference_weights
-from .scene import SceneLoadError, load_scene, parse_resolution
+from . import defaults
+from .defaults import W_MIN
+from .files.scenes import SceneLoadError, load_scene, parse_resolution
+from .learning.learners import LEARNERS
+from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, reference_weights
 
 EXIT_USAGE = 2
 
@@ -144,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _configuration(args):
-    from .render import Configuration
+    from .method.run import Configuration
 
     weights0 = args.weights0
     if args.alpha0 is not None:
@@ -180,9 +182,8 @@ def _main(argv) -> None:
         variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
         raise UsageError(str(e)) from None
-    from . import integrator  # noqa: F401  (registers the integrator with Mitsuba)
-    from . import outputs
-    from .render import ConfigError, groundtruth, run_series, versions
+    from .files import outputs
+    from .method.run import ConfigError, groundtruth, run_series, versions
 
     try:
         config = _configuration(args) if args.command == "render" else None

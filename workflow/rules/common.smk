@@ -1,5 +1,5 @@
 # Configuration checks, paths and input functions shared by every rule file. What is
-# rendered and drawn (render names, seeds, the figure catalogue) is localbalance.catalogue.
+# rendered and drawn (render names, seeds, the figure catalogue) is localbalance.pipeline.catalogue.
 
 import functools
 import os
@@ -9,8 +9,9 @@ import sys
 from snakemake.utils import min_version, validate
 from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
-from localbalance import catalogue, provenance
-from localbalance.materials import DEFAULT_PATH
+from localbalance.pipeline import catalogue
+from localbalance.pipeline import provenance
+from localbalance.files.materials import DEFAULT_PATH
 
 min_version("9.0")
 

@@ -1,10 +1,10 @@
 # Figures as PDF and PNG, figures/BUDGET/figNN_slug.{pdf,png}: one plotting rule per
-# kind of figure of localbalance.catalogue and one target rule per figure (fig01 ...);
+# kind of figure of localbalance.pipeline.catalogue and one target rule per figure (fig01 ...);
 # the Snakefile's `figures` (the default target) asks for them all. Each plotting rule
 # takes the content stamps of the package modules its script imports, so that a change
 # of drawing code reruns the plots and never a render.
 
-# kind -> what its plot shows (drawn by localbalance.plots.<kind>, through
+# kind -> what its plot shows (drawn by localbalance.figures.plots.<kind>, through
 # workflow/scripts/plot.py; its report caption is workflow/report/<kind>.rst)
 PLOTS = {
     "scenes": "material maps, direct and global illumination",

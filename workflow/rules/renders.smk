@@ -1,6 +1,6 @@
 # Renders: the ground truth (Mitsuba's path integrator) and, per scene and seed, every
 # series of `localbalance render`: a reference, or one learning run that renders each K
-# the figures ask of it into K{K}/ (localbalance.catalogue). Each job takes all cores so that no
+# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). Each job takes all cores so that no
 # two renders share them and pollute each other's timings; the CLI writes its folders
 # whole or not at all.
 

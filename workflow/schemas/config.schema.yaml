@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   Configuration of the localbalance pipeline (config/config.yaml). Every object
   rejects unknown keys, so a misspelt key stops the run before any job. Scene names
-  come from scene_settings (checked by localbalance.catalogue), not from this file.
+  come from scene_settings (checked by localbalance.pipeline.catalogue), not from this file.
 type: object
 additionalProperties: false
 $defs:
@@ -65,7 +65,7 @@ $defs:
       alpha0:
         description: >-
           initial BRDF weights of Fig. 11's convergence study (must include 0.5; each in
-          the learning's region, checked by localbalance.catalogue)
+          the learning's region, checked by localbalance.pipeline.catalogue)
         type: array
         items: {type: number}
         minItems: 1
@@ -145,7 +145,7 @@ properties:
   learner_comparison:
     description: >-
       the learners' figure (its counts are each budget's learner_comparison); learner
-      names are those of `localbalance render --help`, checked by localbalance.catalogue
+      names are those of `localbalance render --help`, checked by localbalance.pipeline.catalogue
     type: object
     additionalProperties: false
     required: [figure, learners, objective_learner]

@@ -4,8 +4,8 @@ error over its seeds (rule `measure`, one figure's table)."""
 
 import sys
 
-from localbalance.analysis import Render, measure, summarise, z_threshold
-from localbalance.tables import MEASURE_COLUMNS, SUMMARY_COLUMNS, write_table
+from localbalance.measure.analysis import Render, measure, summarise, z_threshold
+from localbalance.pipeline.tables import MEASURE_COLUMNS, SUMMARY_COLUMNS, write_table
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

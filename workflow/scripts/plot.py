@@ -1,8 +1,8 @@
-"""Draw one figure with the plot of its kind (localbalance.plots, named by the rule)."""
+"""Draw one figure with the plot of its kind (localbalance.figures.plots, named by the rule)."""
 
 import sys
 
-from localbalance.plots import PLOTS
+from localbalance.figures.plots import PLOTS
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

@@ -2,8 +2,8 @@
 
 import sys
 
-from localbalance.materials import load_materials
-from localbalance.tables import material_rows, write_table
+from localbalance.files.materials import load_materials
+from localbalance.pipeline.tables import material_rows, write_table
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .learning import W_MIN as CLAMP  # the learning's clamp, drawn hatched
-
+from ..defaults import W_MIN as CLAMP  # the learning's clamp, drawn hatched
 
 
 def weights_to_rgb(weights: np.ndarray) -> np.ndarray:

@@ -13,7 +13,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
-PAIR = 2   # primary-hit samples per camera ray
+from ..defaults import PAIR
 
 
 def camera_rays(sensor: mi.Sensor, seed, spp: int, group: int, jitter: bool = True):

@@ -14,9 +14,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .learners import PAPER_LEARNER, PAPER_OBJECTIVE
+from ..files.outputs import Render
+from ..vocabulary import PAPER_LEARNER, PAPER_OBJECTIVE, Stat
 from .metrics import luminance, standard_error_of_mean, variance_of_mean
-from .outputs import Render, Stat
 
 # ε_rel columns -> the stats key of their ε: eq. 2's V or the image's, timed or per sample
 EFFICIENCIES = {

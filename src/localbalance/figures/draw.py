@@ -19,10 +19,10 @@ from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from .analysis import Render, efficiency_map, mean_weights  # noqa: E402
-from .atomic import atomic_path  # noqa: E402
-from .materials import MATERIAL_IDS  # noqa: E402
-from .matid import colour_id_map  # noqa: E402
+from ..files.atomic import atomic_path  # noqa: E402
+from ..files.materials import MATERIAL_IDS  # noqa: E402
+from ..files.matid import colour_id_map  # noqa: E402
+from ..measure.analysis import Render, efficiency_map, mean_weights  # noqa: E402
 from .colormap import CLAMP, alpha_to_rgb, simplex, weights_to_rgb  # noqa: E402
 from .tonemap import tonemap  # noqa: E402
 

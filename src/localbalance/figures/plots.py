@@ -8,9 +8,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from . import figures
-from .analysis import Render
-from .tables import read_table
+from ..files.outputs import Render
+from ..pipeline.tables import read_table
+from . import draw
 
 
 def _table(inputs) -> tuple[list[dict], dict]:
@@ -29,18 +29,18 @@ def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float]
     ids = [np.load(material_ids[s]) for s in scenes]
     direct = [Render(groundtruths[s]["direct"]) for s in scenes]
     full = [Render(groundtruths[s]["global"]) for s in scenes]
-    figures.save(figures.scenes_figure(scenes, ids, direct, full, exposure), outputs["pdf"], outputs["png"])
+    draw.save(draw.scenes_figure(scenes, ids, direct, full, exposure), outputs["pdf"], outputs["png"])
 
 
 def colormap(inputs, outputs, **_) -> None:
     """Fig. 5: the colour map of the weights."""
-    figures.save(figures.colormap_figure(), outputs["pdf"], outputs["png"])
+    draw.save(draw.colormap_figure(), outputs["pdf"], outputs["png"])
 
 
 def curves(inputs, outputs, **_) -> None:
     """Figs. 2-4 (and the bathroom's): relative efficiency per iteration over the seeds."""
     rows, reference = _table(inputs)
-    figures.save(figures.curves_figure(rows, reference["scene"]), outputs["pdf"], outputs["png"])
+    draw.save(draw.curves_figure(rows, reference["scene"]), outputs["pdf"], outputs["png"])
 
 
 def comparison(inputs, outputs, shown: Mapping[str, str], exposure: Mapping[str, float], **_) -> None:
@@ -50,8 +50,8 @@ def comparison(inputs, outputs, shown: Mapping[str, str], exposure: Mapping[str,
     renders = {r["name"]: _render(shown, r) for r in rows}
     M = max(r["learn_spp"] for r in rows)
     title = f"{scene}, {reference['strategies']} strategies, M = {M}, N = {reference['spp']}"
-    fig = figures.comparison_figure(rows, renders, reference["name"], exposure[scene], title)
-    figures.save(fig, outputs["pdf"], outputs["png"])
+    fig = draw.comparison_figure(rows, renders, reference["name"], exposure[scene], title)
+    draw.save(fig, outputs["pdf"], outputs["png"])
 
 
 def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
@@ -63,8 +63,8 @@ def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
             longest[r["alpha0"]] = r
     histories = {a0: _render(shown, r).history for a0, r in longest.items()}
     mask = _render(shown, reference).variance_image > 0  # pixels that see the scene
-    figures.save(figures.convergence_figure(rows, histories, mask), outputs["pdf"], outputs["png"])
-    figures.convergence_gif(histories, outputs["gif"])
+    draw.save(draw.convergence_figure(rows, histories, mask), outputs["pdf"], outputs["png"])
+    draw.convergence_gif(histories, outputs["gif"])
 
 
 def maps(inputs, outputs, shown: Mapping[str, str], **_) -> None:
@@ -73,15 +73,15 @@ def maps(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     renders = {(r["scene"], r["name"]): _render(shown, r) for r in rows}
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     references = {r["scene"]: r["name"] for r in rows if r["reference"]}
-    fig = figures.maps_figure(scenes, [r for r in rows if not r["reference"]], renders, references)
-    figures.save(fig, outputs["pdf"], outputs["png"])
+    fig = draw.maps_figure(scenes, [r for r in rows if not r["reference"]], renders, references)
+    draw.save(fig, outputs["pdf"], outputs["png"])
 
 
 def decomposition(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     """Fig. 14: eq. 2's variance against the jittered image's, and what it does to ε_rel."""
     rows = read_table(inputs["table"])
     references = {r["scene"]: _render(shown, r) for r in rows if r["reference"]}
-    figures.save(figures.decomposition_figure(rows, references), outputs["pdf"], outputs["png"])
+    draw.save(draw.decomposition_figure(rows, references), outputs["pdf"], outputs["png"])
 
 
 def learners(inputs, outputs, shown: Mapping[str, str], **_) -> None:
@@ -89,7 +89,7 @@ def learners(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     objective, and the weight maps of Newton and of the best learner."""
     rows = read_table(inputs["table"])
     renders = {(r["scene"], r["name"]): _render(shown, r) for r in rows}
-    figures.save(figures.learners_figure(rows, renders), outputs["pdf"], outputs["png"])
+    draw.save(draw.learners_figure(rows, renders), outputs["pdf"], outputs["png"])
 
 
 PLOTS = {f.__name__: f for f in (scenes, colormap, curves, comparison, convergence, maps, decomposition,

@@ -11,7 +11,7 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from .atomic import write_text
+from ..files.atomic import write_text
 
 
 @dataclass(frozen=True)

@@ -17,11 +17,15 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
-from . import learners, learning, metrics
-from .outputs import Result, Stat
+from .. import defaults
+from ..defaults import MAX_DEPTH, MAX_WAVEFRONT, PAIR
+from ..files.outputs import Result
+from ..learning import learners
+from ..measure import metrics
+from ..vocabulary import MODES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, Stat, reference_weights
+from . import integrator as integrator_module   # its class: looked up per call (a variant switch rebinds it)
+from .passes import accumulate, sample_pixels
 from .progress import Progress
-from .integrator import LEARNING_MODES, STRATEGIES, LocalBalanceIntegrator
-from .passes import PAIR, accumulate, sample_pixels
 
 
 class ConfigError(ValueError):
@@ -33,15 +37,16 @@ class ConfigError(ValueError):
 
 
 def check_spp(spp: int) -> None:
-    """Raise ConfigError unless ``spp`` is even and at least 4: pairs of samples share a
-    camera ray, and the image's variance needs a phase of two pairs."""
-    if spp < 4 or spp % PAIR:
-        raise ConfigError("spp", f"must be an even number >= 4 (pairs of samples share a camera ray), got {spp}")
+    """Raise ConfigError unless ``spp`` is allowed (defaults.check_spp)."""
+    try:
+        defaults.check_spp(spp)
+    except ValueError as e:
+        raise ConfigError("spp", str(e)) from None
 
 
 @dataclass(frozen=True)
 class Configuration:
-    """What one render does; ``weights0`` in the order of integrator.STRATEGIES.
+    """What one render does; ``weights0`` in the order of vocabulary.STRATEGIES.
 
     ``pixel_jitter=False`` traces every camera sample through its pixel's centre (an
     aliased image whose variance is eq. 2's at the centre; for tests and experiments).
@@ -53,20 +58,20 @@ class Configuration:
     learn_spp: int = 0
     weights0: tuple[float, ...] | None = None
     spp: int = 64
-    max_depth: int = 6
+    max_depth: int = MAX_DEPTH
     seed: int = 0
     learning_in_image: bool = True
-    max_wavefront: int = 1 << 21
+    max_wavefront: int = MAX_WAVEFRONT
     pixel_jitter: bool = True
-    learner: str = learners.PAPER_LEARNER
-    objective: str = learners.PAPER_OBJECTIVE
+    learner: str = PAPER_LEARNER
+    objective: str = PAPER_OBJECTIVE
 
     @property
     def initial_weights(self) -> tuple[float, ...]:
         """weights0, or the reference: α = 0.5 (two strategies), 1/3 each (three)."""
         if self.weights0 is not None:
             return tuple(self.weights0)
-        return learning.reference_weights(self.strategies)
+        return reference_weights(self.strategies)
 
     @property
     def learn_budget(self) -> int:
@@ -76,8 +81,8 @@ class Configuration:
         """Raise ConfigError naming the field and what it allows."""
         if self.strategies not in STRATEGIES:
             raise ConfigError("strategies", f"must be 2 or 3, got {self.strategies}")
-        if self.learning not in LEARNING_MODES:
-            raise ConfigError("learning", f"must be one of {', '.join(LEARNING_MODES)}, got {self.learning!r}")
+        if self.learning not in MODES:
+            raise ConfigError("learning", f"must be one of {', '.join(MODES)}, got {self.learning!r}")
         bad = learners.unknown(self.learner, self.objective)
         if bad:
             raise ConfigError(*bad)
@@ -91,7 +96,7 @@ class Configuration:
         if self.learning != "none" and self.learn_spp < PAIR:
             raise ConfigError("learn_spp", f"learning {self.learning} needs at least {PAIR} samples")
         try:
-            learning.check_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
+            defaults.check_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
         except ValueError as e:
             raise ConfigError("spp", str(e)) from None
         if self.max_depth < -1 or self.max_depth == 0:
@@ -101,7 +106,7 @@ class Configuration:
             raise ConfigError("weights0", f"needs {self.strategies} weights "
                                           f"({','.join(STRATEGIES[self.strategies])}), got {len(w)}")
         try:
-            learning.check_weights(w)
+            defaults.check_weights(w)
         except ValueError as e:
             raise ConfigError("weights0", str(e)) from None
 
@@ -149,9 +154,11 @@ def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple
                   strategies=strategies, stats=stats)
 
 
-def make_integrator(config: Configuration, cls=LocalBalanceIntegrator, **parameters) -> LocalBalanceIntegrator:
-    """The integrator (``cls``, a LocalBalanceIntegrator) of a configuration's max_depth
-    and strategy count, with further plugin ``parameters`` (e.g. ``next_event=False``)."""
+def make_integrator(config: Configuration, cls=None, **parameters):
+    """The integrator (``cls``, default the current variant's LocalBalanceIntegrator) of a
+    configuration's max_depth and strategy count, with further plugin ``parameters``
+    (e.g. ``next_event=False``)."""
+    cls = cls or integrator_module.LocalBalanceIntegrator
     props = mi.Properties()
     props["max_depth"] = config.max_depth
     props["strategies"] = config.strategies
@@ -161,13 +168,13 @@ def make_integrator(config: Configuration, cls=LocalBalanceIntegrator, **paramet
 
 
 def run(scene: mi.Scene, config: Configuration, progress: bool = True,
-        integrator: LocalBalanceIntegrator | None = None) -> Result:
+        integrator=None) -> Result:
     """Learn (K Newton iterations of M samples), then render the rest of the budget."""
     return run_series(scene, config, [config.iterations], progress, integrator)[0]
 
 
 def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int],
-               progress: bool = True, integrator: LocalBalanceIntegrator | None = None) -> list[Result]:
+               progress: bool = True, integrator=None) -> list[Result]:
     """One learning run of max(iterations) Newton iterations, and after each K of
     ``iterations`` a render of the rest of the budget, N − K·M, with the weights of K.
 
@@ -247,7 +254,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
 
 
 def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
-                max_wavefront: int = 1 << 21, progress: bool = True) -> Result:
+                max_wavefront: int = MAX_WAVEFRONT, progress: bool = True) -> Result:
     """Mitsuba's own ``path`` integrator, with the same per-pixel sums and measurements."""
     check_spp(spp)
     path = mi.load_dict({"type": "path", "max_depth": max_depth})

@@ -8,7 +8,7 @@ A folder of `localbalance render` or `groundtruth` holds:
   jittered image's (metrics.py says how both are measured);
 - ``weights.exr``: the final weights, one channel per strategy (learning.STRATEGIES);
 - ``weights_history.npz``: ``weights`` (K+1, H, W, S), before and after every iteration;
-- ``stats.json``: V, T, ε and the rest of ``render.measure``; written last.
+- ``stats.json``: V, T, ε and the rest of ``method.run``'s measurements; written last.
 
 Folders appear whole or not at all.
 """
@@ -26,36 +26,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..vocabulary import STRATEGIES
 from .exr import read_exr, read_rgb, write_exr, write_rgb
-from .learning import STRATEGIES
 
 IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",
                                            "weights_history.npz", "stats.json")
 V_EQ2, V_IMAGE = "Y", "image"          # the channels of variance.exr
 STRATEGY_CHANNELS = STRATEGIES[3]      # weights.exr's channels, a prefix of these
-
-
-class Stat:
-    """The keys of stats.json that the measurements read (render.measure writes them)."""
-
-    V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
-    V_IMAGE = "variance_image"          # the jittered image's per-sample V
-    V_RENDER = "variance_render"        # eq. 2's V of the final render alone: the learned weights'
-    T = "time_s"                        # learning + rendering, s (compilation apart)
-    N = "spp"                           # total samples per pixel, learning included
-    N_IMAGE = "spp_image"               # samples per pixel averaged into the image
-    EFFICIENCY = "efficiency"           # 1/(V·T)
-    EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
-    EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
-    EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
-    STRATEGIES = "strategies"           # their names, in the order of the weights
-    LEARNING = "learning"               # none, direct or global
-    M = "learn_spp"
-    K = "iterations"
-    ALPHA0 = "alpha0"
-    SEED = "seed"
-    LEARNER = "learner"                 # learners.LEARNERS
-    OBJECTIVE = "objective"             # learners.OBJECTIVES
 
 
 @dataclass

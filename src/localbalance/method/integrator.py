@@ -16,10 +16,10 @@ import mitsuba as mi
 import numpy as np
 from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
 
-from .learning import STRATEGIES, LearningSample, reference_weights, sample_terms
-from .passes import PAIR, accumulate, sample_pixels
-
-LEARNING_MODES = ("none", "direct", "global")
+from ..defaults import MAX_WAVEFRONT, PAIR
+from ..learning.sums import LearningSample, sample_terms
+from ..vocabulary import MODES, STRATEGIES, reference_weights
+from .passes import accumulate, sample_pixels
 
 
 class LocalBalanceIntegrator(ADIntegrator):
@@ -64,7 +64,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         if count not in STRATEGIES:
             raise ValueError(f"strategies: must be 2 or 3, got {count}")
         self.strategies = STRATEGIES[count]
-        self.max_wavefront = props.get("max_wavefront", 1 << 21)
+        self.max_wavefront = props.get("max_wavefront", MAX_WAVEFRONT)
         self.next_event = props.get("next_event", True)
         alpha = props.get("alpha", 0.5)
         self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
@@ -114,8 +114,8 @@ class LocalBalanceIntegrator(ADIntegrator):
         are added: the Newton sums, and the further groups of ``sums`` that a learner
         asks for (learning.SUM_GROUPS).
         """
-        if learning not in LEARNING_MODES:
-            raise ValueError(f"learning: must be one of {LEARNING_MODES}, got {learning!r}")
+        if learning not in MODES:
+            raise ValueError(f"learning: must be one of {', '.join(MODES)}, got {learning!r}")
 
         def estimate(sampler, ray, pixel):
             w = [dr.gather(mi.Float, mi.Float(weights[:, i]), pixel) for i in range(weights.shape[1])]

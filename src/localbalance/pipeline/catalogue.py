@@ -20,9 +20,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 
-from .learners import LEARNERS, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE
-from .learning import check_budget as check_learning_budget
-from .learning import check_weights, reference_weights
+from ..defaults import check_budget as check_learning_budget
+from ..defaults import check_weights
+from ..learning.learners import LEARNERS
+from ..vocabulary import OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, reference_weights
 
 ALPHA_REF = reference_weights(2)[1]
 MODES = ("direct", "global")

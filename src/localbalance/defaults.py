@@ -1,0 +1,35 @@
+"""Every default and bound of a render's parameters, once, with the checks that enforce
+them (the CLI, the library, the catalogue and the schema read them from here).
+Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
+"""
+
+from __future__ import annotations
+
+MAX_DEPTH = 6            # Mitsuba's meaning: 1 emitters seen directly, 2 direct lighting, -1 infinite
+RR_DEPTH = 5             # depth from which Russian roulette may end paths
+MAX_WAVEFRONT = 1 << 21  # most samples in one pass, so that memory does not grow with spp
+PAIR = 2                 # primary-hit samples per camera ray (eq. 2's V from their spread)
+MIN_SPP = 2 * PAIR       # a phase of two pairs: the image's variance needs one
+W_MIN = 0.1              # every weight stays in [0.1, 1 − 0.1·(S−1)]: the supplemental's clamp
+
+
+def check_spp(spp: int) -> None:
+    """ValueError unless ``spp`` is even and at least MIN_SPP: pairs of samples share a
+    camera ray, and the image's variance needs a phase of two pairs."""
+    if spp < MIN_SPP or spp % PAIR:
+        raise ValueError(f"must be an even number >= {MIN_SPP} (pairs of samples share a camera ray), got {spp}")
+
+
+def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
+    """ValueError unless the learning budget M·K fits in the total budget N."""
+    if learn_spp * iterations > spp:
+        raise ValueError(f"the total budget N = {spp} must be at least the learning budget "
+                         f"M*K = {learn_spp}*{iterations} = {learn_spp * iterations}")
+
+
+def check_weights(weights: tuple[float, ...]) -> None:
+    """ValueError unless ``weights`` sum to 1 and each is ≥ W_MIN (the clamp region)."""
+    if abs(sum(weights) - 1.0) > 1e-6:
+        raise ValueError(f"weights must sum to 1, got {sum(weights):g}")
+    if min(weights) < W_MIN - 1e-9:
+        raise ValueError(f"each weight must be at least {W_MIN} (so at most {1 - W_MIN * (len(weights) - 1):g})")

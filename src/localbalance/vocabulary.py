@@ -1,0 +1,50 @@
+"""The names the whole project shares: learning modes, strategies, objectives, the
+paper's choices, and the keys of ``stats.json``. Every other list of them (the CLI's
+choices, the schema's enums, the catalogue's grammar, the tables' columns) comes from
+here or is tested against it. Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
+"""
+
+from __future__ import annotations
+
+# How the weights at the primary hit are learned: not at all (fixed weights), on the
+# direct-lighting integrand (Lu et al. 2013, Sbert et al. 2019) or on the full one (the paper's).
+MODES = ("none", "direct", "global")
+LEARNED_MODES = MODES[1:]
+
+# The strategies at the primary hit, by count, in the order of every weight array.
+STRATEGIES = {2: ("light", "brdf"), 3: ("light", "brdf", "uniform")}
+
+# What a learner minimises per pixel: V (the paper's), or its share of the image's V̄·c̄.
+OBJECTIVES = ("variance", "efficiency")
+PAPER_OBJECTIVE = "variance"
+PAPER_LEARNER = "newton"
+
+
+def reference_weights(strategies: int) -> tuple[float, ...]:
+    """The reference every efficiency is relative to: α = 0.5 (two), 1/3 each (three)."""
+    if strategies not in STRATEGIES:
+        raise ValueError(f"strategies: must be one of {', '.join(map(str, STRATEGIES))}, got {strategies}")
+    return (0.5, 0.5) if strategies == 2 else (1 / 3,) * 3
+
+
+class Stat:
+    """The keys of stats.json that the measurements read (method.run writes them)."""
+
+    V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
+    V_IMAGE = "variance_image"          # the jittered image's per-sample V
+    V_RENDER = "variance_render"        # eq. 2's V of the final render alone: the learned weights'
+    T = "time_s"                        # learning + rendering, s (compilation apart)
+    N = "spp"                           # total samples per pixel, learning included
+    N_IMAGE = "spp_image"               # samples per pixel averaged into the image
+    EFFICIENCY = "efficiency"           # 1/(V·T)
+    EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
+    EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
+    EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
+    STRATEGIES = "strategies"           # their names, in the order of the weights
+    LEARNING = "learning"               # one of MODES
+    M = "learn_spp"
+    K = "iterations"
+    ALPHA0 = "alpha0"
+    SEED = "seed"
+    LEARNER = "learner"                 # a name of learning.learners.LEARNERS
+    OBJECTIVE = "objective"             # one of OBJECTIVES
