@@ -28,6 +28,12 @@ learner_comparison:
   learners: [newton, grid, grid-reuse, grid-reuse-pooled, adam]   # newton-pooled too, at will
   objective_learner: grid-reuse-pooled
 
+# Fig. 14's film study (beyond the paper): epsilon_rel per sample of both learning modes
+# against the film resolution, every film rendered on the same lattice of pixels, each
+# against the reference of its own film. Its counts are each budget's `film_study`.
+film_study:
+  scenes: [statue, cornell-box]
+
 # Mitsuba variant of every render: auto (CUDA where usable, else LLVM), llvm_ad_rgb, cuda_ad_rgb.
 variant: auto
 
@@ -40,10 +46,15 @@ convergence_scene: cornell-box
 validation:
   false_alarm_rate: 6.3e-5
 
+# Per budget: the film (`resolution`, R or WxH) and the lattice of it that is rendered
+# (`stride` S: in each SxS block the pixel at (S//2, S//2), so every output is (R/S)^2);
+# N = `spp` samples per pixel, learning included; the timing stage's rounds and render
+# samples (`timing`, localbalance time); the film study's lattice, films and counts.
 budgets:
-  # CI: the whole DAG within 5 minutes on 2 cores; tiny images, checks plumbing only.
+  # CI: the whole DAG within 2 minutes on 2 cores; tiny lattices, checks plumbing only.
   smoke:
-    resolution: 16
+    resolution: 64
+    stride: 4
     spp: 64
     max_depth: 5
     groundtruth_spp: 1024
@@ -52,13 +63,18 @@ budgets:
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
     learner_comparison: {learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
+    film_study: {lattice: 16, films: [16, 32, 64], iterations: 2, seeds: 1}
+    timing: {rounds: 2, render_spp: 8}
     alpha0: [0.1, 0.5, 0.9]
     seeds: {render: [1], render_others: 1, groundtruth: 1001}
-  # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. Eq. 2's
-  # V hardly depends on the resolution, so it is low and the sample counts are the
-  # supplemental's learning counts: M = 128 shown, M*K <= N/4 at K = 16.
+  # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. A 32^2
+  # lattice of the paper's 512^2 film (so each pixel's footprint is the paper's) and
+  # the supplemental's learning counts: M = 128 shown, M*K <= N/4 at K = 16. The learners'
+  # figure and the film study show the weights' V, which needs no more than 2048 final
+  # samples: their N is 4096.
   default:
-    resolution: 32
+    resolution: 512
+    stride: 16
     spp: 8192
     max_depth: 6
     groundtruth_spp: 32768
@@ -67,12 +83,16 @@ budgets:
     shown_learn_spp: {default: 128}
     shown_iterations: [1, 8, 16]
     # the ceiling leaves N - 6*1024 = 2048 samples to measure its weights
-    learner_comparison: {learn_spp: [32, 128], iterations: [1, 8, 16], ceiling: {learn_spp: 1024, iterations: 6}}
+    learner_comparison: {spp: 4096, learn_spp: [32, 128], iterations: [1, 8, 16],
+                         ceiling: {learn_spp: 1024, iterations: 6}}
+    film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2}
+    timing: {rounds: 5, render_spp: 1024}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 1, groundtruth: 1001}
   # The supplemental's counts, for a GPU (cuda_ad_rgb) or a cluster (profiles/slurm).
   paper:
     resolution: 512
+    stride: 1
     spp: 32768
     max_depth: 8
     groundtruth_spp: 131072
@@ -81,5 +101,7 @@ budgets:
     shown_learn_spp: {default: 128, bathroom: 512}
     shown_iterations: [1, 8, 16]
     learner_comparison: {learn_spp: [32, 128], iterations: [1, 8, 16], ceiling: {learn_spp: 1024, iterations: 6}}
+    film_study: {lattice: 512, films: [512, 1024, 2048], iterations: 8, seeds: 3}
+    timing: {rounds: 9, render_spp: 4096}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 3, groundtruth: 1001}

@@ -20,14 +20,17 @@ def config_for(budget, **changes):
 @pytest.mark.parametrize("name", ["s2-none", "s3-none", "s2-global-M32-K8", "s2-direct-M128-K16",
                                   "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32",
                                   "s2-global-M32-K8-grid", "s2-global-M32-K8-grid-reuse-pooled",
-                                  "s2-global-M32-a0.1-newton-pooled-efficiency", "s3-direct-M8-K1-efficiency"])
+                                  "s2-global-M32-a0.1-newton-pooled-efficiency", "s3-direct-M8-K1-efficiency",
+                                  "s2-none-N4096", "s2-none-N4096-f64", "s2-none-f64",
+                                  "s3-global-M128-K8-grid-N4096", "s2-direct-M128-K8-N4096-f256"])
 def test_names_round_trip(name):
     assert str(catalogue.parse(name)) == name
 
 
 @pytest.mark.parametrize("name", ["s4-none", "s2-none-K1", "s2-global", "s2-global-K8", "x", "s2-none-M8",
                                   "s2-none-grid", "s2-global-M8-K2-newton", "s2-global-M8-K2-foo",
-                                  "s2-global-M8-K2-efficiency-grid", "s2-global-M8-K2-variance"])
+                                  "s2-global-M8-K2-efficiency-grid", "s2-global-M8-K2-variance",
+                                  "s2-global-M8-K2-f64-N4096", "s2-none-K1-N64", "s2-none-f"])
 def test_bad_names_name_the_grammar(name):
     with pytest.raises(ValueError, match="does not match"):
         catalogue.parse(name)
@@ -36,47 +39,153 @@ def test_bad_names_name_the_grammar(name):
 def test_series_reference_and_folders():
     r = catalogue.parse("s2-global-M32-K8-a0.3")
     assert (r.series, r.reference, r.K, r.alpha0) == ("s2-global-M32-a0.3", "s2-none", 8, 0.3)
-    assert catalogue.render_folder("R", "box", 2, "s2-global-M32-K8") == "R/renders/box/seed2/s2-global-M32/K8"
-    assert catalogue.render_folder("R", "box", 2, "s2-none") == "R/renders/box/seed2/s2-none"
+    r = catalogue.parse("s2-direct-M128-K8-N4096-f64")
+    assert (r.series, r.reference, r.spp, r.film) == ("s2-direct-M128-N4096-f64", "s2-none-N4096-f64", 4096, 64)
+    plan = catalogue.plan(config_for("default"))
+    M = catalogue.shown_learn_spp(CONFIG["budgets"]["default"], "cornell-box")
+    assert plan.render_folder("R", "cornell-box", 2, f"s2-global-M{M}-K8") == f"R/renders/cornell-box/seed2/s2-global-M{M}/K8"
+    assert plan.render_folder("R", "cornell-box", 2, "s2-none") == "R/renders/cornell-box/seed2/s2-none"
+    with pytest.raises(ValueError, match="no figure renders cornell-box s2-global-M6 on seed 2"):
+        plan.job_folder("R", "cornell-box", 2, "s2-global-M6-K1")
+
+
+def test_batched_series_live_in_their_group_folder():
+    """The learners' own series render together per scene and seed (one job's folder holds
+    them); a series another figure shows too renders alone. Caught: a series shared by the
+    learners' and another figure put into the batch (the figures' groups not intersected)."""
+    plan = catalogue.plan(config_for("smoke"))
+    batch = plan.batches["cornell-box", 1, "learners"]
+    assert "s2-global-M8-grid" in batch and "s2-global-M8" not in batch   # newton is the curves' too
+    assert plan.job_folder("R", "cornell-box", 1, "s2-global-M8-K2-grid") == "R/renders/cornell-box/seed1/learners"
+    assert (plan.render_folder("R", "cornell-box", 1, "s2-global-M8-K2-grid")
+            == "R/renders/cornell-box/seed1/learners/s2-global-M8-grid/K2")
+    assert plan.job_folder("R", "cornell-box", 1, "s2-global-M8-K2") == "R/renders/cornell-box/seed1/s2-global-M8"
+    for config in (config_for("smoke"), config_for("default")):
+        plan = catalogue.plan(config)
+        for (scene, seed, group), series in plan.batches.items():
+            for fig in plan.figures.values():
+                shown = {catalogue.parse(n).series for s, n in fig.rows()
+                         if s == scene and seed in catalogue.seeds(plan.budget, s, n, fig.seeds)}
+                assert fig.batch == group or not shown & set(series), (fig.name, scene, group)
+        batched = [(sc, seed, s) for (sc, seed, _), ss in plan.batches.items() for s in ss]
+        assert sorted(plan.jobs + batched) == sorted(plan.series) and len(set(batched)) == len(batched)
 
 
 def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
     config = config_for("default")
-    ks_of = catalogue.series_iterations(config)
+    plan = catalogue.plan(config)
     budget = CONFIG["budgets"]["default"]
-    args = catalogue.cli_arguments("s2-global-M128-a0.1", ks_of)
+    args = plan.cli_arguments("s2-global-M128-a0.1")
     ks = args[args.index("--iterations") + 1]
     assert ks == ",".join(map(str, sorted(set(budget["iterations"]))))
     assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "128"
     assert "--learner" not in args and "--objective" not in args
-    three = catalogue.cli_arguments("s3-none", ks_of)
+    assert args[-8:] == ["--spp", str(budget["spp"]), "--resolution", str(budget["resolution"]),
+                         "--stride", str(budget["stride"]), "--max-depth", str(budget["max_depth"])]
+    three = plan.cli_arguments("s3-none")
     assert "--alpha0" not in three and three[:4] == ["--strategies", "3", "--learning", "none"]
     # the converged ceiling renders its one K; a learner's series names its learner and objective
     ceiling = budget["learner_comparison"]["ceiling"]
-    args = catalogue.cli_arguments(f"s2-global-M{ceiling['learn_spp']}", ks_of)
+    args = plan.cli_arguments(f"s2-global-M{ceiling['learn_spp']}")
     assert args[args.index("--iterations") + 1] == str(ceiling["iterations"])
-    args = catalogue.cli_arguments("s2-global-M128-grid-reuse-pooled-efficiency", ks_of)
+    N = budget["learner_comparison"]["spp"]
+    args = plan.cli_arguments(f"s2-global-M128-grid-reuse-pooled-efficiency-N{N}")
     assert args[args.index("--learner") + 1] == "grid-reuse-pooled"
     assert args[args.index("--objective") + 1] == "efficiency"
     assert args[args.index("--iterations") + 1] == ",".join(map(str, budget["learner_comparison"]["iterations"]))
+    assert args[args.index("--spp") + 1] == str(N)
+    # the film study: its film at the stride that keeps its lattice
+    study = budget["film_study"]
+    F = study["films"][1]
+    args = plan.cli_arguments(f"s2-direct-M128-N{study['spp']}-f{F}")
+    assert args[args.index("--resolution") + 1] == str(F)
+    assert args[args.index("--stride") + 1] == str(F // study["lattice"])
     with pytest.raises(ValueError, match="no figure renders s2-global-M6"):
-        catalogue.cli_arguments("s2-global-M6", ks_of)
+        plan.cli_arguments("s2-global-M6")
 
 
 def test_learners_figure_has_every_learner_on_every_seed():
     config = config_for("default")
     budget = CONFIG["budgets"]["default"]
-    fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]
-    assert fig.kind == "learners" and fig.every_seed and list(fig.renders) == CONFIG["scenes"]
+    plan = catalogue.plan(config)
+    fig = plan.figures[CONFIG["learner_comparison"]["figure"]]
+    assert fig.kind == "learners" and fig.seeds == len(budget["seeds"]["render"])
+    assert list(fig.renders) == CONFIG["scenes"] and fig.batch == "learners"
     learners = {catalogue.parse(n).learner for n in fig.renders["cornell-box"]}
     assert learners == set(CONFIG["learner_comparison"]["learners"])
     assert {catalogue.parse(n).strategies for n in fig.renders["bathroom"]} == {3}
-    triples = set(catalogue.renders(config))
-    every = budget["seeds"]["render"]
+    triples = set(plan.renders)
     for scene, name in fig.rows():
-        assert {(scene, seed, name) for seed in every} <= triples
+        assert {(scene, seed, name) for seed in budget["seeds"]["render"]} <= triples
     with pytest.raises(ValueError, match="unknown learner 'nope'"):
         catalogue.figures({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
+
+
+def test_learners_figure_names_its_ceiling_and_its_timed_panel():
+    """Caught: the ceiling taken as the row of the largest M (a learner given a larger M
+    than the ceiling's would become it)."""
+    budget = CONFIG["budgets"]["default"]
+    counts = budget["learner_comparison"]
+    fig = catalogue.figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
+    N = counts["spp"]
+    for scene in CONFIG["scenes"]:
+        S = CONFIG["scene_settings"][scene].get("learner_strategies", 2)
+        ceiling = catalogue.parse(fig.ceiling[scene])
+        assert (ceiling.M, ceiling.K, ceiling.learner, ceiling.strategies, ceiling.spp) == (
+            counts["ceiling"]["learn_spp"], counts["ceiling"]["iterations"], "newton", S, None)
+        assert fig.ceiling[scene] in fig.renders[scene]
+        timed = [catalogue.parse(n) for n in fig.timed[scene]]
+        assert str(timed[0]) == f"s{S}-none-N{N}"
+        assert {(r.learner, r.objective, r.M, r.spp) for r in timed[1:]} == {
+            (CONFIG["learner_comparison"]["objective_learner"], o, max(counts["learn_spp"]), N)
+            for o in ("variance", "efficiency")}
+    bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
+    config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
+    fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]
+    assert catalogue.parse(fig.ceiling["statue"]).M == counts["ceiling"]["learn_spp"]
+
+
+def test_film_study_keeps_its_lattice_and_its_references():
+    """Each film of the study renders both learning modes at the study's stride, against
+    the reference of the same film and N. Caught: references without the film part (every
+    film measured against the budget's film)."""
+    budget = CONFIG["budgets"]["default"]
+    study = budget["film_study"]
+    plan = catalogue.plan(config_for("default"))
+    fig = plan.figures["fig14"]
+    assert set(fig.films) == set(CONFIG["film_study"]["scenes"]) and fig.batch == "films"
+    for scene, names in fig.films.items():
+        assert len(names) == 2 * len(study["films"]) and set(names) <= set(fig.renders[scene])
+        for name in names:
+            r = catalogue.parse(name)
+            args = plan.cli_arguments(r.series)
+            F, S = int(args[args.index("--resolution") + 1]), int(args[args.index("--stride") + 1])
+            assert F // S == study["lattice"] and F in study["films"] and r.K == study["iterations"]
+            assert args[args.index("--spp") + 1] == str(study["spp"])
+            assert catalogue.parse(r.reference).film == r.film and catalogue.parse(r.reference).spp == r.spp
+            assert (r.film is None) == (F == budget["resolution"])
+            # at least the study's seeds (more where another figure shows the render too)
+            assert plan.seeds(scene, name)[: study["seeds"]] == budget["seeds"]["render"][: study["seeds"]]
+            assert (scene, r.reference) in fig.rows()
+
+
+def test_timing_stage_times_what_the_timed_figures_show():
+    """Every render of the curves and comparison figures, and the learners' objective panel,
+    is timed against its own reference; the convergence study and the film study are not.
+    Caught: the bathroom's three-strategy renders timed against the two-strategy reference."""
+    plan = catalogue.plan(config_for("default"))
+    for (scene, reference), names in plan.timings.items():
+        assert names[0] == reference and all(catalogue.parse(n).reference == reference for n in names)
+    for fig in plan.figures.values():
+        timed = fig.kind in ("curves", "comparison")
+        for scene, name in fig.rows():
+            if timed:
+                assert plan.timing_of(scene, name) == catalogue.parse(name).reference, (fig.name, name)
+    assert {ref for scene, ref in plan.timings if scene == "bathroom"} == {
+        "s2-none", "s3-none", f"s3-none-N{CONFIG['budgets']['default']['learner_comparison']['spp']}"}
+    convergence = plan.figures["fig11"]
+    assert all(plan.timing_of(s, n) is None for s, n in convergence.rows() if "-a0" in n)
+    assert all(plan.timing_of(s, n) is None for s, names in plan.figures["fig14"].films.items() for n in names)
 
 
 def test_headline_renders_have_every_seed():
@@ -104,10 +213,37 @@ def test_figures_follow_the_config():
 
 
 def test_series_jobs_cover_every_render_once():
-    config = config_for("default")
-    jobs = catalogue.series(config)
-    assert len(jobs) == len(set(jobs))
-    assert {(s, seed, catalogue.parse(n).series) for s, seed, n in catalogue.renders(config)} == set(jobs)
+    plan = catalogue.plan(config_for("default"))
+    assert len(plan.series) == len(set(plan.series))
+    assert {(s, seed, catalogue.parse(n).series) for s, seed, n in plan.renders} == set(plan.series)
+
+
+def test_figure_kinds_are_the_vocabularys():
+    """Every figure's kind has its plot and its report caption, and nothing else has one.
+    Caught: a kind added to the catalogue without its plot (KeyError in the plotting job)."""
+    from localbalance.figures.plots import PLOTS
+    from localbalance.vocabulary import FIGURE_KINDS
+
+    assert set(PLOTS) == set(FIGURE_KINDS)
+    captions = {p.stem for p in (ROOT / "workflow/report").glob("*.rst")}
+    assert set(FIGURE_KINDS) <= captions
+    assert {f.kind for f in catalogue.figures(config_for("smoke")).values()} == set(FIGURE_KINDS)
+    with pytest.raises(ValueError, match="kind 'pie'; allowed: scenes, colormap"):
+        catalogue.Figure("fig99", "pie", "pie", ())
+
+
+def test_a_taken_figure_name_names_who_has_it():
+    """The README's example, a new scene's curves as fig15, names the learners' figure.
+    Caught: the learners' figure added after the scenes' (the error then blamed it)."""
+    config = config_for("smoke", scenes=CONFIG["scenes"] + ["kitchen"],
+                        scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig15"}})
+    with pytest.raises(ValueError, match=r"config scene_settings.kitchen.curves: fig15 is taken by "
+                                         r"learner_comparison.figure \(fig15_learners\)"):
+        catalogue.figures(config)
+    config = config_for("smoke", scene_settings={**CONFIG["scene_settings"],
+                                                 "statue": {"curves": "fig02", "renders": "fig07"}})
+    with pytest.raises(ValueError, match=r"statue.curves: fig02 is taken by scene_settings.cornell-box.curves"):
+        catalogue.figures(config)
 
 
 def test_budget_check_is_configurations_own():
@@ -121,6 +257,11 @@ def test_budget_check_is_configurations_own():
         catalogue.check_budget("default", bad)
     for name, budget in CONFIG["budgets"].items():
         catalogue.check_budget(name, budget)
+    with pytest.raises(ValueError, match="budgets.smoke.stride: 3 does not divide the resolution 64"):
+        catalogue.check_budget("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
+    study = CONFIG["budgets"]["smoke"]["film_study"]
+    with pytest.raises(ValueError, match="budgets.smoke.film_study.films: 40 is not a multiple of the lattice 16"):
+        catalogue.check_budget("smoke", {**CONFIG["budgets"]["smoke"], "film_study": {**study, "films": [16, 40]}})
 
 
 def test_default_budget_keeps_the_learning_to_a_quarter():

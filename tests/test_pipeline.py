@@ -21,12 +21,16 @@ import pytest
 import yaml
 
 from localbalance.pipeline import catalogue
+from localbalance.vocabulary import FIGURE_KINDS
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGETS = ("smoke", "default", "paper")
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
+SMOKE = PLANS["smoke"]
+TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
 # every figure of the smoke budget, from the catalogue of the configured scenes
-FIGURE_FILES = tuple(f.stem for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values())
+FIGURE_FILES = tuple(f.stem for f in SMOKE.figures.values())
 
 
 def _copy_workflow(dest: Path, copy_src: bool = False) -> Path:
@@ -72,6 +76,30 @@ def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
     return jobs
 
 
+def planned_outputs(proc: subprocess.CompletedProcess, rule: str) -> list[str]:
+    """The outputs of every job of one rule in a dry run's job list."""
+    text = proc.stdout + proc.stderr
+    blocks = re.split(r"\n(?=(?:local)?rule \S+:\n)", text)
+    out = []
+    for block in blocks:
+        if re.match(rf"(?:local)?rule {re.escape(rule)}:\n", block):
+            m = re.search(r"^\s+output: (.*)$", block, re.M)
+            out += m[1].split(", ") if m else []
+    return out
+
+
+def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
+    """The job count of every rule of `figures`, from the catalogue's plan."""
+    figs = plan.figures.values()
+    jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len(plan.timings),
+            "groundtruth": 2 * len(plan.config["scenes"]), "material_ids": 1, "table01": 1, "validate": 1,
+            "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
+    for kind in FIGURE_KINDS:
+        jobs[f"plot_{kind}"] = sum(1 for f in figs if f.kind == kind)
+    jobs.update({f.name: 1 for f in figs})
+    return {rule: n for rule, n in jobs.items() if n}
+
+
 @pytest.fixture(scope="session")
 def workdir(tmp_path_factory) -> Path:
     """A copy of the workflow with no results."""
@@ -90,18 +118,26 @@ def smoke(tmp_path_factory) -> Path:
 
 @pytest.mark.parametrize("budget", BUDGETS)
 def test_dry_run_resolves_the_whole_dag(workdir, budget):
-    jobs = planned(snakemake(workdir, "-n", "figures", "--config", f"budget={budget}"))
-    assert jobs["render"] >= 20 and jobs["groundtruth"] == 8 and jobs["material_ids"] == 4
-    for rule in ("measure", "validate", "table01", "plot_scenes", "plot_colormap", "plot_curves",
-                 "plot_comparison", "plot_convergence", "plot_maps", "plot_decomposition", "figures"):
-        assert jobs.get(rule), rule
+    """Every job the catalogue plans, and every render folder: each series alone or in its
+    batch. Caught: the learners' series planned both in their batch and alone (the render
+    rule's folders not excluding the batched series)."""
+    plan = PLANS[budget]
+    proc = snakemake(workdir, "-n", "figures", "--config", f"budget={budget}")
+    assert planned(proc) == expected_jobs(plan)
+    results = f"results/{budget}"
+    renders = sorted(planned_outputs(proc, "render"))
+    assert renders == sorted(plan.job_folder(results, sc, seed, s) for sc, seed, s in plan.jobs)
+    assert sorted(planned_outputs(proc, "render_batch")) == sorted(
+        f"{results}/renders/{sc}/seed{seed}/{group}" for sc, seed, group in plan.batches)
+    assert sorted(planned_outputs(proc, "timing")) == sorted(
+        f"{results}/timing/{sc}/{ref}.json" for sc, ref in plan.timings)
     assert not (workdir / "results").exists()
 
 
 def test_tables_target_draws_nothing(workdir):
     jobs = planned(snakemake(workdir, "-n", "tables", "--config", "budget=smoke"))
-    measured = sum(1 for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values() if f.renders)
-    assert jobs["measure"] == measured == 13 and jobs["validate"] == 1 and jobs["table01"] == 1
+    expected = expected_jobs(SMOKE)
+    assert jobs["figure_table"] == expected["figure_table"] and jobs["validate"] == 1 and jobs["table01"] == 1
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 
@@ -111,7 +147,9 @@ def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
                                     "convergence_scene": "statue"}))
     proc = snakemake(workdir, "-n", "figures", "--configfile", str(path))
     jobs = planned(proc)
-    assert jobs["groundtruth"] == 2 and jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
+    plan = catalogue.plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "convergence_scene": "statue"})
+    assert jobs == expected_jobs(plan) and jobs["groundtruth"] == 2
+    assert jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
     assert "fig07_renders_statue" in proc.stdout and "cornell" not in proc.stdout
 
 
@@ -143,12 +181,13 @@ def test_slurm_profile_resolves_every_job(workdir):
     proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
                      "--config", "budget=paper", "--cores", "16")
     assert planned(proc) == local
-    commands = re.findall(r"localbalance (?:render|groundtruth) .*", proc.stdout + proc.stderr)
-    assert len(commands) == local["render"] + local["groundtruth"]
-    assert all("--variant cuda_ad_rgb --threads 4 " in c for c in commands)
+    commands = re.findall(r"localbalance (?:render|batch|groundtruth|time) .*", proc.stdout + proc.stderr)
+    assert len(commands) == local["render"] + local["render_batch"] + local["groundtruth"] + local["timing"]
+    assert all("--threads 4 " in c for c in commands)
+    assert all("--variant cuda_ad_rgb " in c for c in commands if " time " not in c)
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     assert profile["executor"] == "slurm"
-    for rule in ("render", "groundtruth"):
+    for rule in ("render", "render_batch", "groundtruth", "timing"):
         assert profile["set-resources"][rule]["gpu"] == 1
 
 
@@ -202,27 +241,39 @@ def _rows(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+def _number(text: str) -> float:
+    return float(text)
+
+
 def test_every_table_has_its_rows(smoke):
+    """Every figure's table has a row per render the catalogue says it shows, timed where
+    the timing stage times it (ε_rel per sample over the time ratio) and saying "not timed"
+    where not. Caught: a timed ε_rel multiplied by the time ratio instead of divided."""
     folder = smoke / "figures/smoke"
     assert len(_rows(folder / "table01_materials.csv")) == 13
-    # smoke: M in {4, 8}, K in {1, 2}, shown M 8, shown K {1, 2}, alpha0 {0.1, 0.5, 0.9}, 1 seed
-    expected = {"fig02_efficiency_cornell_box": 1 + 2 * 2 * 2, "fig06_renders_cornell_box": 1 + 2 * 2,
-                "fig09_renders_bathroom": 5, "fig10_bathroom_three_strategies": 1 + 2,
-                "fig11_convergence": 1 + 3 * 2, "fig12_efficiency_maps": 4 * 3,
-                "fig13_efficiency_bathroom": 9, "fig14_variance_decomposition": 4 * 5,
-                # per scene: a reference, each learner at M 8 and K {1, 2}, the ceiling, the
-                # efficiency objective at K {1, 2}
-                "fig15_learners": 4 * (1 + len(CONFIG["learner_comparison"]["learners"]) * 2 + 1 + 2)}
-    for stem, n in expected.items():
-        rows = _rows(folder / f"{stem}.csv")
-        assert len(rows) == n, stem
-        assert all(float(r["V"]) > 0 and float(r["V_image"]) > float(r["V"]) and float(r["T"]) > 0
-                   and float(r["epsilon"]) > 0 and r["seeds"] == "1" for r in rows), stem
-        md = (folder / f"{stem}.md").read_text()
-        assert md.count("\n| ") == n + 1  # header and rows; the caption is not a table row
-        assert (folder / f"{stem}.tex").read_text().count(r"\\") == n + 1
+    for fig in SMOKE.figures.values():
+        if not fig.renders:
+            continue
+        rows = _rows(folder / f"{fig.stem}.csv")
+        assert [(r["scene"], r["name"]) for r in rows] == fig.rows(), fig.name
+        for r in rows:
+            assert _number(r["V"]) > 0 and _number(r["V_image"]) > _number(r["V"]) > 0, (fig.name, r["name"])
+            assert _number(r["rays_per_sample"]) > 0 and int(r["seeds"]) == len(SMOKE.seeds(r["scene"], r["name"]))
+            assert int(r["film_resolution"]) // int(r["stride"]) == 16
+            timed = SMOKE.timing_of(r["scene"], r["name"]) is not None
+            assert (r["timed"] == "True") == timed, (fig.name, r["name"])
+            if timed:
+                assert _number(r["epsilon_rel"]) == pytest.approx(
+                    _number(r["epsilon_rel_per_sample"]) / _number(r["time_ratio"]), rel=1e-9)
+            else:
+                assert r["epsilon_rel"] == r["time_ratio"] == ""
+        md = (folder / f"{fig.stem}.md").read_text()
+        assert md.count("\n| ") == len(rows) + 1  # header and rows; the caption is not a table row
+        assert ("not timed" in md) == any(r["timed"] == "False" for r in rows)
+        assert (folder / f"{fig.stem}.tex").read_text().count(r"\\") == len(rows) + 1
     refs = [r for r in _rows(folder / "fig10_bathroom_three_strategies.csv") if r["reference"] == "True"]
     assert [r["name"] for r in refs] == ["s3-none"] and float(refs[0]["epsilon_rel"]) == 1.0
+    assert float(refs[0]["time_ratio"]) == 1.0
     learners = _rows(folder / "fig15_learners.csv")
     assert {r["learner"] for r in learners if r["reference"] != "True"} == set(CONFIG["learner_comparison"]["learners"])
     assert all(float(r["epsilon_rel_weights"]) > 0 for r in learners)
@@ -230,8 +281,9 @@ def test_every_table_has_its_rows(smoke):
 
 
 def test_every_render_agrees_with_the_ground_truth(smoke):
+    """One validation row per render and seed the catalogue plans, each agreeing."""
     rows = _rows(smoke / "figures/smoke/validation.csv")
-    assert len(rows) == len({(r["scene"], r["name"], r["seed"]) for r in rows}) > 40
+    assert sorted((r["scene"], int(r["seed"]), r["name"]) for r in rows) == sorted(SMOKE.renders)
     bad = [(r["scene"], r["name"], r["z"]) for r in rows if r["valid"] != "True"]
     assert not bad
     assert all(abs(float(r["z"])) < 4 for r in rows)
@@ -249,22 +301,23 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
     for path in (smoke / "figures/smoke").glob("fig06_*"):
         path.unlink()
     jobs = planned(snakemake(smoke, "-n", "fig06", "--config", "budget=smoke"))
-    assert jobs == {"measure": 1, "plot_comparison": 1, "fig06": 1}
+    assert jobs == {"figure_table": 1, "plot_comparison": 1, "fig06": 1}
     snakemake(smoke, "fig06", "--cores", "2", "--config", "budget=smoke")
     assert (smoke / "figures/smoke/fig06_renders_cornell_box.pdf").exists()
 
 
-PLOTS = {f"plot_{f.kind}" for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values()}
+PLOTS = {f"plot_{f.kind}" for f in SMOKE.figures.values()}
+RENDERS = {"render", "render_batch", "groundtruth", "timing"}
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
     "figures/draw": PLOTS,
     "figures/colormap": PLOTS,
-    "measure/analysis": PLOTS | {"measure", "validate"},
-    "pipeline/tables": PLOTS | {"measure", "validate", "table01"},
+    "measure/analysis": PLOTS | {"figure_table", "validate"},
+    "pipeline/tables": PLOTS | {"figure_table", "validate", "table01"},
     "files/matid": PLOTS | {"material_ids"},   # figures/draw.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
-    "method/integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/integrator": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate"},
     # a package's __init__ runs before its modules
-    "method/__init__": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/__init__": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate"},
 }
 
 
@@ -281,7 +334,8 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
     jobs = planned(snakemake(wd, "-n", "figures", "--config", "budget=smoke"))
     assert set(jobs) == RERUNS[module] | {"figures"}, jobs
     if "render" in jobs:
-        assert jobs["render"] == len(catalogue.series({**CONFIG, "budget": "smoke"})) and jobs["groundtruth"] == 8
+        expected = expected_jobs(SMOKE)
+        assert {rule: jobs[rule] for rule in RENDERS} == {rule: expected[rule] for rule in RENDERS}
     wd2 = tmp_path / "wf2"   # the same content in a newer file: the stamp keeps its time
     shutil.copytree(smoke, wd2, symlinks=True)
     (wd2 / "src/localbalance" / f"{module}.py").write_text(original)
@@ -289,10 +343,19 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
 
 
 def test_spp_change_reruns_the_renders(smoke, tmp_path):
+    """fig06 at another N: its series, and the timing of its scene (which times every timed
+    render of the scene, so those rerender too), not the ground truth."""
     path = tmp_path / "spp.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "budgets": {"smoke": {"spp": 96}}}))
     jobs = planned(snakemake(smoke, "-n", "fig06", "--configfile", str(path)))
-    assert jobs["render"] == 3 and "groundtruth" not in jobs  # 3 series; the ground truth keeps its spp
+    plan = SMOKE
+    scene = plan.figures["fig06"].scenes[0]
+    timed = {plan.job_folder("R", scene, TIMING_SEED, n) for (s, _), names in plan.timings.items()
+             if s == scene for n in names}
+    shown = {plan.job_folder("R", s, seed, n) for s, n in plan.figures["fig06"].rows() for seed in plan.seeds(s, n)}
+    batches = {f for f in timed | shown if f.endswith(catalogue.BATCH_GROUPS)}
+    assert jobs["render"] == len(timed | shown) - len(batches) and jobs.get("render_batch", 0) == len(batches)
+    assert jobs["timing"] == sum(1 for s, _ in plan.timings if s == scene) and "groundtruth" not in jobs
 
 
 def test_failed_render_leaves_no_output(smoke):

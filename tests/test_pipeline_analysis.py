@@ -1,4 +1,5 @@
-"""The measurements of the pipeline (method.md §3) on synthetic render folders."""
+"""The measurements of the pipeline (method.md §3) on render folders written by
+outputs.write with known values, checked against values worked out by hand."""
 
 import json
 import math
@@ -6,33 +7,39 @@ import math
 import numpy as np
 import pytest
 
-from localbalance.measure.analysis import (Render, efficiency_map, mean_weights, measure
-                                   relative_efficiency, z_score, z_threshold)
-from localbalance.files.outputs import Result, write
-from localbalance.vocabulary import Stat
+from localbalance.files.outputs import Render, Result, write
+from localbalance.measure.analysis import (efficiency_map, mean_weights, summarise, table_row, table_rows,
+                                           time_ratio, with_time_ratio, z_score, z_threshold)
 from localbalance.measure.metrics import LUMINANCE
-from localbalance.pipeline.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
+from localbalance.pipeline.tables import (NOT_TIMED, SUMMARY_COLUMNS, VALIDATION_COLUMNS, Column, material_rows,
+                                          read_table, write_table)
+from localbalance.vocabulary import Row, Stat
 
 
-def make_render(path, luminance, variance, spp, time_s, learning="none"):
+def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", rays=3.0, seed=1,
+                V_render=None, weights=None):
     """A render folder written by outputs.write: a grey image of this luminance, both
     variances equal (so N·Var(pixel mean) = variance), stats of one seed."""
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
+    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
+             Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
              Stat.EFFICIENCY: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
              Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
-             Stat.LEARNING: learning, Stat.M: 0, Stat.K: 0, Stat.STRATEGIES: ["light", "brdf"],
-             Stat.ALPHA0: 0.5, Stat.SEED: 1}
+             Stat.LEARNING: learning, Stat.M: 0 if learning == "none" else 8, Stat.K: 0 if learning == "none" else 2,
+             Stat.STRATEGIES: ["light", "brdf"], Stat.ALPHA0: 0.5, Stat.SEED: seed, Stat.LEARNER: "newton",
+             Stat.OBJECTIVE: "variance", Stat.FILM_RESOLUTION: [16, 16], Stat.STRIDE: 4, Stat.RAYS_PER_SAMPLE: rays}
     rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()
-    write([Result(rgb, var, var, np.zeros((4, 4, 0)), np.zeros((0, 4, 4, 0)), (), stats)], [str(path)])
+    w = np.zeros((4, 4, 0)) if weights is None else np.broadcast_to(np.asarray(weights, np.float32), (4, 4, 2))
+    history = np.zeros((0, 4, 4, 0)) if weights is None else np.stack([np.full((4, 4, 2), 0.5), w])
+    write([Result(rgb, var, var, w, history, ("light", "brdf") if weights is not None else (), stats)], [str(path)])
     return Render(path)
 
 
 def test_z_score_uses_both_standard_errors(tmp_path):
-    gt = make_render(tmp_path / "gt", 1.0, 16.0, 1024, 1.0)
-    r = make_render(tmp_path / "r", 1.1, 64.0, 256, 1.0)
+    gt = make_render(tmp_path / "gt", 1.0, 16.0, 1024)
+    r = make_render(tmp_path / "r", 1.1, 64.0, 256)
     se_r = math.sqrt(16 * 64.0 / 256) / 16  # sqrt(sum s^2 / N) / pixels
     se_gt = math.sqrt(16 * 16.0 / 1024) / 16
     assert z_score(r, gt) == pytest.approx(0.1 / math.hypot(se_r, se_gt), rel=1e-5)
@@ -43,24 +50,97 @@ def test_threshold_of_the_false_alarm_rate():
     assert z_threshold(0.05) == pytest.approx(1.96, abs=0.01)
 
 
-def test_relative_and_per_pixel_efficiency(tmp_path):
+def test_per_pixel_efficiency(tmp_path):
     ref = make_render(tmp_path / "ref", 1.0, [[2.0] * 4] * 3 + [[0.0] * 4], 64, 2.0)
     r = make_render(tmp_path / "r", 1.0, 1.0, 64, 3.0)
-    V_ref = 2.0 * 12 / 16
-    assert relative_efficiency(r, ref) == pytest.approx(V_ref * 2.0 / (1.0 * 3.0))
-    assert relative_efficiency(r, ref, "epsilon_rel_per_sample") == pytest.approx(V_ref / 1.0)
     eff = efficiency_map(r, ref)
-    np.testing.assert_allclose(eff[:3], 2.0 * 2.0 / (1.0 * 3.0))
+    np.testing.assert_allclose(eff[:3], 2.0)   # per sample: s²_ref / s², the clocks play no part
     assert np.isnan(eff[3]).all()  # no signal in the reference: no efficiency
 
 
-def test_measure_row_flags_a_biased_render(tmp_path):
-    gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096, 1.0)
-    ref = make_render(tmp_path / "ref", 1.0, 1.0, 64, 1.0)
-    biased = make_render(tmp_path / "b", 1.5, 1.0, 64, 1.0, learning="global")
-    assert measure(ref, ref, gt, 6.3e-5)["valid"]
-    row = measure(biased, ref, gt, 6.3e-5)
-    assert not row["valid"] and row["z"] > 4 and row["epsilon_rel"] == pytest.approx(1.0)
+def test_table_row_has_the_values_worked_out_by_hand(tmp_path):
+    """A render of half the reference's V, 2 rays per sample against 3, the job's clock 4x
+    the reference's, its final render's V a quarter, 0.02 above the ground truth's mean.
+    Caught: ε_rel with rays as the cost taking rays / rays_ref (0.67 x instead of 1.5 x)."""
+    gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
+    ref = make_render(tmp_path / "ref", 1.0, 2.0, 64, time_s=1.0, rays=3.0)
+    r = make_render(tmp_path / "r", 1.02, 1.0, 64, time_s=4.0, learning="global", rays=2.0, V_render=0.5)
+    row = table_row(r, ref, gt, 6.3e-5)
+    assert row[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(2.0)
+    assert row[Row.EPSILON_REL_IMAGE_PER_SAMPLE] == pytest.approx(2.0)
+    assert row[Row.EPSILON_REL_WEIGHTS] == pytest.approx(4.0)       # V_ref / V_render
+    assert row[Row.EPSILON_REL_RAYS] == pytest.approx(2.0 * 3.0 / 2.0)
+    assert row[Row.EPSILON_REL_JOB_CLOCK] == pytest.approx(2.0 / 4.0)
+    se = math.hypot(math.sqrt(16 * 1.0 / 64) / 16, math.sqrt(16 * 1.0 / 4096) / 16)
+    assert row[Row.Z] == pytest.approx(0.02 / se, rel=1e-3) and row[Row.VALID]
+    assert (row[Row.FILM], row[Row.STRIDE], row[Row.LEARNER], row[Row.M], row[Row.K]) == (16, 4, "newton", 8, 2)
+    biased = make_render(tmp_path / "b", 1.5, 1.0, 64, learning="global")
+    row = table_row(biased, ref, gt, 6.3e-5)
+    assert not row[Row.VALID] and row[Row.Z] > 4
+
+
+def test_a_missing_stats_key_is_an_error(tmp_path):
+    """Caught: a learned render without its learner read as Newton (the old default)."""
+    gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
+    ref = make_render(tmp_path / "ref", 1.0, 1.0, 64)
+    r = make_render(tmp_path / "r", 1.0, 1.0, 64, learning="global")
+    stats = json.loads((tmp_path / "r/stats.json").read_text())
+    del stats[Stat.LEARNER]
+    (tmp_path / "r/stats.json").write_text(json.dumps(stats))
+    with pytest.raises(KeyError, match=Stat.LEARNER):
+        table_row(Render(tmp_path / "r"), ref, gt, 6.3e-5)
+    assert r is not None
+
+
+def test_summary_and_timing_combine_their_standard_errors():
+    """Three seeds of ε_rel per sample 1.4, 1.5, 1.6 (mean 1.5, standard error 0.1/√3) over
+    a time ratio of 1.2 ± 0.024: timed 1.25, its relative error the two relative errors in
+    quadrature. Caught: the timed standard error taken over the seeds alone."""
+    rows = [{Row.SCENE: "s", Row.NAME: "n", Row.LEARNING: "global", Row.SEED: i, Row.Z: z, Row.VALID: True,
+             **{k: 1.0 for k in (Row.V, Row.V_IMAGE, Row.T_JOB_CLOCK, Row.RAYS, Row.EPSILON_REL_WEIGHTS,
+                                 Row.EPSILON_REL_RAYS, Row.EPSILON_REL_JOB_CLOCK)},
+             Row.EPSILON_REL_PER_SAMPLE: e, Row.EPSILON_REL_IMAGE_PER_SAMPLE: e}
+            for i, (e, z) in enumerate(((1.4, 0.5), (1.5, -2.0), (1.6, 1.0)), 1)]
+    (row,) = summarise(rows)
+    se = 0.1 / math.sqrt(3)
+    assert row[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(1.5) and row[Row.SEEDS] == 3
+    assert row[Row.EPSILON_REL_PER_SAMPLE + Row.SE] == pytest.approx(se)
+    assert row[Row.Z_MAX] == -2.0 and Row.SEED not in row
+    timed = with_time_ratio(row, (1.2, 0.024))
+    assert timed[Row.EPSILON_REL] == pytest.approx(1.25) and timed[Row.TIMED]
+    assert timed[Row.EPSILON_REL + Row.SE] == pytest.approx(1.25 * math.hypot(se / 1.5, 0.02))
+    untimed = with_time_ratio(row, None)
+    assert untimed[Row.EPSILON_REL] is None and untimed[Row.TIME_RATIO] is None and not untimed[Row.TIMED]
+
+
+def test_time_ratio_of_a_folder_and_of_a_folder_it_did_not_time():
+    timing = {"folders": {"results/a/K8": {"time_ratio": 1.1, "time_ratio_se": 0.01}}}
+    assert time_ratio(timing, "results/a//K8") == (1.1, 0.01)
+    with pytest.raises(KeyError, match="no folder 'results/b'"):
+        time_ratio(timing, "results/b")
+
+
+def test_table_rows_of_a_figure_read_the_timing(tmp_path):
+    """Two seeds of one render and its reference, timed on the first seed's folder."""
+    gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
+    specs = []
+    for seed in (1, 2):
+        make_render(tmp_path / f"ref{seed}", 1.0, 2.0, 64, seed=seed)
+        make_render(tmp_path / f"r{seed}", 1.0, 1.0 + 0.5 * (seed - 1), 64, learning="global", seed=seed)
+    timing = tmp_path / "timing.json"
+    timing.write_text(json.dumps({"folders": {str(tmp_path / "ref1"): {"time_ratio": 1.0, "time_ratio_se": 0.0},
+                                              str(tmp_path / "r1"): {"time_ratio": 2.0, "time_ratio_se": 0.1}}}))
+    for name, folder in (("s2-none", "ref"), ("s2-global-M8-K2", "r")):
+        for seed in (1, 2):
+            specs.append({"scene": "box", "name": name, "seed": seed, "render": str(tmp_path / f"{folder}{seed}"),
+                          "reference": str(tmp_path / f"ref{seed}"), "groundtruth": str(gt.path),
+                          "timing": str(timing), "timed_folder": str(tmp_path / f"{folder}1")})
+    ref, learned = table_rows(specs, 6.3e-5, summarised=True)
+    assert ref[Row.REFERENCE] and ref[Row.EPSILON_REL] == 1.0 and ref[Row.TIME_RATIO] == 1.0
+    per_sample = (2.0 + 2.0 / 1.5) / 2
+    assert learned[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(per_sample)
+    assert learned[Row.EPSILON_REL] == pytest.approx(per_sample / 2.0)
+    assert len(table_rows(specs, 6.3e-5, summarised=False)) == 4
 
 
 def test_mean_weights_over_a_mask():
@@ -71,15 +151,38 @@ def test_mean_weights_over_a_mask():
     np.testing.assert_allclose(mean_weights(history, mask)[:, 1], [0, 1, 2])
 
 
+def _summary_row(**values):
+    row = {c.key: 0.5 for c in SUMMARY_COLUMNS} | {c.key + Row.SE: 0.01 for c in SUMMARY_COLUMNS if c.se}
+    return row | {Row.SCENE: "statue", Row.NAME: "s2-none", Row.LEARNING: "none", Row.REFERENCE: True,
+                  Row.VALID: True} | values
+
+
 def test_tables_round_trip_in_three_formats(tmp_path):
-    rows = [{"scene": "statue", "name": "s2-none", "epsilon_rel": 1.0, "V": 0.5, "T": 2.0,
-             "valid": True, "z": -0.5, "alpha0": 0.5, "learning": "none"}]
-    write_table(rows, MEASURE_COLUMNS, tmp_path / "t", "A caption with 50% and_under.")
+    rows = [_summary_row(), _summary_row(**{Row.NAME: "s2-global-M8-K2-a0.1", Row.EPSILON_REL: None,
+                                            Row.EPSILON_REL + Row.SE: None, Row.EPSILON_REL_IMAGE: None,
+                                            Row.EPSILON_REL_IMAGE + Row.SE: None, Row.TIME_RATIO: None,
+                                            Row.TIME_RATIO + Row.SE: None, Row.REFERENCE: False})]
+    write_table(rows, SUMMARY_COLUMNS, tmp_path / "t", "A caption with 50% and_under.")
     back = read_table(tmp_path / "t.csv")
-    assert back[0]["epsilon_rel"] == 1.0 and back[0]["valid"] is True and back[0]["name"] == "s2-none"
-    assert "| statue | s2-none |" in (tmp_path / "t.md").read_text()
+    assert back[0][Row.EPSILON_REL] == 0.5 and back[0][Row.VALID] is True and back[0][Row.NAME] == "s2-none"
+    assert back[1][Row.EPSILON_REL] is None
+    md = (tmp_path / "t.md").read_text()
+    assert "| statue | s2-none |" in md and "50.0 % ± 1.0 %" in md
+    assert md.splitlines()[-1].count(NOT_TIMED) == 3 and NOT_TIMED not in md.splitlines()[-2]
     tex = (tmp_path / "t.tex").read_text()
-    assert r"100.0 \%" in tex and r"and\_under" in tex and "ε" not in tex
+    assert r"50.0 \%" in tex and r"and\_under" in tex and "ε" not in tex
+
+
+def test_a_missing_table_value_is_an_error(tmp_path):
+    """Caught: a missing key printed as "–" (the old tables)."""
+    row = _summary_row()
+    del row[Row.V]
+    with pytest.raises(ValueError, match="table column 'V': no value in the row of statue/s2-none"):
+        write_table([row], SUMMARY_COLUMNS, tmp_path / "t")
+    with pytest.raises(ValueError, match="table column 'V'"):
+        write_table([_summary_row(**{Row.V: None})], SUMMARY_COLUMNS, tmp_path / "t")
+    assert not (tmp_path / "t.csv").exists()
+    assert all(c.absent is None and not c.se for c in VALIDATION_COLUMNS)
 
 
 def test_table1_columns_come_from_the_entries():
@@ -87,3 +190,30 @@ def test_table1_columns_come_from_the_entries():
                                    "5": {"id": "5", "type": "ggx", "roughness": 0.2}})
     assert [c.key for c in columns] == ["id", "type", "albedo", "roughness"]
     assert columns[2].fmt(rows[0]["albedo"]) == "(0.1, 0.2, 0.3)"
+    assert columns[3].cell(rows[0]) == "" and isinstance(columns[0], Column)
+
+
+def test_learners_figure_draws_the_ceiling_the_catalogue_names(tmp_path):
+    """A learner at a larger M than the ceiling's: the ceiling line is still the named
+    render's, and a table without it is an error. Caught: the ceiling taken as the row of
+    the largest M (the old figure)."""
+    from localbalance.figures import draw
+
+    def row(name, learner, M, K, eps, objective="variance", reference=False):
+        return _summary_row(**{Row.NAME: name, Row.LEARNER: learner, Row.M: M, Row.K: K, Row.OBJECTIVE: objective,
+                               Row.REFERENCE: reference, Row.LEARNING: "none" if reference else "global",
+                               Row.EPSILON_REL_WEIGHTS: eps, Row.STRATEGIES: 2})
+
+    rows = [row("s2-none", "", 0, 0, 1.0, "", True), row("s2-global-M16-K2", "newton", 16, 2, 1.3),
+            row("s2-global-M8-K1", "newton", 8, 1, 1.1), row("s2-global-M8-K2", "newton", 8, 2, 1.2),
+            row("s2-global-M64-K1-grid", "grid", 64, 1, 1.25), row("s2-global-M64-K2-grid", "grid", 64, 2, 1.4),
+            row("s2-global-M8-K1-grid", "grid", 8, 1, 1.0), row("s2-global-M8-K2-grid", "grid", 8, 2, 1.15),
+            row("s2-global-M64-K1", "newton", 64, 1, 1.3), row("s2-global-M64-K2", "newton", 64, 2, 1.35)]
+    rows = [r | {Row.SCENE: "box"} for r in rows]
+    weights = make_render(tmp_path / "w", 1.0, 1.0, 64, learning="global", weights=(0.3, 0.7))
+    renders = {("box", r[Row.NAME]): weights for r in rows}
+    fig = draw.learners_figure(rows, renders, {"box": "s2-global-M16-K2"})
+    labels = [line.get_label() for line in fig.axes[0].lines]
+    assert "ceiling: newton, M = 16, K = 2" in labels
+    with pytest.raises(ValueError, match="no row of box's ceiling s2-global-M1024-K6"):
+        draw.learners_figure(rows, renders, {"box": "s2-global-M1024-K6"})

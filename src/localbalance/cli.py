@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 
 from . import backend
@@ -142,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "stats.json. " + VARIANCES)
     _common(g)
     g.add_argument("--spp", type=positive_int, default=1024, help="samples per pixel (default 1024)")
+    _batch_parser(sub)
     return parser
 
 
@@ -177,6 +179,8 @@ def _out_dirs(args) -> list[str]:
 
 def _main(argv) -> None:
     args = build_parser().parse_args(argv)
+    if args.command == "batch":
+        return _batch(args)
     out_dirs = _out_dirs(args)
     try:
         variant = backend.set_variant(args.variant)
@@ -201,6 +205,92 @@ def _main(argv) -> None:
     except SceneLoadError as e:
         raise UsageError(str(e)) from None
     outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
+
+
+# ----------------------------------------------------------------------- batch
+
+# The options of a batch that its series share: `render`'s destinations and options
+BATCH_OPTIONS = {"seed": "--seed", "variant": "--variant", "threads": "--threads"}
+
+
+def _batch_parser(sub) -> None:
+    b = sub.add_parser("batch", help="several series of one scene and seed in one process",
+                       description="Render several series of one scene and seed, each as `localbalance render` "
+                                   "would, in one process: the scene loads once per film size and the kernels "
+                                   "compile once. Every folder is what that render writes (but its clocks), and "
+                                   "all of them appear, or none does.")
+    b.add_argument("scene", help="Mitsuba scene file (XML)")
+    b.add_argument("--series", nargs=2, action="append", required=True, metavar=("OUT", "OPTIONS"),
+                   help="one series: its --out and its `localbalance render` options as one argument (every "
+                        "option but the scene, --out, " + ", ".join(BATCH_OPTIONS.values()) + "); repeat it")
+    b.add_argument("--seed", type=non_negative_int, default=0, help="random seed of every series (default 0)")
+    b.add_argument("--variant", default="auto", choices=backend.VARIANTS,
+                   help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb")
+    b.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
+
+
+def _batch_series(args) -> list:
+    """Each --series as the `render` arguments it stands for; UsageError naming the series."""
+    parser = build_parser()
+    shared = [args.scene, "--seed", str(args.seed), "--variant", args.variant]
+    shared += [] if args.threads is None else ["--threads", str(args.threads)]
+    out = []
+    for i, (folder, options) in enumerate(args.series, 1):
+        where = f"--series {i} ({folder})"
+        try:
+            tokens = shlex.split(options)
+            render = parser.parse_args(["render", *shared, "--out", folder, *tokens])
+        except (ValueError, UsageError) as e:
+            raise UsageError(f"{where}: {e}") from None
+        alone = parser.parse_args(["render", *shared, "--out", folder])
+        for dest, option in {"out": "--out", **BATCH_OPTIONS}.items():
+            if getattr(render, dest) != getattr(alone, dest):
+                raise UsageError(f"{where}: {option} is the batch's option, not a series'; allowed: "
+                                 f"`localbalance render` options but the scene, --out, {', '.join(BATCH_OPTIONS.values())}")
+        out.append(render)
+    return out
+
+
+def _batch(args) -> None:
+    """`localbalance batch`: every series validated before any renders, all written at the end."""
+    renders = _batch_series(args)
+    out_dirs = [_out_dirs(r) for r in renders]
+    try:
+        variant = backend.set_variant(args.variant)
+    except backend.BackendError as e:
+        raise UsageError(str(e)) from None
+    from .files import outputs
+    from .method.batch import Series, SeriesError, run_batch
+    from .method.run import ConfigError, versions
+
+    series = []
+    for i, r in enumerate(renders, 1):
+        try:
+            config = _configuration(r)
+            config.validate()
+        except (ConfigError, UsageError) as e:
+            message = f"{_option(r, e.parameter)}: {e.message}" if isinstance(e, ConfigError) else str(e)
+            raise UsageError(f"--series {i} ({r.out}): {message}") from None
+        series.append(Series(config, r.iterations, r.resolution))
+
+    def load(size):
+        try:
+            return load_scene(args.scene, size)
+        except SceneLoadError as e:
+            raise UsageError(str(e)) from None
+
+    def loaded():
+        if args.threads is not None:   # after loading: see backend.set_threads
+            backend.set_threads(args.threads)
+
+    try:
+        results = run_batch(load, series, loaded=loaded)
+    except SeriesError as e:
+        r = renders[e.index]
+        raise UsageError(f"--series {e.index + 1} ({r.out}): {_option(r, e.error.parameter)}: "
+                         f"{e.error.message}") from None
+    outputs.write([r for rs in results for r in rs], [d for ds in out_dirs for d in ds],
+                  {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 
 
 def main(argv=None) -> int:

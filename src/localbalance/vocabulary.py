@@ -1,6 +1,7 @@
 """The names the whole project shares: learning modes, strategies, objectives, the
-paper's choices, and the keys of ``stats.json``. Every other list of them (the CLI's
-choices, the schema's enums, the catalogue's grammar, the tables' columns) comes from
+paper's choices, the keys of ``stats.json``, the kinds of figure and the keys of the
+tables' rows. Every other list of them (the CLI's choices, the schema's enums, the
+catalogue's grammar, the plots, the report's captions, the tables' columns) comes from
 here or is tested against it. Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
 """
 
@@ -48,3 +49,60 @@ class Stat:
     SEED = "seed"
     LEARNER = "learner"                 # a name of learning.learners.LEARNERS
     OBJECTIVE = "objective"             # one of OBJECTIVES
+    FILM_RESOLUTION = "film_resolution"  # [W, H] of the film; the outputs are its lattice's
+    STRIDE = "stride"                   # the lattice: one pixel of each STRIDE x STRIDE block
+    RAYS_PER_SAMPLE = "rays_per_sample"  # every ray of the run's samples, mean per sample
+
+
+# The kinds of figure of the pipeline's catalogue -> what its drawing shows. Each kind has
+# a plot (figures.plots.PLOTS), a plotting rule (workflow/rules/figures.smk) and a report
+# caption (workflow/report/<kind>.rst).
+FIGURE_KINDS = {
+    "scenes": "material maps, direct and global illumination",
+    "colormap": "the colour map of the weights",
+    "curves": "relative efficiency per iteration, mean and interval over the seeds",
+    "comparison": "images, weight maps, epsilon_rel and the time ratio",
+    "convergence": "convergence from every alpha0, and its animation",
+    "maps": "per-pixel relative efficiency maps",
+    "decomposition": "eq. 2's variance against the image's, and epsilon_rel against the film resolution",
+    "learners": "the learners against Newton and the converged ceiling",
+}
+
+
+class Row:
+    """The keys of a row of the figures' tables and of the validation table
+    (measure.analysis computes them, pipeline.tables formats them, the plots and the
+    claims read them); a summarised value ``k`` has its standard error in ``k + SE``."""
+
+    SE = "_se"                                  # suffix: standard error over the seeds
+    SCENE = "scene"
+    NAME = "name"                               # the render's name (pipeline.catalogue)
+    STRATEGIES = "strategies"                   # their count
+    LEARNING = "learning"
+    M = "learn_spp"
+    K = "iterations"
+    ALPHA0 = "alpha0"
+    LEARNER = "learner"
+    OBJECTIVE = "objective"
+    N = "spp"
+    FILM = "film_resolution"                    # the film's width; the lattice's is FILM / STRIDE
+    STRIDE = "stride"
+    SEED = "seed"
+    SEEDS = "seeds"                             # how many seeds a summarised row has
+    REFERENCE = "reference"                     # whether the row is its figure's reference
+    V = "V"                                     # eq. 2's V
+    V_IMAGE = "V_image"
+    EPSILON_REL = "epsilon_rel"                 # timed: per sample over the time ratio
+    EPSILON_REL_IMAGE = "epsilon_rel_image"
+    EPSILON_REL_PER_SAMPLE = "epsilon_rel_per_sample"
+    EPSILON_REL_IMAGE_PER_SAMPLE = "epsilon_rel_image_per_sample"
+    EPSILON_REL_WEIGHTS = "epsilon_rel_weights"  # per sample, the final render's V alone
+    EPSILON_REL_JOB_CLOCK = "epsilon_rel_job_clock"  # timed by each job's own clock, for comparison
+    EPSILON_REL_RAYS = "epsilon_rel_rays"       # per sample times rays_ref / rays: rays as the cost
+    RAYS = "rays_per_sample"
+    T_JOB_CLOCK = "T_job_clock"                 # the job's own wall clock, s
+    TIMED = "timed"                             # whether the timing stage timed the row's render
+    TIME_RATIO = "time_ratio"                   # T / T_reference, measured side by side
+    Z = "z"
+    Z_MAX = "z_max"
+    VALID = "valid"

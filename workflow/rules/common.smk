@@ -1,5 +1,6 @@
 # Configuration checks, paths and input functions shared by every rule file. What is
-# rendered and drawn (render names, seeds, the figure catalogue) is localbalance.pipeline.catalogue.
+# rendered, timed and drawn (render names, seeds, the figure catalogue, which series
+# render together) is localbalance.pipeline.catalogue's plan.
 
 import functools
 import os
@@ -12,6 +13,7 @@ from snakemake_interface_executor_plugins.settings import DeploymentMethod
 from localbalance.pipeline import catalogue
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
+from localbalance.vocabulary import FIGURE_KINDS
 
 min_version("9.0")
 
@@ -24,9 +26,10 @@ for _name, _budget in config["budgets"].items():
         catalogue.check_budget(_name, _budget)
     except ValueError as e:
         raise ValueError(f"config {e}") from None
-CATALOGUE = catalogue.figures(config)
-SERIES_ITERATIONS = catalogue.series_iterations(config)  # every K of each series, once
+PLAN = catalogue.plan(config)  # once per DAG build
+CATALOGUE = PLAN.figures
 SCENES = config["scenes"]
+TIMING_SEED = BUDGET["seeds"]["render"][0]  # the timing stage times the first seed's renders
 RESULTS = f"results/{BUDGET_NAME}"
 FIGURES = f"figures/{BUDGET_NAME}"
 LOGS = f"logs/{BUDGET_NAME}"
@@ -56,64 +59,78 @@ def code(*entries):
     )
 
 
-def groundtruth(scene, kind="global"):
-    """Folder of a scene's ground truth: kind 'direct' (max_depth 2) or 'global'."""
-    return f"{RESULTS}/groundtruth/{scene}/{kind}"
+def groundtruth(scene, illumination="global"):
+    """Folder of a scene's ground truth: illumination 'direct' (max_depth 2) or 'global'."""
+    return f"{RESULTS}/groundtruth/{scene}/{illumination}"
+
+
+def timing_file(scene, reference):
+    """The timing stage's JSON (localbalance time) of the renders timed against ``reference``."""
+    return f"{RESULTS}/timing/{scene}/{reference}.json"
 
 
 def measured_rows(fig):
-    """Per (scene, render, seed): the folders of the render, its reference and ground truth."""
+    """Per (scene, render, seed): the folders of the render, its reference and ground truth,
+    and the timing (JSON and the folder it timed) where the timing stage times the render."""
     if fig == "validation":
-        triples = catalogue.renders(config)
+        triples = PLAN.renders
     else:
         triples = [
             (scene, seed, name)
             for scene, name in CATALOGUE[fig].rows()
-            for seed in catalogue.seeds(BUDGET, scene, name, CATALOGUE[fig].every_seed)
+            for seed in PLAN.seeds(scene, name)
         ]
-    return [
-        {
-            "scene": scene,
-            "name": name,
-            "seed": seed,
-            "render": catalogue.render_folder(RESULTS, scene, seed, name),
-            "reference": catalogue.render_folder(
-                RESULTS, scene, seed, catalogue.parse(name).reference
-            ),
-            "groundtruth": groundtruth(scene),
-        }
-        for scene, seed, name in triples
-    ]
+    rows = []
+    for scene, seed, name in triples:
+        timed = PLAN.timing_of(scene, name) if fig != "validation" else None
+        rows.append(
+            {
+                "scene": scene,
+                "name": name,
+                "seed": seed,
+                "render": PLAN.render_folder(RESULTS, scene, seed, name),
+                "reference": PLAN.render_folder(
+                    RESULTS, scene, seed, catalogue.parse(name).reference
+                ),
+                "groundtruth": groundtruth(scene),
+                "timing": timed and timing_file(scene, timed),
+                "timed_folder": timed
+                and PLAN.render_folder(RESULTS, scene, TIMING_SEED, name),
+            }
+        )
+    return rows
 
 
 def measured_jobs(fig):
-    """The series folders (job outputs) and ground truths that a table reads."""
-    folders = {}
+    """The job folders, ground truths and timings that a table reads."""
+    inputs = {}
     for row in measured_rows(fig):
         for name in (row["name"], catalogue.parse(row["name"]).reference):
-            folders.setdefault(
-                catalogue.series_folder(RESULTS, row["scene"], row["seed"], name), None
+            inputs.setdefault(
+                PLAN.job_folder(RESULTS, row["scene"], row["seed"], name), None
             )
-        folders.setdefault(row["groundtruth"], None)
-    return list(folders)
+        inputs.setdefault(row["groundtruth"], None)
+        if row["timing"]:
+            inputs.setdefault(row["timing"], None)
+    return list(inputs)
 
 
 def shown(fig):
     """{scene/name: folder of the first seed} of the renders a figure draws."""
     return {
-        f"{scene}/{name}": catalogue.render_folder(
-            RESULTS, scene, catalogue.seeds(BUDGET, scene, name)[0], name
+        f"{scene}/{name}": PLAN.render_folder(
+            RESULTS, scene, PLAN.seeds(scene, name)[0], name
         )
         for scene, name in CATALOGUE[fig].rows()
     }
 
 
 def shown_jobs(fig):
-    """The series folders (job outputs) of the renders a figure draws."""
+    """The job folders of the renders a figure draws."""
     folders = {}
     for scene, name in CATALOGUE[fig].rows():
-        seed = catalogue.seeds(BUDGET, scene, name)[0]
-        folders.setdefault(catalogue.series_folder(RESULTS, scene, seed, name), None)
+        seed = PLAN.seeds(scene, name)[0]
+        folders.setdefault(PLAN.job_folder(RESULTS, scene, seed, name), None)
     return list(folders)
 
 
@@ -138,3 +155,10 @@ def table_files():
     stems = [f"{FIGURES}/table01_materials", f"{FIGURES}/validation"]
     stems += [figure_stem(fig) for fig, entry in CATALOGUE.items() if entry.renders]
     return [f"{stem}{ext}" for stem in stems for ext in (".csv", ".md", ".tex")]
+
+
+def benchmark(rule, *wildcards):
+    """The Snakemake benchmark file of one job: benchmarks/RULE/... (benchmarks/pipeline.py sums them)."""
+    if not wildcards:
+        return f"{RESULTS}/benchmarks/{rule}.tsv"
+    return f"{RESULTS}/benchmarks/{rule}/" + "/".join(f"{{{w}}}" for w in wildcards) + ".tsv"

@@ -1,21 +1,10 @@
 # Figures as PDF and PNG, figures/BUDGET/figNN_slug.{pdf,png}: one plotting rule per
-# kind of figure of localbalance.pipeline.catalogue and one target rule per figure (fig01 ...);
-# the Snakefile's `figures` (the default target) asks for them all. Each plotting rule
+# kind of figure (localbalance.vocabulary.FIGURE_KINDS: its drawing is
+# localbalance.figures.plots.<kind>, through workflow/scripts/plot.py, its report caption
+# workflow/report/<kind>.rst) and one target rule per figure (fig01 ...); the
+# Snakefile's `figures` (the default target) asks for them all. Each plotting rule
 # takes the content stamps of the package modules its script imports, so that a change
 # of drawing code reruns the plots and never a render.
-
-# kind -> what its plot shows (drawn by localbalance.figures.plots.<kind>, through
-# workflow/scripts/plot.py; its report caption is workflow/report/<kind>.rst)
-PLOTS = {
-    "scenes": "material maps, direct and global illumination",
-    "colormap": "the colour map of the weights",
-    "curves": "relative efficiency per iteration, mean and interval over the seeds",
-    "comparison": "images, weight maps, epsilon_rel, V and T",
-    "convergence": "convergence from every alpha0, and its animation",
-    "maps": "per-pixel relative efficiency maps",
-    "decomposition": "eq. 2's variance against the image's",
-    "learners": "the learners against Newton and the converged ceiling",
-}
 
 
 for _fig in CATALOGUE:
@@ -42,7 +31,6 @@ def plot_inputs(w):
 
 
 GROUNDTRUTHS = {s: {k: groundtruth(s, k) for k in ("direct", "global")} for s in SCENES}
-MATERIAL_IDS = {s: f"{RESULTS}/scenes/{s}/material_ids.npy" for s in SCENES}
 
 
 def figure_output(kind):
@@ -66,7 +54,7 @@ def figure_output(kind):
     }
 
 
-for _kind, _what in PLOTS.items():
+for _kind, _what in FIGURE_KINDS.items():
 
     rule:
         name:
@@ -77,6 +65,8 @@ for _kind, _what in PLOTS.items():
             **figure_output(_kind),
         log:
             f"{LOGS}/figures/{{fig}}_{{slug}}.log",
+        benchmark:
+            benchmark(f"plot_{_kind}", "fig")
         wildcard_constraints:
             fig="|".join(f for f, e in CATALOGUE.items() if e.kind == _kind) or "^$",
         localrule: True
@@ -90,6 +80,8 @@ for _kind, _what in PLOTS.items():
             },
             groundtruths=GROUNDTRUTHS,
             material_ids=MATERIAL_IDS,
+            ceiling=lambda w: CATALOGUE[w.fig].ceiling,
+            films=lambda w: CATALOGUE[w.fig].films,
         message:
             f"Plot {{wildcards.fig}}: {_what}"
         script:

@@ -1,32 +1,34 @@
-# Measurements: for each figure, the epsilon, epsilon_rel (eq. 2's V and the image's,
-# timed and per sample), V and T of every render it shows, as mean and standard error
-# over the seeds, each render's seed paired with the reference of the same seed; and
-# the validation of every render and seed of the DAG against the ground truth. Written
-# as CSV, Markdown and LaTeX.
+# Measurements: for each figure, the table of every render it shows (epsilon_rel per
+# sample and timed, under eq. 2's V and the image's, V, the time ratio), as mean and
+# standard error over the seeds, each render's seed paired with the reference of the
+# same seed; and the validation of every render and seed of the DAG against the ground
+# truth. Written as CSV, Markdown and LaTeX.
 
 
 localrules:
-    measure,
+    figure_table,
     validate,
 
 
 MEASURED_FIGURES = [fig for fig, entry in CATALOGUE.items() if entry.renders]
 
 
-rule measure:
+rule figure_table:
     input:
-        folders=lambda w: measured_jobs(w.fig),
-        code=code("measure.py"),
+        inputs=lambda w: measured_jobs(w.fig),
+        code=code("figure_table.py"),
     output:
         csv=report(
             f"{FIGURES}/{{fig}}_{{slug}}.csv",
             category="Tables",
-            caption="../report/measure.rst",
+            caption="../report/figure_table.rst",
         ),
         md=f"{FIGURES}/{{fig}}_{{slug}}.md",
         tex=f"{FIGURES}/{{fig}}_{{slug}}.tex",
     log:
         f"{LOGS}/tables/{{fig}}_{{slug}}.log",
+    benchmark:
+        benchmark("figure_table", "fig")
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
     conda:
@@ -36,15 +38,15 @@ rule measure:
         summarise=True,
         false_alarm_rate=config["validation"]["false_alarm_rate"],
     message:
-        "Measure the renders of {wildcards.fig} against their reference and ground truth"
+        "Table of {wildcards.fig}: its renders against their reference, timing and ground truth"
     script:
-        "../scripts/measure.py"
+        "../scripts/figure_table.py"
 
 
 rule validate:
     input:
-        folders=measured_jobs("validation"),
-        code=code("measure.py"),
+        inputs=measured_jobs("validation"),
+        code=code("figure_table.py"),
     output:
         csv=report(
             f"{FIGURES}/validation.csv",
@@ -55,6 +57,8 @@ rule validate:
         tex=f"{FIGURES}/validation.tex",
     log:
         f"{LOGS}/tables/validation.log",
+    benchmark:
+        benchmark("validate")
     conda:
         CONDA
     params:
@@ -64,4 +68,4 @@ rule validate:
     message:
         "Validate every render and seed against the ground truth of its scene"
     script:
-        "../scripts/measure.py"
+        "../scripts/figure_table.py"

@@ -1,13 +1,16 @@
 # Renders: the ground truth (Mitsuba's path integrator) and, per scene and seed, every
 # series of `localbalance render`: a reference, or one learning run that renders each K
-# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). Each job takes all cores so that no
-# two renders share them and pollute each other's timings; the CLI writes its folders
-# whole or not at all.
+# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). The series of one
+# batch group (the learners' figure, the film study) render together, per scene and
+# seed, in one `localbalance batch` process into renders/{scene}/seed{seed}/{group}/.
+# Each job takes all cores, so that no two renders share them; the CLI writes its
+# folders whole or not at all.
 
 
 wildcard_constraints:
     series=catalogue.SERIES_NAME,
-    kind="direct|global",
+    group="|".join(catalogue.BATCH_GROUPS),
+    illumination="direct|global",
     seed="[0-9]+",
 
 
@@ -16,11 +19,11 @@ rule groundtruth:
         scene="scenes/{scene}/scene.xml",
         code=code("cli"),
     output:
-        directory(f"{RESULTS}/groundtruth/{{scene}}/{{kind}}"),
+        directory(groundtruth("{scene}", "{illumination}")),
     log:
-        f"{LOGS}/groundtruth/{{scene}}/{{kind}}.log",
+        f"{LOGS}/groundtruth/{{scene}}/{{illumination}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
+        benchmark("groundtruth", "scene", "illumination")
     conda:
         CONDA
     threads: lambda wildcards: workflow.cores
@@ -28,15 +31,21 @@ rule groundtruth:
         cli=LOCALBALANCE,
         spp=BUDGET["groundtruth_spp"],
         resolution=BUDGET["resolution"],
+        stride=BUDGET["stride"],
         seed=BUDGET["seeds"]["groundtruth"],
         variant=config["variant"],
-        max_depth=lambda w: 2 if w.kind == "direct" else BUDGET["max_depth"],
+        max_depth=lambda w: 2 if w.illumination == "direct" else BUDGET["max_depth"],
     message:
-        "Ground truth of {wildcards.scene}, {wildcards.kind} illumination, {params.spp} spp"
+        "Ground truth of {wildcards.scene}, {wildcards.illumination} illumination, {params.spp} spp"
     shell:
         "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
-        "--max-depth {params.max_depth} --resolution {params.resolution} "
+        "--max-depth {params.max_depth} --resolution {params.resolution} --stride {params.stride} "
         "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+
+
+def series_out(folder, series):
+    """The --out of one series: its folder, with K{K} inside it for a learning run."""
+    return folder if catalogue.parse(series).learning == "none" else f"{folder}/K{{K}}"
 
 
 rule render:
@@ -48,23 +57,50 @@ rule render:
     log:
         f"{LOGS}/renders/{{scene}}/seed{{seed}}/{{series}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/renders/{{scene}}/seed{{seed}}/{{series}}.tsv"
+        benchmark("render", "scene", "seed", "series")
     conda:
         CONDA
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
-        config=lambda w: " ".join(catalogue.cli_arguments(w.series, SERIES_ITERATIONS)),
-        out=lambda w, output: (
-            output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}"
-        ),
-        spp=BUDGET["spp"],
-        resolution=BUDGET["resolution"],
-        max_depth=BUDGET["max_depth"],
+        config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
+        out=lambda w, output: series_out(output[0], w.series),
         variant=config["variant"],
     message:
-        "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed}, {params.spp} spp"
+        "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed}"
     shell:
         "{params.cli} render {input.scene} --out {params.out} {params.config} "
-        "--spp {params.spp} --resolution {params.resolution} --max-depth {params.max_depth} "
+        "--seed {wildcards.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+
+
+def batch_series(w, output):
+    """`--series OUT OPTIONS` of every series of one batch job."""
+    series = PLAN.batches[w.scene, int(w.seed), w.group]
+    return " ".join(
+        shlex.join(["--series", series_out(f"{output[0]}/{s}", s), shlex.join(PLAN.cli_arguments(s))])
+        for s in series
+    )
+
+
+rule render_batch:
+    input:
+        scene="scenes/{scene}/scene.xml",
+        code=code("cli"),
+    output:
+        directory(f"{RESULTS}/renders/{{scene}}/seed{{seed}}/{{group}}"),
+    log:
+        f"{LOGS}/renders/{{scene}}/seed{{seed}}/{{group}}.log",
+    benchmark:
+        benchmark("render_batch", "scene", "seed", "group")
+    conda:
+        CONDA
+    threads: lambda wildcards: workflow.cores
+    params:
+        cli=LOCALBALANCE,
+        series=batch_series,
+        variant=config["variant"],
+    message:
+        "Render {wildcards.scene} seed {wildcards.seed}: the series of the {wildcards.group} batch"
+    shell:
+        "{params.cli} batch {input.scene} {params.series} "
         "--seed {wildcards.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"

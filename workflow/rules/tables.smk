@@ -26,6 +26,8 @@ rule table01:
         tex=f"{FIGURES}/table01_materials.tex",
     log:
         f"{LOGS}/tables/table01_materials.log",
+    benchmark:
+        benchmark("table01")
     conda:
         CONDA
     message:

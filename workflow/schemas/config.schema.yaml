@@ -25,13 +25,21 @@ $defs:
     type: object
     additionalProperties: false
     required: [resolution, spp, groundtruth_spp, learn_spp, iterations, shown_learn_spp, shown_iterations,
-               learner_comparison]
+               learner_comparison, film_study, timing]
     properties:
       resolution:
-        description: image size, a width in pixels (the scene's aspect ratio) or WIDTHxHEIGHT
+        description: film size, a width in pixels (the scene's aspect ratio) or WIDTHxHEIGHT
         oneOf:
           - {$ref: "#/$defs/count"}
           - {type: string, pattern: "^[1-9][0-9]*x[1-9][0-9]*$"}
+      stride:
+        description: >-
+          the lattice of the film that is rendered: in each SxS block of pixels the one at
+          (S//2, S//2), so that every output is (resolution/S)^2 (a divisor of the film's
+          width and height, checked by localbalance.pipeline.catalogue)
+        type: integer
+        minimum: 1
+        default: 1
       spp:
         description: total samples per pixel N of every render, learning samples included (even, >= 4)
         $ref: "#/$defs/even"
@@ -78,6 +86,12 @@ $defs:
         additionalProperties: false
         required: [learn_spp, iterations, ceiling]
         properties:
+          spp:
+            description: >-
+              total samples per pixel N of the learners' renders and their reference, if not
+              the budget's spp (the ceiling keeps the budget's)
+            $ref: "#/$defs/even"
+            minimum: 4
           learn_spp:
             description: learning-sample counts M per iteration of every learner (even)
             type: array
@@ -93,6 +107,35 @@ $defs:
             properties:
               learn_spp: {$ref: "#/$defs/even"}
               iterations: {$ref: "#/$defs/count"}
+      film_study:
+        description: >-
+          Fig. 14's film study: both learning modes at the shown M and `iterations`, on a
+          lattice of `lattice`^2 pixels of each film of `films` (each a multiple of it)
+        type: object
+        additionalProperties: false
+        required: [lattice, films, iterations]
+        properties:
+          lattice: {description: "the lattice's width in pixels, the same for every film", $ref: "#/$defs/count"}
+          films: {description: film widths in pixels, $ref: "#/$defs/counts"}
+          spp:
+            description: total samples per pixel N of its renders, if not the budget's spp
+            $ref: "#/$defs/even"
+            minimum: 4
+          iterations: {description: the learning iterations K of its renders, $ref: "#/$defs/count"}
+          seeds: {description: how many of the render seeds (the first ones) it has, $ref: "#/$defs/count", default: 1}
+      timing:
+        description: >-
+          the timing stage (`localbalance time`): `rounds` interleaved rounds, each timing
+          every timed render's learning and `render_spp` samples of its final render
+        type: object
+        additionalProperties: false
+        required: [rounds]
+        properties:
+          rounds: {$ref: "#/$defs/count"}
+          render_spp:
+            description: render samples per pixel timed per round (default that of localbalance time)
+            $ref: "#/$defs/even"
+            minimum: 4
       seeds:
         description: seeds of the renders and of the ground truth (kept apart so they are independent)
         type: object
@@ -161,6 +204,17 @@ properties:
       objective_learner:
         description: the learner whose two objectives (variance, efficiency) its second panel compares, timed
         type: string
+  film_study:
+    description: Fig. 14's film study (its counts are each budget's film_study)
+    type: object
+    additionalProperties: false
+    required: [scenes]
+    properties:
+      scenes:
+        description: its scenes (those of `scenes` among them are studied)
+        type: array
+        items: {type: string}
+        uniqueItems: true
   variant:
     description: Mitsuba variant of every render job
     type: string
@@ -190,4 +244,4 @@ properties:
       smoke: {$ref: "#/$defs/budget"}
       default: {$ref: "#/$defs/budget"}
       paper: {$ref: "#/$defs/budget"}
-required: [budgets, scenes, scene_settings, learner_comparison]
+required: [budgets, scenes, scene_settings, learner_comparison, film_study]

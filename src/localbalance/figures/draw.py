@@ -23,10 +23,11 @@ from ..files.atomic import atomic_path  # noqa: E402
 from ..files.materials import MATERIAL_IDS  # noqa: E402
 from ..files.matid import colour_id_map  # noqa: E402
 from ..measure.analysis import Render, efficiency_map, mean_weights  # noqa: E402
+from ..vocabulary import LEARNED_MODES as MODES  # noqa: E402
+from ..vocabulary import OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, Row, Stat  # noqa: E402
 from .colormap import CLAMP, alpha_to_rgb, simplex, weights_to_rgb  # noqa: E402
 from .tonemap import tonemap  # noqa: E402
 
-MODES = ("direct", "global")
 MODE_TITLES = {"direct": "direct learning [LPG13, SHSK19]", "global": "global learning (ours)"}
 DPI = 150
 
@@ -39,6 +40,15 @@ def save(fig: plt.Figure, *paths: str | os.PathLike) -> None:
     plt.close(fig)
 
 
+def lattice(render: Render) -> str:
+    """What an image of the render shows: "a 32² lattice of a 512² film"."""
+    W, H = render.stats[Stat.FILM_RESOLUTION]
+    S = render.stats[Stat.STRIDE]
+    film = f"{W}²" if W == H else f"{W}×{H}"
+    lattice = f"{W // S}²" if W == H else f"{W // S}×{H // S}"
+    return f"the whole {film} film" if S == 1 else f"a {lattice} lattice of a {film} film"
+
+
 def _imshow(ax: plt.Axes, image: np.ndarray, **kw) -> None:
     ax.imshow(image, interpolation="nearest", **kw)
     ax.set_xticks([])
@@ -46,7 +56,7 @@ def _imshow(ax: plt.Axes, image: np.ndarray, **kw) -> None:
 
 
 def _by_name(rows: Sequence[dict], scene: str | None = None) -> dict[str, dict]:
-    return {r["name"]: r for r in rows if scene is None or r["scene"] == scene}
+    return {r[Row.NAME]: r for r in rows if scene is None or r[Row.SCENE] == scene}
 
 
 def scenes_figure(scenes: Sequence[str], material_ids: Sequence[np.ndarray],
@@ -65,6 +75,7 @@ def scenes_figure(scenes: Sequence[str], material_ids: Sequence[np.ndarray],
         _imshow(axes[1, col], tonemap(direct[col].image, exposure[scene]))
         _imshow(axes[2, col], tonemap(full[col].image, exposure[scene]))
         axes[0, col].set_title(scene)
+        axes[2, col].set_xlabel(lattice(full[col]), fontsize=8)
     for row, title in enumerate(("materials (Table 1)", "direct illumination",
                                  "global illumination")):
         axes[row, 0].set_ylabel(title)
@@ -111,7 +122,7 @@ def colormap_figure(n: int = 301) -> plt.Figure:
 
 def _percent(row: dict, key: str) -> tuple[float, float]:
     """100 × a row's mean of ``key`` and its standard error over seeds (0 for one seed)."""
-    se = row.get(f"{key}_se")
+    se = row[key + Row.SE]
     return 100 * row[key], 0.0 if se is None or not np.isfinite(se) else 100 * se
 
 
@@ -119,20 +130,21 @@ def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
     """Figs. 2–4: ε_rel per iteration K for each M, (a) direct and (b) global learning.
 
     V is eq. 2's; the point at K = 0 is the reference (balance heuristic, ε_rel = 100 %).
-    Solid: timed, ε = 1/(V·T); dotted: the time-free 1/(V·N), robust to the noise of
-    timings. Bands: ± one standard error over the seeds (where there are several).
+    Solid: timed, ε = 1/(V·T), ε_rel per sample over the time ratio T/T_ref of the timing
+    stage; dotted: per sample, 1/(V·N). Bands: ± one standard error (over the seeds, and
+    of the time ratio), where there are several seeds.
     """
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    learned = [r for r in rows if r["learning"] in MODES]
-    counts = sorted({r["learn_spp"] for r in learned})
+    learned = [r for r in rows if r[Row.LEARNING] in MODES]
+    counts = sorted({r[Row.M] for r in learned})
     for ax, mode, tag in zip(axes, MODES, "ab"):
         for M in counts:
-            pts = sorted((r for r in learned if r["learning"] == mode and r["learn_spp"] == M),
-                         key=lambda r: r["iterations"])
-            k = np.array([0] + [r["iterations"] for r in pts])
-            seeds = min(r["seeds"] for r in pts)
+            pts = sorted((r for r in learned if r[Row.LEARNING] == mode and r[Row.M] == M),
+                         key=lambda r: r[Row.K])
+            k = np.array([0] + [r[Row.K] for r in pts])
+            seeds = min(r[Row.SEEDS] for r in pts)
             color = None
-            for key, ls in (("epsilon_rel", "-"), ("epsilon_rel_per_sample", ":")):
+            for key, ls in ((Row.EPSILON_REL, "-"), (Row.EPSILON_REL_PER_SAMPLE, ":")):
                 mean, se = (np.array(v) for v in zip((100.0, 0.0), *(_percent(r, key) for r in pts)))
                 line, = ax.plot(k, mean, ls=ls, marker="o" if ls == "-" else None, color=color,
                                 label=f"M = {M} ({seeds} seed{'s' if seeds > 1 else ''})"
@@ -152,10 +164,12 @@ def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
 
 def _caption(row: dict, reference: bool) -> str:
     if reference:
-        return f"ε = {row['epsilon']:.3g}\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
-    mean, se = _percent(row, "epsilon_rel")
-    spread = f" ± {se:.1f}" if se else ""
-    return f"ε_rel = {mean:.1f}{spread} %\nV: {row['V']:.3g}\nT: {row['T']:.2f} s"
+        return f"V: {row[Row.V]:.3g}\nT_job: {row[Row.T_JOB_CLOCK]:.2f} s"
+    mean, se = _percent(row, Row.EPSILON_REL)
+    per_sample, ps_se = _percent(row, Row.EPSILON_REL_PER_SAMPLE)
+    return (f"ε_rel = {mean:.1f}{f' ± {se:.1f}' if se else ''} % (timed)\n"
+            f"{per_sample:.1f}{f' ± {ps_se:.1f}' if ps_se else ''} % per sample\n"
+            f"V: {row[Row.V]:.3g}, T/T_ref: {row[Row.TIME_RATIO]:.3f}")
 
 
 def _weights_inset(ax: plt.Axes, weights: np.ndarray) -> None:
@@ -168,11 +182,12 @@ def _weights_inset(ax: plt.Axes, weights: np.ndarray) -> None:
 def comparison_figure(rows: Sequence[dict], renders: Mapping[str, Render], reference: str,
                       exposure: float, title: str) -> plt.Figure:
     """Figs. 6–10: the reference, then one column per shown K and one row per learning
-    mode; each image with its weight-map inset and its ε_rel, V and T underneath."""
+    mode; each image with its weight-map inset and its ε_rel (timed and per sample), V and
+    time ratio underneath (the reference: V and its job's own clock)."""
     table = _by_name(rows)
-    learned = [r for r in rows if r["learning"] in MODES]
-    modes = [m for m in MODES if any(r["learning"] == m for r in learned)]
-    ks = sorted({r["iterations"] for r in learned})
+    learned = [r for r in rows if r[Row.LEARNING] in MODES]
+    modes = [m for m in MODES if any(r[Row.LEARNING] == m for r in learned)]
+    ks = sorted({r[Row.K] for r in learned})
     fig, axes = plt.subplots(len(modes), len(ks) + 1, figsize=(2.6 * (len(ks) + 1),
                              3.3 * len(modes)), squeeze=False)
     ref = table[reference]
@@ -183,8 +198,8 @@ def comparison_figure(rows: Sequence[dict], renders: Mapping[str, Render], refer
         ax.axis("off")
     for i, mode in enumerate(modes):
         for j, k in enumerate(ks, start=1):
-            row = next(r for r in learned if r["learning"] == mode and r["iterations"] == k)
-            render = renders[row["name"]]
+            row = next(r for r in learned if r[Row.LEARNING] == mode and r[Row.K] == k)
+            render = renders[row[Row.NAME]]
             _imshow(axes[i, j], tonemap(render.image, exposure))
             if render.weights is not None:
                 _weights_inset(axes[i, j], render.weights)
@@ -199,19 +214,19 @@ def comparison_figure(rows: Sequence[dict], renders: Mapping[str, Render], refer
 
 def convergence_figure(rows: Sequence[dict], histories: Mapping[float, np.ndarray],
                        mask: np.ndarray | None) -> plt.Figure:
-    """Fig. 11: from each α₀, the mean BRDF weight per iteration and ε_rel per K."""
+    """Fig. 11: from each α₀, the mean BRDF weight per iteration and ε_rel per sample per K."""
     fig, (wax, eax) = plt.subplots(1, 2, figsize=(10, 4))
-    learned = [r for r in rows if r["learning"] == "global"]
+    learned = [r for r in rows if r[Row.LEARNING] == "global"]
     for a0, history in sorted(histories.items()):
         line, = wax.plot(mean_weights(history, mask)[:, 1], marker=".", label=f"α₀ = {a0:g}")
-        pts = sorted((r["iterations"], r["epsilon_rel"]) for r in learned if r["alpha0"] == a0)
+        pts = sorted((r[Row.K], r[Row.EPSILON_REL_PER_SAMPLE]) for r in learned if r[Row.ALPHA0] == a0)
         k, e = zip(*pts)
         eax.plot(k, 100 * np.array(e), marker="o", color=line.get_color())
     wax.set_xlabel("iteration")
     wax.set_ylabel("mean α (BRDF weight)")
     wax.set_ylim(0, 1)
     eax.set_xlabel("iterations K")
-    eax.set_ylabel("relative efficiency ε_rel (%)")
+    eax.set_ylabel("relative efficiency ε_rel per sample (%)")
     eax.axhline(100, color="0.5", lw=0.8, ls="--")
     for ax in (wax, eax):
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
@@ -240,35 +255,43 @@ def convergence_gif(histories: Mapping[float, np.ndarray], path: str | os.PathLi
 
 def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tuple, Render],
                 references: Mapping[str, str]) -> plt.Figure:
-    """Fig. 12: per scene, the per-pixel ε_rel of direct and global learning (log scale)."""
+    """Fig. 12: per scene, the per-pixel ε_rel per sample of direct and global learning
+    (log scale)."""
     fig, axes = plt.subplots(len(scenes), 2, figsize=(7, 3.2 * len(scenes)), squeeze=False)
     norm = LogNorm(0.25, 4.0)
     for i, scene in enumerate(scenes):
         reference = renders[scene, references[scene]]
         for j, mode in enumerate(MODES):
-            row = next(r for r in rows if r["scene"] == scene and r["learning"] == mode)
-            eff = efficiency_map(renders[scene, row["name"]], reference)
+            row = next(r for r in rows if r[Row.SCENE] == scene and r[Row.LEARNING] == mode)
+            eff = efficiency_map(renders[scene, row[Row.NAME]], reference)
             im = axes[i, j].imshow(eff, cmap="RdBu", norm=norm, interpolation="nearest")
             axes[i, j].set_xticks([])
             axes[i, j].set_yticks([])
-            axes[i, j].set_xlabel(f"{row['name']}: ε_rel = {100 * row['epsilon_rel']:.1f} %",
-                                  fontsize=8)
+            axes[i, j].set_xlabel(f"{row[Row.NAME]}: ε_rel per sample = "
+                                  f"{100 * row[Row.EPSILON_REL_PER_SAMPLE]:.1f} %", fontsize=8)
             if i == 0:
                 axes[i, j].set_title(MODE_TITLES[mode], fontsize=9)
         axes[i, 0].set_ylabel(scene)
-    bar = fig.colorbar(im, ax=axes, label="per-pixel ε_rel over the reference (eq. 2's V)", shrink=0.6)
+    fig.suptitle(f"each map: {lattice(reference)}", fontsize=9)
+    bar = fig.colorbar(im, ax=axes, label="per-pixel ε_rel per sample over the reference (eq. 2's V)", shrink=0.6)
     bar.set_ticks([0.25, 0.5, 1, 2, 4], labels=["¼×", "½×", "1×", "2×", "4×"])
     bar.minorticks_off()
     return fig
 
 
-def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render]) -> plt.Figure:
+def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render],
+                         films: Mapping[str, Sequence[str]]) -> plt.Figure:
     """Fig. 14: per scene, where the jittered image's variance exceeds eq. 2's (the share of
     the footprint term in the reference's image variance), both variances of the reference,
-    and ε_rel per sample of both learning modes under both definitions of V."""
+    ε_rel per sample of both learning modes under both definitions of V (the renders of the
+    N and film of ``references``, the first reference row of each scene); and for the
+    scenes of ``films`` (render names per scene),
+    ε_rel per sample of both modes against the film resolution, every film rendered on the
+    same lattice, each against the reference of its own film."""
     scenes = list(references)
-    fig, axes = plt.subplots(len(scenes), 3, figsize=(12, 3.2 * len(scenes)), squeeze=False,
-                             gridspec_kw={"width_ratios": [1, 1, 2]})
+    studied = any(films.get(s) for s in scenes)
+    fig, axes = plt.subplots(len(scenes), 3 + studied, figsize=(12 + 4 * studied, 3.2 * len(scenes)),
+                             squeeze=False, gridspec_kw={"width_ratios": [1, 1, 2] + [1.5] * studied})
     for i, scene in enumerate(scenes):
         ref = references[scene]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -279,100 +302,134 @@ def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render])
         axes[i, 0].set_yticks([])
         axes[i, 0].set_ylabel(scene)
         fig.colorbar(im, ax=axes[i, 0], shrink=0.8, label="footprint share")
+        axes[i, 0].set_xlabel(lattice(ref), fontsize=8)
 
-        row = next(r for r in rows if r["scene"] == scene and r["reference"])
-        bars = axes[i, 1].bar(["eq. 2\n(fixed x)", "image\n(jittered)"], [row["V"], row["V_image"]],
+        table = _by_name(rows, scene)
+        row = next(r for r in rows if r[Row.SCENE] == scene and r[Row.REFERENCE])  # the first: the budget's
+        bars = axes[i, 1].bar(["eq. 2\n(fixed x)", "image\n(jittered)"], [row[Row.V], row[Row.V_IMAGE]],
                               color=["tab:blue", "tab:orange"])
         axes[i, 1].bar_label(bars, fmt="%.3g", fontsize=8)
         axes[i, 1].set_ylabel("V of the reference (α = 0.5)")
 
         ax = axes[i, 2]
-        learned = sorted((r for r in rows if r["scene"] == scene and not r["reference"]),
-                         key=lambda r: (r["learning"], r["iterations"]))
-        labels = [f"{r['learning'][0]}{r['iterations']}" for r in learned]
+        learned = sorted((r for r in rows if r[Row.SCENE] == scene and not r[Row.REFERENCE]
+                          and (r[Row.N], r[Row.FILM]) == (row[Row.N], row[Row.FILM])),
+                         key=lambda r: (r[Row.LEARNING], r[Row.K]))
+        labels = [f"{r[Row.LEARNING][0]}{r[Row.K]}" for r in learned]
         x = np.arange(len(learned))
-        for offset, key, name in ((-0.2, "epsilon_rel_per_sample", "eq. 2's V"),
-                                  (0.2, "epsilon_rel_image_per_sample", "image V")):
+        for offset, key, name in ((-0.2, Row.EPSILON_REL_PER_SAMPLE, "eq. 2's V"),
+                                  (0.2, Row.EPSILON_REL_IMAGE_PER_SAMPLE, "image V")):
             mean, se = zip(*(_percent(r, key) for r in learned))
             ax.bar(x + offset, mean, 0.4, yerr=se, label=name, capsize=2)
         ax.axhline(100, color="0.5", lw=0.8, ls="--")
         ax.set_xticks(x, labels)
         ax.set_ylabel("ε_rel per sample (%)")
         ax.set_xlabel("learning (d: direct, g: global) and iterations K")
+        if studied:
+            _films_panel(axes[i, 3], [table[n] for n in films.get(scene, ())])
         if i == 0:
             ax.legend(fontsize=8)
             axes[i, 0].set_title("1 − V_eq.2 / V_image, per pixel", fontsize=9)
             axes[i, 2].set_title("what the definition of V does to ε_rel", fontsize=9)
+            if studied:
+                axes[i, 3].set_title("ε_rel per sample against the film, on one lattice", fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, Render]) -> plt.Figure:
+def _films_panel(ax: plt.Axes, rows: Sequence[dict]) -> None:
+    """ε_rel per sample (eq. 2's V) of both learning modes against the film's width."""
+    if not rows:
+        ax.axis("off")
+        return
+    for mode in MODES:
+        pts = sorted((r for r in rows if r[Row.LEARNING] == mode), key=lambda r: r[Row.FILM])
+        film = np.array([r[Row.FILM] for r in pts])
+        mean, se = (np.array(v) for v in zip(*(_percent(r, Row.EPSILON_REL_PER_SAMPLE) for r in pts)))
+        ax.errorbar(film, mean, yerr=se, marker="o", capsize=2, label=MODE_TITLES[mode])
+    r = rows[0]
+    ax.axhline(100, color="0.5", lw=0.8, ls="--")
+    ax.set_xscale("log", base=2)
+    ax.set_xticks(sorted({r[Row.FILM] for r in rows}), [f"{f}²" for f in sorted({r[Row.FILM] for r in rows})])
+    ax.minorticks_off()
+    lattice = r[Row.FILM] // r[Row.STRIDE]
+    ax.set_xlabel(f"film, rendered on a {lattice}² lattice (M = {r[Row.M]}, K = {r[Row.K]}, N = {r[Row.N]})")
+    ax.set_ylabel("ε_rel per sample (%)")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+
+
+def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, Render], ceilings: Mapping[str, str]
+                    ) -> plt.Figure:
     """Fig. 15: per scene, (a) ε_rel per sample of each learner's weights alone (eq. 2's V,
     the learning samples left out) per K, solid at the largest M and dashed at the
-    smallest, against the converged ceiling (Newton at the largest M of the table, a
+    smallest, against the converged ceiling (the render ``ceilings[scene]`` names, a
     line); (b) timed ε_rel of one learner's efficiency objective against its variance
     objective; (c, d) the weight maps of Newton and of the best other learner at the
-    largest M and K. Bands and bars: ± one standard error over the seeds."""
-    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    largest M and K. Bands and bars: ± one standard error over the seeds (and of the time
+    ratio, timed)."""
+    scenes = list(dict.fromkeys(r[Row.SCENE] for r in rows))
     fig, axes = plt.subplots(len(scenes), 4, figsize=(16, 3.4 * len(scenes)), squeeze=False,
                              gridspec_kw={"width_ratios": [2, 1.2, 1, 1]})
+    variance, efficiency = PAPER_OBJECTIVE, next(o for o in OBJECTIVES if o != PAPER_OBJECTIVE)
     for i, scene in enumerate(scenes):
-        learned = [r for r in rows if r["scene"] == scene and not r["reference"]]
-        ceiling = max(learned, key=lambda r: r["learn_spp"])
-        compared = [r for r in learned if r["learn_spp"] != ceiling["learn_spp"]]
-        by_variance = [r for r in compared if r["objective"] == "variance"]
-        counts = sorted({r["learn_spp"] for r in by_variance})
-        K_max = max(r["iterations"] for r in by_variance)
+        table = _by_name(rows, scene)
+        if ceilings[scene] not in table:
+            raise ValueError(f"learners' figure: the table has no row of {scene}'s ceiling {ceilings[scene]}")
+        ceiling = table[ceilings[scene]]
+        compared = [r for r in table.values() if not r[Row.REFERENCE] and r is not ceiling]
+        by_variance = [r for r in compared if r[Row.OBJECTIVE] == variance]
+        counts = sorted({r[Row.M] for r in by_variance})
+        K_max = max(r[Row.K] for r in by_variance)
 
         # ------------------- (a) every learner's weights against the ceiling
         ax = axes[i, 0]
-        learners = list(dict.fromkeys(r["learner"] for r in by_variance))
+        learners = list(dict.fromkeys(r[Row.LEARNER] for r in by_variance))
         colors = dict(zip(learners, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
         for learner in learners:
             for M, ls in zip(counts, (":", "--", "-")[-len(counts):]):
-                pts = sorted((r for r in by_variance if r["learner"] == learner and r["learn_spp"] == M),
-                             key=lambda r: r["iterations"])
-                k = np.array([r["iterations"] for r in pts])
-                mean, se = (np.array(v) for v in zip(*(_percent(r, "epsilon_rel_weights") for r in pts)))
+                pts = sorted((r for r in by_variance if r[Row.LEARNER] == learner and r[Row.M] == M),
+                             key=lambda r: r[Row.K])
+                k = np.array([r[Row.K] for r in pts])
+                mean, se = (np.array(v) for v in zip(*(_percent(r, Row.EPSILON_REL_WEIGHTS) for r in pts)))
                 ax.plot(k, mean, ls=ls, marker="o", ms=3, color=colors[learner],
                         label=f"{learner}, M = {M}")
                 ax.fill_between(k, mean - se, mean + se, color=colors[learner], alpha=0.12, lw=0)
-        top, top_se = _percent(ceiling, "epsilon_rel_weights")
-        ax.axhline(top, color="k", lw=1.2, label=f"ceiling: newton, M = {ceiling['learn_spp']}, "
-                                                f"K = {ceiling['iterations']}")
+        top, top_se = _percent(ceiling, Row.EPSILON_REL_WEIGHTS)
+        ax.axhline(top, color="k", lw=1.2, label=f"ceiling: {ceiling[Row.LEARNER]}, M = {ceiling[Row.M]}, "
+                                                f"K = {ceiling[Row.K]}")
         ax.axhspan(top - top_se, top + top_se, color="k", alpha=0.1, lw=0)
         ax.axhline(100, color="0.5", lw=0.8, ls="--")
-        ax.set_ylabel(f"{scene}, {ceiling['strategies']} strategies\nε_rel per sample, weights alone (%)")
+        ax.set_ylabel(f"{scene}, {ceiling[Row.STRATEGIES]} strategies\nε_rel per sample, weights alone (%)")
         ax.set_xlabel("iterations K")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
 
         # ------------------- (b) the efficiency objective against the variance objective, timed
         ax = axes[i, 1]
-        efficient = sorted((r for r in compared if r["objective"] == "efficiency"), key=lambda r: r["iterations"])
+        efficient = sorted((r for r in compared if r[Row.OBJECTIVE] == efficiency), key=lambda r: r[Row.K])
         if efficient:
-            learner, M = efficient[0]["learner"], efficient[0]["learn_spp"]
+            learner, M = efficient[0][Row.LEARNER], efficient[0][Row.M]
             x = np.arange(len(efficient))
-            for offset, objective in ((-0.2, "variance"), (0.2, "efficiency")):
-                pts = [next(r for r in compared if r["learner"] == learner and r["learn_spp"] == M and
-                            r["objective"] == objective and r["iterations"] == e["iterations"]) for e in efficient]
-                mean, se = zip(*(_percent(r, "epsilon_rel") for r in pts))
+            for offset, objective in ((-0.2, variance), (0.2, efficiency)):
+                pts = [next(r for r in compared if r[Row.LEARNER] == learner and r[Row.M] == M and
+                            r[Row.OBJECTIVE] == objective and r[Row.K] == e[Row.K]) for e in efficient]
+                mean, se = zip(*(_percent(r, Row.EPSILON_REL) for r in pts))
                 ax.bar(x + offset, mean, 0.4, yerr=se, capsize=2, label=f"--objective {objective}")
             ax.axhline(100, color="0.5", lw=0.8, ls="--")
-            ax.set_xticks(x, [f"K = {r['iterations']}" for r in efficient])
-            ax.set_ylabel("timed ε_rel = ε / ε_ref (%)")
+            ax.set_xticks(x, [f"K = {r[Row.K]}" for r in efficient])
+            ax.set_ylabel("timed ε_rel = ε_rel per sample / (T/T_ref) (%)")
             ax.set_title(f"{learner}, M = {M}", fontsize=9)
 
         # ------------------- (c, d) Newton's weights and the best other learner's
-        final = [r for r in by_variance if r["learn_spp"] == counts[-1] and r["iterations"] == K_max]
-        newton = next(r for r in final if r["learner"] == "newton")
-        best = max((r for r in final if r["learner"] != "newton"), key=lambda r: r["epsilon_rel_weights"],
+        final = [r for r in by_variance if r[Row.M] == counts[-1] and r[Row.K] == K_max]
+        newton = next(r for r in final if r[Row.LEARNER] == PAPER_LEARNER)
+        best = max((r for r in final if r[Row.LEARNER] != PAPER_LEARNER), key=lambda r: r[Row.EPSILON_REL_WEIGHTS],
                    default=newton)
         for ax, row in zip(axes[i, 2:], (newton, best)):
-            _imshow(ax, weights_to_rgb(renders[scene, row["name"]].weights))
-            ax.set_title(f"{row['learner']}, M = {row['learn_spp']}, K = {K_max}", fontsize=9)
-            ax.set_xlabel(f"ε_rel (weights) = {100 * row['epsilon_rel_weights']:.1f} %", fontsize=8)
+            _imshow(ax, weights_to_rgb(renders[scene, row[Row.NAME]].weights))
+            ax.set_title(f"{row[Row.LEARNER]}, M = {row[Row.M]}, K = {K_max}", fontsize=9)
+            ax.set_xlabel(f"ε_rel (weights) = {100 * row[Row.EPSILON_REL_WEIGHTS]:.1f} %", fontsize=8)
         if i == 0:
             axes[i, 0].legend(fontsize=7, ncol=2)
             axes[i, 1].legend(fontsize=7)

@@ -1,6 +1,7 @@
-"""One function per kind of figure (localbalance.catalogue): from a figure's table and the
-render folders it shows to its files. Tables say which row is the reference; folders
-come by ``scene/name`` (the ``shown`` mapping), never by row order."""
+"""One function per kind of figure (vocabulary.FIGURE_KINDS): from a figure's table and
+the render folders it shows to its files. Tables say which row is the reference; folders
+come by ``scene/name`` (the ``shown`` mapping), never by row order. Pure numpy and
+matplotlib: a plot job loads neither Mitsuba nor Dr.Jit."""
 
 from __future__ import annotations
 
@@ -10,16 +11,17 @@ import numpy as np
 
 from ..files.outputs import Render
 from ..pipeline.tables import read_table
+from ..vocabulary import Row
 from . import draw
 
 
 def _table(inputs) -> tuple[list[dict], dict]:
     rows = read_table(inputs["table"])
-    return rows, next(r for r in rows if r["reference"])
+    return rows, next(r for r in rows if r[Row.REFERENCE])
 
 
 def _render(shown: Mapping[str, str], row: dict) -> Render:
-    return Render(shown[f"{row['scene']}/{row['name']}"])
+    return Render(shown[f"{row[Row.SCENE]}/{row[Row.NAME]}"])
 
 
 def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float],
@@ -40,16 +42,17 @@ def colormap(inputs, outputs, **_) -> None:
 def curves(inputs, outputs, **_) -> None:
     """Figs. 2-4 (and the bathroom's): relative efficiency per iteration over the seeds."""
     rows, reference = _table(inputs)
-    draw.save(draw.curves_figure(rows, reference["scene"]), outputs["pdf"], outputs["png"])
+    draw.save(draw.curves_figure(rows, reference[Row.SCENE]), outputs["pdf"], outputs["png"])
 
 
 def comparison(inputs, outputs, shown: Mapping[str, str], exposure: Mapping[str, float], **_) -> None:
     """Figs. 6-10: the reference and the learned renders of one scene, with weight maps."""
     rows, reference = _table(inputs)
-    scene = reference["scene"]
-    renders = {r["name"]: _render(shown, r) for r in rows}
-    M = max(r["learn_spp"] for r in rows)
-    title = f"{scene}, {reference['strategies']} strategies, M = {M}, N = {reference['spp']}"
+    scene = reference[Row.SCENE]
+    renders = {r[Row.NAME]: _render(shown, r) for r in rows}
+    M = max(r[Row.M] for r in rows)
+    title = (f"{scene}, {reference[Row.STRATEGIES]} strategies, M = {M}, N = {reference[Row.N]}; "
+             f"{draw.lattice(renders[reference[Row.NAME]])}")
     fig = draw.comparison_figure(rows, renders, reference["name"], exposure[scene], title)
     draw.save(fig, outputs["pdf"], outputs["png"])
 
@@ -59,8 +62,8 @@ def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     rows, reference = _table(inputs)
     longest = {}  # α₀ -> the row with the most iterations: its history has them all
     for r in rows:
-        if not r["reference"] and r["iterations"] > longest.get(r["alpha0"], {"iterations": -1})["iterations"]:
-            longest[r["alpha0"]] = r
+        if not r[Row.REFERENCE] and r[Row.K] > longest.get(r[Row.ALPHA0], {Row.K: -1})[Row.K]:
+            longest[r[Row.ALPHA0]] = r
     histories = {a0: _render(shown, r).history for a0, r in longest.items()}
     mask = _render(shown, reference).variance_image > 0  # pixels that see the scene
     draw.save(draw.convergence_figure(rows, histories, mask), outputs["pdf"], outputs["png"])
@@ -70,26 +73,30 @@ def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
 def maps(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     """Fig. 12: per-pixel relative efficiency maps of every scene."""
     rows = read_table(inputs["table"])
-    renders = {(r["scene"], r["name"]): _render(shown, r) for r in rows}
-    scenes = list(dict.fromkeys(r["scene"] for r in rows))
-    references = {r["scene"]: r["name"] for r in rows if r["reference"]}
-    fig = draw.maps_figure(scenes, [r for r in rows if not r["reference"]], renders, references)
+    renders = {(r[Row.SCENE], r[Row.NAME]): _render(shown, r) for r in rows}
+    scenes = list(dict.fromkeys(r[Row.SCENE] for r in rows))
+    references = {r[Row.SCENE]: r[Row.NAME] for r in rows if r[Row.REFERENCE]}
+    fig = draw.maps_figure(scenes, [r for r in rows if not r[Row.REFERENCE]], renders, references)
     draw.save(fig, outputs["pdf"], outputs["png"])
 
 
-def decomposition(inputs, outputs, shown: Mapping[str, str], **_) -> None:
-    """Fig. 14: eq. 2's variance against the jittered image's, and what it does to ε_rel."""
+def decomposition(inputs, outputs, shown: Mapping[str, str], films: Mapping[str, list[str]], **_) -> None:
+    """Fig. 14: eq. 2's variance against the jittered image's, what it does to ε_rel, and
+    ε_rel against the film resolution (``films``: the film study's renders per scene)."""
     rows = read_table(inputs["table"])
-    references = {r["scene"]: _render(shown, r) for r in rows if r["reference"]}
-    draw.save(draw.decomposition_figure(rows, references), outputs["pdf"], outputs["png"])
+    references = {}
+    for r in rows:   # each scene's first reference: the budget's own N and film
+        if r[Row.REFERENCE] and r[Row.SCENE] not in references:
+            references[r[Row.SCENE]] = _render(shown, r)
+    draw.save(draw.decomposition_figure(rows, references, films), outputs["pdf"], outputs["png"])
 
 
-def learners(inputs, outputs, shown: Mapping[str, str], **_) -> None:
-    """Fig. 15: the learners against Newton and the converged ceiling, the efficiency
-    objective, and the weight maps of Newton and of the best learner."""
+def learners(inputs, outputs, shown: Mapping[str, str], ceiling: Mapping[str, str], **_) -> None:
+    """Fig. 15: the learners against Newton and the converged ceiling (``ceiling``: its render
+    per scene), the efficiency objective, and the weight maps of Newton and of the best learner."""
     rows = read_table(inputs["table"])
-    renders = {(r["scene"], r["name"]): _render(shown, r) for r in rows}
-    draw.save(draw.learners_figure(rows, renders), outputs["pdf"], outputs["png"])
+    renders = {(r[Row.SCENE], r[Row.NAME]): _render(shown, r) for r in rows}
+    draw.save(draw.learners_figure(rows, renders, ceiling), outputs["pdf"], outputs["png"])
 
 
 PLOTS = {f.__name__: f for f in (scenes, colormap, curves, comparison, convergence, maps, decomposition,

@@ -1,29 +1,31 @@
-"""Measurements of renders (method.md §3): efficiency, relative efficiency over the
-reference of the same seed, its mean and standard error over seeds, per-pixel
+"""Measurements of renders (method.md §3): relative efficiency over the reference of the
+same seed, per sample and timed, its mean and standard error over seeds, per-pixel
 efficiency maps, and the check of each render against the ground truth.
 
 Two definitions of V stand side by side: eq. 2's (``variance``, at a fixed primary
 hit: the supplemental's) and the jittered image's (``variance_image``); see metrics.py.
+Every stats.json key is read through vocabulary.Stat and every row key is a
+vocabulary.Row; a missing key is an error (KeyError naming it), never a default.
 """
 
 from __future__ import annotations
 
+import json
 import math
+import os
 import statistics
 from collections.abc import Sequence
 
 import numpy as np
 
 from ..files.outputs import Render
-from ..vocabulary import PAPER_LEARNER, PAPER_OBJECTIVE, Stat
+from ..vocabulary import Row, Stat
 from .metrics import luminance, standard_error_of_mean, variance_of_mean
 
-# ε_rel columns -> the stats key of their ε: eq. 2's V or the image's, timed or per sample
-EFFICIENCIES = {
-    "epsilon_rel": Stat.EFFICIENCY,
-    "epsilon_rel_per_sample": Stat.EFFICIENCY_PER_SAMPLE,
-    "epsilon_rel_image": Stat.EFFICIENCY_IMAGE,
-    "epsilon_rel_image_per_sample": Stat.EFFICIENCY_IMAGE_PER_SAMPLE,
+# ε_rel columns per sample -> the stats key of their ε = 1/(V·N): eq. 2's V or the image's
+PER_SAMPLE = {
+    Row.EPSILON_REL_PER_SAMPLE: Stat.EFFICIENCY_PER_SAMPLE,
+    Row.EPSILON_REL_IMAGE_PER_SAMPLE: Stat.EFFICIENCY_IMAGE_PER_SAMPLE,
 }
 
 
@@ -52,20 +54,15 @@ def z_threshold(false_alarm_rate: float) -> float:
     return statistics.NormalDist().inv_cdf(1.0 - false_alarm_rate / 2.0)
 
 
-def relative_efficiency(render: Render, reference: Render, column: str = "epsilon_rel") -> float:
-    """ε_rel = ε / ε_reference of one EFFICIENCIES column (ε = 1/(V·T) or 1/(V·N))."""
-    key = EFFICIENCIES[column]
+def relative_efficiency(render: Render, reference: Render, key: str) -> float:
+    """ε / ε_reference of one stats key of ε (per sample, 1/(V·N), or the job's own clock)."""
     return float(render.stats[key]) / float(reference.stats[key])
 
 
-def efficiency_map(render: Render, reference: Render, image: bool = False) -> np.ndarray:
-    """Per-pixel ε_rel = (s²_ref·T_ref) / (s²·T) of eq. 2's V (or the image's);
+def efficiency_map(render: Render, reference: Render) -> np.ndarray:
+    """Per-pixel ε_rel per sample, s²_ref / s² of eq. 2's V (both renders of the same N);
     NaN where either variance is 0 (no signal)."""
-    def variance(r):
-        return r.variance_image if image else r.variance
-
-    num = variance(reference) * float(reference.stats[Stat.T])
-    den = variance(render) * float(render.stats[Stat.T])
+    num, den = reference.variance, render.variance
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = num / den
     ratio[(num <= 0) | (den <= 0) | ~np.isfinite(ratio)] = np.nan
@@ -74,8 +71,9 @@ def efficiency_map(render: Render, reference: Render, image: bool = False) -> np
 
 def weights_efficiency(render: Render, reference: Render) -> float:
     """ε_rel of the learned weights alone, per sample: V_reference / V of the final render
-    (eq. 2's V, the learning samples left out); NaN where the render has no final phase."""
-    V = render.stats.get(Stat.V_RENDER)
+    (eq. 2's V, the learning samples left out); NaN where the render has no final phase
+    (stats V_RENDER null)."""
+    V = render.stats[Stat.V_RENDER]
     return float(reference.stats[Stat.V]) / float(V) if V else math.nan
 
 
@@ -86,32 +84,43 @@ def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndar
     return history[:, mask].mean(axis=1)
 
 
-def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_rate: float) -> dict:
-    """One table row of one seed: configuration, V (both), T, ε, every ε_rel, z, pass."""
+def table_row(render: Render, reference: Render, groundtruth: Render, false_alarm_rate: float) -> dict:
+    """One table row of one seed: the configuration, both V, rays per sample, every
+    per-sample ε_rel, ε_rel with rays as the cost and by the job's own clock, z against
+    the ground truth and whether it agrees."""
     s = render.stats
     z = z_score(render, groundtruth)
+    learned = s[Stat.LEARNING] != "none"
     return {
-        "strategies": len(s[Stat.STRATEGIES]),
-        "learning": s[Stat.LEARNING],
-        "learn_spp": int(s[Stat.M]),
-        "iterations": int(s[Stat.K]),
-        "alpha0": s.get(Stat.ALPHA0),
-        "learner": s.get(Stat.LEARNER, PAPER_LEARNER) if s[Stat.LEARNING] != "none" else "",
-        "objective": s.get(Stat.OBJECTIVE, PAPER_OBJECTIVE) if s[Stat.LEARNING] != "none" else "",
-        "seed": int(s[Stat.SEED]),
-        "spp": render.spp,
-        "V": float(s[Stat.V]),
-        "V_image": float(s[Stat.V_IMAGE]),
-        "T": float(s[Stat.T]),
-        "epsilon": float(s[Stat.EFFICIENCY]),
-        **{column: relative_efficiency(render, reference, column) for column in EFFICIENCIES},
-        "epsilon_rel_weights": weights_efficiency(render, reference),
-        "z": z,
-        "valid": bool(abs(z) < z_threshold(false_alarm_rate)),
+        Row.STRATEGIES: len(s[Stat.STRATEGIES]),
+        Row.LEARNING: s[Stat.LEARNING],
+        Row.M: int(s[Stat.M]),
+        Row.K: int(s[Stat.K]),
+        Row.ALPHA0: float(s[Stat.ALPHA0]),
+        Row.LEARNER: s[Stat.LEARNER] if learned else "",
+        Row.OBJECTIVE: s[Stat.OBJECTIVE] if learned else "",
+        Row.SEED: int(s[Stat.SEED]),
+        Row.N: int(s[Stat.N]),
+        Row.FILM: int(s[Stat.FILM_RESOLUTION][0]),
+        Row.STRIDE: int(s[Stat.STRIDE]),
+        Row.V: float(s[Stat.V]),
+        Row.V_IMAGE: float(s[Stat.V_IMAGE]),
+        Row.T_JOB_CLOCK: float(s[Stat.T]),
+        **{column: relative_efficiency(render, reference, key) for column, key in PER_SAMPLE.items()},
+        Row.EPSILON_REL_WEIGHTS: weights_efficiency(render, reference),
+        Row.RAYS: float(s[Stat.RAYS_PER_SAMPLE]),
+        Row.EPSILON_REL_RAYS: relative_efficiency(render, reference, Stat.EFFICIENCY_PER_SAMPLE)
+        * float(reference.stats[Stat.RAYS_PER_SAMPLE]) / float(s[Stat.RAYS_PER_SAMPLE]),
+        Row.EPSILON_REL_JOB_CLOCK: relative_efficiency(render, reference, Stat.EFFICIENCY),
+        Row.Z: z,
+        Row.VALID: bool(abs(z) < z_threshold(false_alarm_rate)),
     }
 
 
-SUMMARISED = ("V", "V_image", "T", "epsilon", *EFFICIENCIES, "epsilon_rel_weights")
+# Row keys averaged over the seeds, each with its standard error
+SUMMARISED = (Row.V, Row.V_IMAGE, Row.T_JOB_CLOCK, Row.RAYS, *PER_SAMPLE, Row.EPSILON_REL_WEIGHTS,
+              Row.EPSILON_REL_RAYS, Row.EPSILON_REL_JOB_CLOCK)
+_PER_SEED = (Row.SEED, Row.Z)
 
 
 def summarise(rows: Sequence[dict]) -> list[dict]:
@@ -121,18 +130,86 @@ def summarise(rows: Sequence[dict]) -> list[dict]:
     truth; first-seen order."""
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
-        groups.setdefault((row["scene"], row["name"]), []).append(row)
+        groups.setdefault((row[Row.SCENE], row[Row.NAME]), []).append(row)
     out = []
     for group in groups.values():
-        row = {k: v for k, v in group[0].items() if k not in SUMMARISED and k not in ("seed", "z")}
-        row["reference"] = row["learning"] == "none"
-        row["seeds"] = len(group)
-        row["valid"] = all(r["valid"] for r in group)
-        row["z_max"] = max((r["z"] for r in group), key=abs)
+        row = {k: v for k, v in group[0].items() if k not in SUMMARISED and k not in _PER_SEED}
+        row[Row.REFERENCE] = row[Row.LEARNING] == "none"
+        row[Row.SEEDS] = len(group)
+        row[Row.VALID] = all(r[Row.VALID] for r in group)
+        row[Row.Z_MAX] = max((r[Row.Z] for r in group), key=abs)
         for key in SUMMARISED:
             values = np.array([r[key] for r in group], dtype=np.float64)
             row[key] = float(values.mean())
-            row[f"{key}_se"] = (float(values.std(ddof=1) / math.sqrt(len(values)))
-                                if len(values) > 1 else math.nan)
+            row[key + Row.SE] = (float(values.std(ddof=1) / math.sqrt(len(values)))
+                                 if len(values) > 1 else math.nan)
         out.append(row)
     return out
+
+
+# Timed ε_rel (eq. 2's V and the image's) -> the per-sample ε_rel it divides by the time ratio
+TIMED = {Row.EPSILON_REL: Row.EPSILON_REL_PER_SAMPLE, Row.EPSILON_REL_IMAGE: Row.EPSILON_REL_IMAGE_PER_SAMPLE}
+
+
+def with_time_ratio(row: dict, ratio: tuple[float, float] | None) -> dict:
+    """The row with its timed ε_rel = ε_rel per sample / (T/T_ref), ``ratio`` = (T/T_ref,
+    its standard error) from the timing stage, or marked untimed (None values) for a
+    render it does not time. Where the row has standard errors over the seeds, the timed
+    one combines them with the ratio's (relative errors in quadrature; NaN stays NaN)."""
+    out = dict(row)
+    out[Row.TIMED] = ratio is not None
+    if ratio is None:
+        out[Row.TIME_RATIO] = out[Row.TIME_RATIO + Row.SE] = None
+        for key, per_sample in TIMED.items():
+            out[key] = None
+            if per_sample + Row.SE in row:
+                out[key + Row.SE] = None
+        return out
+    t, t_se = ratio
+    out[Row.TIME_RATIO], out[Row.TIME_RATIO + Row.SE] = t, t_se
+    for key, per_sample in TIMED.items():
+        value = row[per_sample] / t
+        out[key] = value
+        if per_sample + Row.SE in row:
+            out[key + Row.SE] = value * math.hypot(row[per_sample + Row.SE] / row[per_sample], t_se / t)
+    return out
+
+
+def time_ratio(timing: dict, folder: str) -> tuple[float, float]:
+    """(time_ratio, time_ratio_se) of a render folder in the JSON of `localbalance time`;
+    KeyError naming the folder when the timing did not time it."""
+    folders = {os.path.normpath(k): v for k, v in timing["folders"].items()}
+    try:
+        entry = folders[os.path.normpath(folder)]
+    except KeyError:
+        raise KeyError(f"the timing has no folder {folder!r}; it timed {sorted(folders)}") from None
+    return float(entry[Row.TIME_RATIO]), float(entry[Row.TIME_RATIO + Row.SE])
+
+
+def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool) -> list[dict]:
+    """The rows of a figure's table (``summarised``: one per render over its seeds, timed
+    where the timing stage timed it) or of the validation (one per render and seed).
+
+    Each spec names the folders of one render and seed: ``render``, ``reference``,
+    ``groundtruth``, and ``timing`` (a JSON of `localbalance time`, or None) with
+    ``timed_folder``, the folder it timed (the first seed's render).
+    """
+    folders: dict[str, Render] = {}
+
+    def render(path: str) -> Render:
+        return folders.setdefault(path, Render(path))
+
+    rows = [{Row.SCENE: s["scene"], Row.NAME: s["name"],
+             **table_row(render(s["render"]), render(s["reference"]), render(s["groundtruth"]),
+                         false_alarm_rate)} for s in specs]
+    if not summarised:
+        return rows
+    timings: dict[str, dict] = {}
+    timing = {}
+    for s in specs:
+        if s["timing"]:
+            if s["timing"] not in timings:
+                with open(s["timing"], encoding="utf-8") as f:
+                    timings[s["timing"]] = json.load(f)
+            timing[s["scene"], s["name"]] = time_ratio(timings[s["timing"]], s["timed_folder"])
+    return [with_time_ratio(r, timing.get((r[Row.SCENE], r[Row.NAME]))) for r in summarise(rows)]

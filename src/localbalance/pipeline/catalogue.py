@@ -1,15 +1,20 @@
-"""What the pipeline renders and draws, as pure functions of the configuration.
+"""What the pipeline renders, times and draws, as pure functions of the configuration.
 
 - Render names: ``s{S}-none`` (a reference, equal weights) and
   ``s{S}-{mode}-M{M}-K{K}[-a{α₀}][-{learner}][-efficiency]`` (α₀ only when not 0.5, the
-  learner only when not newton, the objective only when not variance). A learned render
-  is one K of a *series*: one learning run ``s{S}-{mode}-M{M}[-a{α₀}][-{learner}][-efficiency]``
-  renders every K that the figures ask of it from its weights (``render.run_series``),
-  into ``<series folder>/K{K}``.
+  learner only when not newton, the objective only when not variance), either followed
+  by ``-N{N}`` when its total budget N is not the budget's ``spp`` and ``-f{F}`` when
+  its film is F² (at the stride that keeps the film study's lattice) rather than the
+  budget's. A learned render is one K of a *series*: one learning run
+  ``s{S}-{mode}-M{M}[...]`` renders every K that the figures ask of it from its weights
+  (``method.run.run_series``), into ``<series folder>/K{K}``. A reference is relative
+  to the equal weights of its own S, N and film.
 - Seeds: every reference, every render at a scene's shown M (α₀ = 0.5) and every render
-  of the learners' figure has all of the budget's render seeds; the others have the first
-  ``render_others`` of them.
-- The figure catalogue: ``figures(config)``, name -> Figure.
+  of the learners' figure has all of the budget's render seeds; the film study the first
+  ``film_study.seeds``; the others the first ``render_others``.
+- The figure catalogue: ``figures(config)``, name -> Figure; ``plan(config)`` adds the
+  jobs: which series render alone and which together (``localbalance batch``), and
+  what the timing stage times.
 
 ``config`` is the validated pipeline configuration (config/config.yaml); a budget is
 one entry of its ``budgets``.
@@ -19,27 +24,35 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 from ..defaults import check_budget as check_learning_budget
 from ..defaults import check_weights
 from ..learning.learners import LEARNERS
-from ..vocabulary import OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, reference_weights
+from ..vocabulary import (FIGURE_KINDS, LEARNED_MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES,
+                          reference_weights)
 
 ALPHA_REF = reference_weights(2)[1]
-MODES = ("direct", "global")
 NEWTON, VARIANCE = PAPER_LEARNER, PAPER_OBJECTIVE   # left out of the names
+_S = "[" + "".join(map(str, STRATEGIES)) + "]"
+_MODE = "|".join(LEARNED_MODES)
 _LEARNER = "|".join(sorted((n for n in LEARNERS if n != NEWTON), key=len, reverse=True))
-_SUFFIX = rf"(-a0\.[0-9]+)?(-({_LEARNER}))?(-{OBJECTIVES[1]})?"
-RENDER_NAME = rf"s[23]-(none|(direct|global)-M[0-9]+-K[0-9]+{_SUFFIX})"
-SERIES_NAME = rf"s[23]-(none|(direct|global)-M[0-9]+{_SUFFIX})"
-_PARTS = re.compile(r"s(?P<S>[23])-(?P<learning>none|direct|global)"
+_OBJECTIVE = "|".join(o for o in OBJECTIVES if o != VARIANCE)
+_SUFFIX = rf"(-a0\.[0-9]+)?(-({_LEARNER}))?(-({_OBJECTIVE}))?"
+_FILM = r"(-N[0-9]+)?(-f[0-9]+)?"
+RENDER_NAME = rf"s{_S}-(none|({_MODE})-M[0-9]+-K[0-9]+{_SUFFIX}){_FILM}"
+SERIES_NAME = rf"s{_S}-(none|({_MODE})-M[0-9]+{_SUFFIX}){_FILM}"
+_PARTS = re.compile(rf"s(?P<S>{_S})-(?P<learning>none|{_MODE})"
                     r"(?:-M(?P<M>[0-9]+))?(?:-K(?P<K>[0-9]+))?(?:-a(?P<a0>0\.[0-9]+))?"
-                    rf"(?:-(?P<learner>{_LEARNER}))?(?:-(?P<objective>{OBJECTIVES[1]}))?")
+                    rf"(?:-(?P<learner>{_LEARNER}))?(?:-(?P<objective>{_OBJECTIVE}))?"
+                    r"(?:-N(?P<N>[0-9]+))?(?:-f(?P<film>[0-9]+))?")
+# Folders of batched series: renders/{scene}/seed{seed}/{group}/{series}; never a series name
+BATCH_GROUPS = ("learners", "films")
 
 
 @dataclass(frozen=True)
 class RenderName:
-    """The parts of a render (or series) name."""
+    """The parts of a render (or series) name; ``spp`` and ``film`` None: the budget's."""
 
     strategies: int
     learning: str = "none"
@@ -48,15 +61,19 @@ class RenderName:
     alpha0: float = ALPHA_REF
     learner: str = NEWTON
     objective: str = VARIANCE
+    spp: int | None = None
+    film: int | None = None
 
     def __str__(self) -> str:
-        if self.learning == "none":
-            return f"s{self.strategies}-none"
-        name = f"s{self.strategies}-{self.learning}-M{self.M}"
-        name += "" if self.K is None else f"-K{self.K}"
-        name += "" if self.alpha0 == ALPHA_REF else f"-a{self.alpha0:g}"
-        name += "" if self.learner == NEWTON else f"-{self.learner}"
-        return name + ("" if self.objective == VARIANCE else f"-{self.objective}")
+        name = f"s{self.strategies}-none"
+        if self.learning != "none":
+            name = f"s{self.strategies}-{self.learning}-M{self.M}"
+            name += "" if self.K is None else f"-K{self.K}"
+            name += "" if self.alpha0 == ALPHA_REF else f"-a{self.alpha0:g}"
+            name += "" if self.learner == NEWTON else f"-{self.learner}"
+            name += "" if self.objective == VARIANCE else f"-{self.objective}"
+        name += "" if self.spp is None else f"-N{self.spp}"
+        return name + ("" if self.film is None else f"-f{self.film}")
 
     @property
     def series(self) -> str:
@@ -65,8 +82,8 @@ class RenderName:
 
     @property
     def reference(self) -> str:
-        """The reference of this render: equal weights of its strategy count."""
-        return f"s{self.strategies}-none"
+        """The reference of this render: equal weights of its strategy count, N and film."""
+        return str(RenderName(self.strategies, spp=self.spp, film=self.film))
 
 
 def parse(name: str) -> RenderName:
@@ -77,65 +94,70 @@ def parse(name: str) -> RenderName:
         raise ValueError(f"render name {name!r} does not match {RENDER_NAME} (or a series, {SERIES_NAME})")
     return RenderName(int(m["S"]), m["learning"], int(m["M"]) if m["M"] else None,
                       int(m["K"]) if m["K"] else None, float(m["a0"]) if m["a0"] else ALPHA_REF,
-                      m["learner"] or NEWTON, m["objective"] or VARIANCE)
+                      m["learner"] or NEWTON, m["objective"] or VARIANCE,
+                      int(m["N"]) if m["N"] else None, int(m["film"]) if m["film"] else None)
 
 
 def render_name(strategies: int, learning: str = "none", M: int | None = None, K: int | None = None,
-                alpha0: float = ALPHA_REF, learner: str = NEWTON, objective: str = VARIANCE) -> str:
-    return str(RenderName(strategies, learning, M, K, alpha0, learner, objective))
+                alpha0: float = ALPHA_REF, learner: str = NEWTON, objective: str = VARIANCE,
+                spp: int | None = None, film: int | None = None) -> str:
+    return str(RenderName(strategies, learning, M, K, alpha0, learner, objective, spp, film))
 
 
-def series_iterations(config: dict) -> dict[str, list[int]]:
-    """Every K each series renders: those that the figures ask of it, in any scene."""
-    out: dict[str, set[int]] = {}
-    for _, _, name in renders(config):
-        r = parse(name)
-        out.setdefault(r.series, set()).add(r.K or 0)
-    return {series: sorted(ks) for series, ks in out.items()}
+# ----------------------------------------------------------------------- the budget
+
+def _film_size(resolution) -> int | None:
+    """The width of a square budget resolution (R or RxR), else None."""
+    w, _, h = str(resolution).lower().partition("x")
+    return int(w) if not h or h == w else None
 
 
-def cli_arguments(series: str, iterations: dict[str, list[int]]) -> list[str]:
-    """`localbalance render` arguments of one series (or reference), ``iterations`` the
-    configuration's ``series_iterations`` (computed once for every job)."""
-    r = parse(series)
-    if r.learning == "none":
-        args = ["--strategies", str(r.strategies), "--learning", "none"]
-    else:
-        ks = iterations.get(series)
-        if ks is None:
-            raise ValueError(f"no figure renders {series}")
-        ks = ",".join(map(str, ks))
-        args = ["--strategies", str(r.strategies), "--learning", r.learning,
-                "--iterations", ks, "--learn-spp", str(r.M)]
-        args += [] if r.learner == NEWTON else ["--learner", r.learner]
-        args += [] if r.objective == VARIANCE else ["--objective", r.objective]
-    if r.strategies == 2:
-        args += ["--alpha0", f"{r.alpha0:g}"]
-    return args
+def _spp(budget: dict, N: int) -> int | None:
+    """A name's N part: None where N is the budget's own."""
+    return None if N == budget["spp"] else N
+
+
+def _film(budget: dict, F: int) -> int | None:
+    """A name's film part: None where an F² film at the film study's stride is the budget's own."""
+    lattice = budget["film_study"]["lattice"]
+    own = _film_size(budget["resolution"])
+    return None if own == F and budget["stride"] == F // lattice else F
 
 
 def check_budget(name: str, budget: dict) -> None:
-    """ValueError naming the budget when one of its learning budgets M·K exceeds its N
-    (render.Configuration's own check, for every render the budget asks for), or an α₀
-    lies outside the region."""
-    comparison = budget["learner_comparison"]
-    budgets = {"learn_spp, shown_learn_spp, iterations": (
-                   max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
-                   max(budget["iterations"] + budget["shown_iterations"])),
-               "learner_comparison": (max(comparison["learn_spp"]), max(comparison["iterations"])),
-               "learner_comparison.ceiling": (comparison["ceiling"]["learn_spp"],
-                                              comparison["ceiling"]["iterations"])}
-    for keys, (M, K) in budgets.items():
+    """ValueError naming the budget and the key when one of its learning budgets M·K
+    exceeds its N (method.run.Configuration's own check, for every render the budget
+    asks for), an α₀ lies outside the region, or a stride or film does not divide."""
+    comparison, films = budget["learner_comparison"], budget["film_study"]
+    budgets = (  # (the key of N, N, M, K, the keys of M and K)
+        ("spp", budget["spp"], max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
+         max(budget["iterations"] + budget["shown_iterations"]), "learn_spp, shown_learn_spp, iterations"),
+        ("learner_comparison.spp", comparison.get("spp", budget["spp"]), max(comparison["learn_spp"]),
+         max(comparison["iterations"]), "learner_comparison"),
+        ("spp", budget["spp"], comparison["ceiling"]["learn_spp"], comparison["ceiling"]["iterations"],
+         "learner_comparison.ceiling"),
+        ("film_study.spp", films.get("spp", budget["spp"]), max(budget["shown_learn_spp"].values()),
+         films["iterations"], "shown_learn_spp, film_study.iterations"))
+    for spp_key, N, M, K, keys in budgets:
         try:
-            check_learning_budget(budget["spp"], M, K)
+            check_learning_budget(N, M, K)
         except ValueError as e:
-            raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= spp (lower {keys}, "
-                             f"or raise spp)") from None
+            raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= N (lower {keys}, "
+                             f"or raise {spp_key})") from None
     for alpha0 in budget.get("alpha0", ()):
         try:
             check_weights((1 - alpha0, alpha0))
         except ValueError as e:
             raise ValueError(f"budgets.{name}.alpha0: {alpha0:g}: {e}") from None
+    w, _, h = str(budget["resolution"]).lower().partition("x")
+    stride = budget["stride"]
+    if int(w) % stride or int(h or w) % stride:
+        raise ValueError(f"budgets.{name}.stride: {stride} does not divide the resolution {budget['resolution']}; "
+                         f"allowed: a divisor of the film's width and height")
+    for F in films["films"]:
+        if F % films["lattice"]:
+            raise ValueError(f"budgets.{name}.film_study.films: {F} is not a multiple of the lattice "
+                             f"{films['lattice']}; allowed: films of lattice x stride pixels")
 
 
 def shown_learn_spp(budget: dict, scene: str) -> int:
@@ -143,27 +165,74 @@ def shown_learn_spp(budget: dict, scene: str) -> int:
     return budget["shown_learn_spp"].get(scene, budget["shown_learn_spp"]["default"])
 
 
-def seeds(budget: dict, scene: str, name: str, every_seed: bool = False) -> list[int]:
-    """Render seeds of one render: all for references, the shown M (α₀ = 0.5) and where
-    ``every_seed`` (a figure that compares all its renders over the seeds), else the first few."""
-    r = parse(name)
-    headline = every_seed or r.learning == "none" or (r.M == shown_learn_spp(budget, scene) and r.alpha0 == ALPHA_REF)
+def cli_arguments(series: str, iterations: dict[str, list[int]], budget: dict) -> list[str]:
+    """`localbalance render` arguments of one series (or reference), but the scene, --out,
+    --seed, --variant and --threads; ``iterations`` the plan's ``series_iterations``."""
+    r = parse(series)
+    if r.learning == "none":
+        args = ["--strategies", str(r.strategies), "--learning", "none"]
+    else:
+        ks = iterations.get(series)
+        if ks is None:
+            raise ValueError(f"no figure renders {series}")
+        args = ["--strategies", str(r.strategies), "--learning", r.learning,
+                "--iterations", ",".join(map(str, ks)), "--learn-spp", str(r.M)]
+        args += [] if r.learner == NEWTON else ["--learner", r.learner]
+        args += [] if r.objective == VARIANCE else ["--objective", r.objective]
+    if r.strategies == 2:
+        args += ["--alpha0", f"{r.alpha0:g}"]
+    if r.film is None:
+        resolution, stride = budget["resolution"], budget["stride"]
+    else:
+        resolution, stride = r.film, r.film // budget["film_study"]["lattice"]
+    return args + ["--spp", str(r.spp or budget["spp"]), "--resolution", str(resolution),
+                   "--stride", str(stride), "--max-depth", str(budget["max_depth"])]
+
+
+def seeds(budget: dict, scene: str, name: str, count: int | None = None) -> list[int]:
+    """The render seeds a figure asks of one of its renders: the first ``count`` (a figure
+    that compares all its renders over that many seeds), else all for references and the
+    shown M (α₀ = 0.5, the budget's N and film) and the first ``render_others`` for the rest."""
     every = budget["seeds"]["render"]
+    if count is not None:
+        return list(every[:count])
+    r = parse(name)
+    headline = r.spp is None and r.film is None and (
+        r.learning == "none" or (r.M == shown_learn_spp(budget, scene) and r.alpha0 == ALPHA_REF))
     return list(every) if headline else list(every[: budget["seeds"]["render_others"]])
 
 
+# ----------------------------------------------------------------------- the figures
+
 @dataclass(frozen=True)
 class Figure:
-    """One figure: its file slug, the kind of drawing, its scenes and the renders it measures
-    (per scene, references included, in drawing order); ``every_seed``: each of them on
-    every seed of the budget."""
+    """One figure: its file slug, the kind of drawing (vocabulary.FIGURE_KINDS), its scenes
+    and the renders it measures (per scene, references included, in drawing order).
+
+    ``seeds``: each render on that many of the budget's seeds (None: as ``seeds()`` says
+    by its name); ``timed``: per scene, the
+    renders whose timed ε_rel it shows (the timing stage times them); ``ceiling``: per
+    scene, the render of the converged ceiling (the learners' figure); ``films``: per
+    scene, the renders of the film study, in film order (Fig. 14); ``batch``: the
+    group of ``localbalance batch`` its own renders (those no other figure shows) join.
+    """
 
     name: str
     slug: str
     kind: str
     scenes: tuple[str, ...]
     renders: dict[str, list[str]] = field(default_factory=dict)
-    every_seed: bool = False
+    seeds: int | None = None
+    timed: dict[str, list[str]] = field(default_factory=dict)
+    ceiling: dict[str, str] = field(default_factory=dict)
+    films: dict[str, list[str]] = field(default_factory=dict)
+    batch: str | None = None
+
+    def __post_init__(self):
+        if self.kind not in FIGURE_KINDS:
+            raise ValueError(f"figure {self.name}: kind {self.kind!r}; allowed: {', '.join(FIGURE_KINDS)}")
+        if self.batch is not None and self.batch not in BATCH_GROUPS:
+            raise ValueError(f"figure {self.name}: batch {self.batch!r}; allowed: {', '.join(BATCH_GROUPS)}")
 
     @property
     def stem(self) -> str:
@@ -179,37 +248,56 @@ class Figure:
 
 
 def _curves(budget, scene, strategies=2):
-    return [render_name(strategies, mode, M, K) for mode in MODES for M in budget["learn_spp"]
+    return [render_name(strategies, mode, M, K) for mode in LEARNED_MODES for M in budget["learn_spp"]
             for K in budget["iterations"]]
 
 
-def _comparison(budget, scene, strategies=2, modes=MODES):
+def _comparison(budget, scene, strategies=2, modes=LEARNED_MODES):
     M = shown_learn_spp(budget, scene)
     return [render_name(strategies, mode, M, K) for mode in modes for K in budget["shown_iterations"]]
 
 
+def _films(budget, scene):
+    """The film study of one scene: at each film, both learning modes at the shown M and
+    the study's K, beside the reference of the same film and N (rows() adds it)."""
+    study = budget["film_study"]
+    M, N = shown_learn_spp(budget, scene), _spp(budget, study.get("spp", budget["spp"]))
+    return [render_name(2, mode, M, study["iterations"], spp=N, film=_film(budget, F))
+            for F in study["films"] for mode in LEARNED_MODES]
+
+
 def _learners(config, budget, scene):
     """The learners' figure of one scene: every learner at each M and K, the converged
-    ceiling (Newton at a large M), and the efficiency objective of one learner."""
+    ceiling (Newton at a large M), the efficiency objective of one learner (its timed
+    panel, with the variance objective of the same learner); and the ceiling's name."""
     comparison, counts = config["learner_comparison"], budget["learner_comparison"]
     S = config["scene_settings"][scene].get("learner_strategies", 2)
-    names = [render_name(S, "global", M, K, learner=learner) for learner in comparison["learners"]
+    N = _spp(budget, counts.get("spp", budget["spp"]))
+    names = [render_name(S, "global", M, K, learner=learner, spp=N) for learner in comparison["learners"]
              for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
-    names.append(render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"]))
-    names += [render_name(S, "global", max(counts["learn_spp"]), K, learner=comparison["objective_learner"],
-                          objective="efficiency") for K in counts["iterations"]]
-    return names
+    top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
+    timed = [render_name(S, "global", max(counts["learn_spp"]), K, learner=comparison["objective_learner"],
+                         objective=objective, spp=N) for objective in OBJECTIVES for K in counts["iterations"]]
+    names = list(dict.fromkeys(names + [top] + timed))
+    return names, [render_name(S, spp=N)] + timed, top
+
+
+def _taken(cat: dict, fig: str, key: str, owners: dict) -> None:
+    """ValueError naming both config keys when a figure name is used twice."""
+    if fig in cat:
+        raise ValueError(f"config {key}: {fig} is taken by {owners[fig]} ({cat[fig].stem}); "
+                         f"allowed: a figure name no other entry uses")
 
 
 def figures(config: dict) -> dict[str, Figure]:
     """Every figure of the configured scenes, by name (fig01 ...), in name order.
 
     The numbers are the supplemental's; fig11 to fig15 go beyond it (convergence video,
-    per-pixel efficiency maps, the bathroom's curves, the variance decomposition, the
-    learners). Each
-    scene's entry in ``scene_settings`` names its curves, renders and three-strategy
-    figures.
+    per-pixel efficiency maps, the bathroom's curves, the variance decomposition and the
+    film study, the learners). Each scene's entry in ``scene_settings`` names its curves,
+    renders and three-strategy figures; the figures of fixed names come first, so that a
+    clash names the scene's key.
     """
     budget = config["budgets"][config["budget"]]
     scenes = tuple(config["scenes"])
@@ -221,8 +309,36 @@ def figures(config: dict) -> dict[str, Figure]:
     if config["convergence_scene"] not in scenes:
         raise ValueError(f"config convergence_scene: {config['convergence_scene']!r} is not rendered; "
                          f"allowed: one of scenes {list(scenes)}")
+    comparison = config["learner_comparison"]
+    for name in comparison["learners"] + [comparison["objective_learner"]]:
+        if name not in LEARNERS:
+            raise ValueError(f"config learner_comparison: unknown learner {name!r}; allowed: {', '.join(LEARNERS)}")
+    fixed = "the catalogue's fixed figures"
     cat = {"fig01": Figure("fig01", "scenes", "scenes", scenes),
            "fig05": Figure("fig05", "colormap", "colormap", ())}
+    owners = dict.fromkeys(cat, fixed)
+
+    scene = config["convergence_scene"]
+    M = shown_learn_spp(budget, scene)
+    cat["fig11"] = Figure("fig11", "convergence", "convergence", (scene,), {scene: [
+        render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
+    K = max(budget["shown_iterations"])
+    cat["fig12"] = Figure("fig12", "efficiency_maps", "maps", scenes, {
+        s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES] for s in scenes})
+    studied = [s for s in config["film_study"]["scenes"] if s in scenes]
+    films = {s: _films(budget, s) for s in studied}
+    cat["fig14"] = Figure("fig14", "variance_decomposition", "decomposition", scenes,
+                          {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
+                          seeds=budget["film_study"]["seeds"], films=films, batch="films")
+    owners.update(dict.fromkeys(("fig11", "fig12", "fig14"), fixed))
+    fig = comparison["figure"]
+    _taken(cat, fig, "learner_comparison.figure", owners)
+    learners = {s: _learners(config, budget, s) for s in scenes}
+    cat[fig] = Figure(fig, "learners", "learners", scenes, {s: v[0] for s, v in learners.items()},
+                      seeds=len(budget["seeds"]["render"]), timed={s: v[1] for s, v in learners.items()},
+                      ceiling={s: v[2] for s, v in learners.items()}, batch="learners")
+    owners[fig] = "learner_comparison.figure"
+
     for scene in scenes:
         slug = scene.replace("-", "_")
         entry = settings[scene]
@@ -233,55 +349,119 @@ def figures(config: dict) -> dict[str, Figure]:
                  _comparison(budget, scene, 3, ("global",)))):
             if entry.get(key):
                 fig = entry[key]
-                if fig in cat:
-                    raise ValueError(f"config scene_settings.{scene}.{key}: {fig} is taken by "
-                                     f"{cat[fig].slug}; allowed: a figure name no other entry uses")
-                cat[fig] = Figure(fig, name, kind, (scene,), {scene: renders})
-    scene = config["convergence_scene"]
-    M = shown_learn_spp(budget, scene)
-    cat["fig11"] = Figure("fig11", "convergence", "convergence", (scene,), {scene: [
-        render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
-    K = max(budget["shown_iterations"])
-    cat["fig12"] = Figure("fig12", "efficiency_maps", "maps", scenes, {
-        s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in MODES] for s in scenes})
-    cat["fig14"] = Figure("fig14", "variance_decomposition", "decomposition", scenes,
-                          {s: _comparison(budget, s) for s in scenes})
-    comparison = config["learner_comparison"]
-    for name in comparison["learners"] + [comparison["objective_learner"]]:
-        if name not in LEARNERS:
-            raise ValueError(f"config learner_comparison: unknown learner {name!r}; allowed: {', '.join(LEARNERS)}")
-    fig = comparison["figure"]
-    if fig in cat:
-        raise ValueError(f"config learner_comparison.figure: {fig} is taken by {cat[fig].slug}; "
-                         f"allowed: a figure name no other entry uses")
-    cat[fig] = Figure(fig, "learners", "learners", scenes,
-                      {s: _learners(config, budget, s) for s in scenes}, every_seed=True)
+                _taken(cat, fig, f"scene_settings.{scene}.{key}", owners)
+                timed = {scene: [parse(renders[0]).reference] + renders}
+                cat[fig] = Figure(fig, name, kind, (scene,), {scene: renders}, timed=timed)
+                owners[fig] = f"scene_settings.{scene}.{key}"
     return dict(sorted(cat.items()))
 
 
+# ----------------------------------------------------------------------- the jobs
+
+class Plan:
+    """The figures of a configuration and the jobs that make them, computed once.
+
+    A series renders in its own job (``localbalance render``) unless every figure that
+    shows it on a seed has the same ``batch`` group: then it renders with the group's
+    other series of that scene and seed in one ``localbalance batch`` job, whose output
+    folder renders/{scene}/seed{seed}/{group} holds their folders.
+    """
+
+    def __init__(self, config: dict):
+        self.config = config
+        self.budget = config["budgets"][config["budget"]]
+        self.figures = figures(config)
+        seeds_of: dict[tuple, set] = {}   # (scene, name) -> its seeds, over every figure
+        batch: dict[tuple, set] = {}      # (scene, seed, series) -> the groups of its figures
+        for fig in self.figures.values():
+            for scene, name in fig.rows():
+                for seed in seeds(self.budget, scene, name, fig.seeds):
+                    seeds_of.setdefault((scene, name), set()).add(seed)
+                    batch.setdefault((scene, seed, parse(name).series), set()).add(fig.batch)
+        self._seeds = {key: sorted(v) for key, v in seeds_of.items()}
+        self.renders: list[tuple[str, int, str]] = [(scene, seed, name) for (scene, name), v in self._seeds.items()
+                                                    for seed in v]
+        self._group = {key: next(iter(v)) if len(v) == 1 else None for key, v in batch.items()}
+
+    def seeds(self, scene: str, name: str) -> list[int]:
+        """Every seed of one render (as often as any figure asks for it)."""
+        return self._seeds[scene, name]
+
+    @cached_property
+    def series_iterations(self) -> dict[str, list[int]]:
+        """Every K each series renders: those that the figures ask of it, in any scene."""
+        out: dict[str, set[int]] = {}
+        for _, _, name in self.renders:
+            r = parse(name)
+            out.setdefault(r.series, set()).add(r.K or 0)
+        return {series: sorted(ks) for series, ks in out.items()}
+
+    def cli_arguments(self, series: str) -> list[str]:
+        return cli_arguments(series, self.series_iterations, self.budget)
+
+    @property
+    def series(self) -> list[tuple[str, int, str]]:
+        """Every (scene, seed, series), once each."""
+        return list(self._group)
+
+    @cached_property
+    def jobs(self) -> list[tuple[str, int, str]]:
+        """The (scene, seed, series) that render alone."""
+        return [key for key, group in self._group.items() if group is None]
+
+    @cached_property
+    def batches(self) -> dict[tuple[str, int, str], list[str]]:
+        """(scene, seed, group) -> the series that render together."""
+        out: dict[tuple, list[str]] = {}
+        for (scene, seed, series), group in self._group.items():
+            if group is not None:
+                out.setdefault((scene, seed, group), []).append(series)
+        return out
+
+    def _group_of(self, scene: str, seed: int, series: str) -> str | None:
+        try:
+            return self._group[scene, seed, series]
+        except KeyError:
+            raise ValueError(f"no figure renders {scene} {series} on seed {seed}") from None
+
+    def job_folder(self, root: str, scene: str, seed: int, name: str) -> str:
+        """The output folder of the job that renders ``name`` (a render or series name)."""
+        series = parse(name).series
+        return f"{root}/renders/{scene}/seed{seed}/{self._group_of(scene, seed, series) or series}"
+
+    def series_folder(self, root: str, scene: str, seed: int, name: str) -> str:
+        """The folder of the series that renders ``name``: its job's, or one in its batch's."""
+        series = parse(name).series
+        group = self._group_of(scene, seed, series)
+        return f"{root}/renders/{scene}/seed{seed}/" + (f"{group}/{series}" if group else series)
+
+    def render_folder(self, root: str, scene: str, seed: int, name: str) -> str:
+        """The folder of one render: a reference's series folder, or K{K} inside its series'."""
+        r = parse(name)
+        folder = self.series_folder(root, scene, seed, name)
+        return folder if r.learning == "none" else f"{folder}/K{r.K}"
+
+    @cached_property
+    def timings(self) -> dict[tuple[str, str], list[str]]:
+        """(scene, reference) -> the renders the timing stage times against that reference
+        (on the first seed): every render a timed figure shows timed, reference first."""
+        out: dict[tuple, list[str]] = {}
+        for fig in self.figures.values():
+            for scene, names in fig.timed.items():
+                for name in names:
+                    out.setdefault((scene, parse(name).reference), {})[name] = None
+        return {key: [key[1]] + [n for n in names if n != key[1]] for key, names in out.items()}
+
+    def timing_of(self, scene: str, name: str) -> str | None:
+        """The reference of the timing that times ``name``, or None where none does."""
+        reference = parse(name).reference
+        return reference if name in self.timings.get((scene, reference), ()) else None
+
+
+def plan(config: dict) -> Plan:
+    return Plan(config)
+
+
 def renders(config: dict) -> list[tuple[str, int, str]]:
-    """Every (scene, seed, render name) the figures measure, once each, in first-seen order."""
-    budget = config["budgets"][config["budget"]]
-    seen = {}
-    for fig in figures(config).values():
-        for scene, name in fig.rows():
-            for seed in seeds(budget, scene, name, fig.every_seed):
-                seen.setdefault((scene, seed, name), None)
-    return list(seen)
-
-
-def series(config: dict) -> list[tuple[str, int, str]]:
-    """Every (scene, seed, series) job, once each."""
-    return list(dict.fromkeys((scene, seed, parse(name).series) for scene, seed, name in renders(config)))
-
-
-def series_folder(root: str, scene: str, seed: int, name: str) -> str:
-    """The folder of the series job that renders ``name`` (a render or series name)."""
-    return f"{root}/renders/{scene}/seed{seed}/{parse(name).series}"
-
-
-def render_folder(root: str, scene: str, seed: int, name: str) -> str:
-    """The folder of one render: a reference's series folder, or K{K} inside its series'."""
-    r = parse(name)
-    folder = series_folder(root, scene, seed, name)
-    return folder if r.learning == "none" else f"{folder}/K{r.K}"
+    """Every (scene, seed, render name) the figures measure, once each."""
+    return Plan(config).renders

@@ -1,6 +1,8 @@
 """Tables written three ways, CSV (exact values, for programs), Markdown and LaTeX
 (formatted, for people): the measurements of the figures, the validation against
-the ground truth and Table 1 (the materials)."""
+the ground truth and Table 1 (the materials). Every column is listed once; a missing
+value is an error, and a timed quantity of a render the timing stage did not time reads
+"not timed"."""
 
 from __future__ import annotations
 
@@ -9,33 +11,55 @@ import io
 import math
 import os
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..files.atomic import write_text
+from ..vocabulary import Row
+
+
+NOT_TIMED = "not timed"   # the cell of a timed quantity in a row the timing stage does not time
 
 
 @dataclass(frozen=True)
 class Column:
     """A table column: row key, header, and how its values read in Markdown and LaTeX.
 
-    With ``se`` the row also holds ``<key>_se``, its standard error over seeds: a CSV
-    column of its own, and "value ± se" in Markdown and LaTeX (the value alone when NaN).
+    With ``se`` the row also holds ``<key>_se``, its standard error: a CSV column of its
+    own, and "value ± se" in Markdown and LaTeX (the value alone when NaN, one seed).
+    ``absent`` is what a None value reads as (a timed quantity of an untimed render);
+    without it a None value, like a missing key, is an error.
     """
 
     key: str
     title: str
     fmt: Callable[[object], str] = str
     se: bool = False
+    absent: str | None = None
 
     def keys(self) -> list[str]:
-        return [self.key, f"{self.key}_se"] if self.se else [self.key]
+        return [self.key, self.key + Row.SE] if self.se else [self.key]
+
+    def value(self, row: dict) -> object:
+        """The row's value; ValueError naming the column and the row when it has none."""
+        if self.key not in row or (row[self.key] is None and self.absent is None):
+            raise ValueError(f"table column {self.key!r}: no value in the row of "
+                             f"{row.get(Row.SCENE, '?')}/{row.get(Row.NAME, row.get('id', '?'))}")
+        return row[self.key]
+
+    def values(self, row: dict) -> list[object]:
+        """The row's value and, with ``se``, its standard error (the CSV's cells)."""
+        return [self.value(row), row[self.key + Row.SE]] if self.se else [self.value(row)]
 
     def cell(self, row: dict) -> str:
-        text = self.fmt(row.get(self.key))
-        se = row.get(f"{self.key}_se")
-        if self.se and not _missing(se):
-            return f"{text} ± {self.fmt(se)}"
-        return text
+        value = self.value(row)
+        if value is None:
+            return self.absent
+        text = self.fmt(value)
+        se = row[self.key + Row.SE] if self.se else None
+        return text if _missing(se) else f"{text} ± {self.fmt(se)}"
+
+    def without_se(self) -> Column:
+        return replace(self, se=False)
 
 
 def _missing(value: object) -> bool:
@@ -44,13 +68,13 @@ def _missing(value: object) -> bool:
 
 def _number(spec: str) -> Callable[[object], str]:
     def fmt(value: object) -> str:
-        return "–" if _missing(value) else format(value, spec)
+        return "n/a" if _missing(value) else format(value, spec)
 
     return fmt
 
 
 def _percent(value: object) -> str:
-    return "–" if _missing(value) else f"{100.0 * float(value):.1f} %"
+    return "n/a" if _missing(value) else f"{100.0 * float(value):.1f} %"
 
 
 def _yes(value: object) -> str:
@@ -60,74 +84,74 @@ def _yes(value: object) -> str:
 def _vector(value: object) -> str:
     if isinstance(value, (list, tuple)):
         return "(" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value) + ")"
-    return "–" if value is None else str(value)
+    return str(value)
 
 
-_CONFIGURATION = (
-    Column("scene", "scene"),
-    Column("name", "configuration"),
-    Column("strategies", "strategies"),
-    Column("learning", "learning"),
-    Column("learn_spp", "M"),
-    Column("iterations", "K"),
-    Column("alpha0", "α₀", _number("g")),
-    Column("learner", "learner"),
-    Column("objective", "objective"),
-    Column("spp", "N"),
+CONFIGURATION = (
+    Column(Row.SCENE, "scene"),
+    Column(Row.NAME, "configuration"),
+    Column(Row.STRATEGIES, "strategies"),
+    Column(Row.LEARNING, "learning"),
+    Column(Row.M, "M"),
+    Column(Row.K, "K"),
+    Column(Row.ALPHA0, "α₀", _number("g")),
+    Column(Row.LEARNER, "learner"),
+    Column(Row.OBJECTIVE, "objective"),
+    Column(Row.N, "N"),
+    Column(Row.FILM, "film"),
+    Column(Row.STRIDE, "stride"),
 )
 
-# One render and seed (the validation table)
-MEASURE_COLUMNS = (
-    *_CONFIGURATION,
-    Column("seed", "seed"),
-    Column("epsilon", "ε", _number(".3g")),
-    Column("epsilon_rel", "ε_rel", _percent),
-    Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent),
-    Column("epsilon_rel_image", "ε_rel, image V", _percent),
-    Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent),
-    Column("epsilon_rel_weights", "ε_rel, weights alone (per sample)", _percent),
-    Column("V", "V (eq. 2)", _number(".3g")),
-    Column("V_image", "V (image)", _number(".3g")),
-    Column("T", "T (s)", _number(".2f")),
-    Column("z", "z vs ground truth", _number("+.2f")),
-    Column("valid", "agrees", _yes),
+# The measured values, each once: with its standard error over the seeds in the figures'
+# tables; the timing stage's (``absent``) only there
+MEASURED = (
+    Column(Row.EPSILON_REL, "ε_rel (timed)", _percent, se=True, absent=NOT_TIMED),
+    Column(Row.EPSILON_REL_PER_SAMPLE, "ε_rel (per sample)", _percent, se=True),
+    Column(Row.EPSILON_REL_IMAGE, "ε_rel, image V (timed)", _percent, se=True, absent=NOT_TIMED),
+    Column(Row.EPSILON_REL_IMAGE_PER_SAMPLE, "ε_rel, image V (per sample)", _percent, se=True),
+    Column(Row.EPSILON_REL_WEIGHTS, "ε_rel, weights alone (per sample)", _percent, se=True),
+    Column(Row.EPSILON_REL_RAYS, "ε_rel, rays as the cost", _percent, se=True),
+    Column(Row.EPSILON_REL_JOB_CLOCK, "ε_rel (the job's own clock)", _percent, se=True),
+    Column(Row.TIME_RATIO, "T/T_ref (timing stage)", _number(".3f"), se=True, absent=NOT_TIMED),
+    Column(Row.V, "V (eq. 2)", _number(".3g"), se=True),
+    Column(Row.V_IMAGE, "V (image)", _number(".3g"), se=True),
+    Column(Row.RAYS, "rays per sample", _number(".3f"), se=True),
+    Column(Row.T_JOB_CLOCK, "T, the job's own clock (s)", _number(".2f"), se=True),
+)
+
+# One render and seed (the validation table): no timing stage, no standard errors
+VALIDATION_COLUMNS = (
+    *CONFIGURATION,
+    Column(Row.SEED, "seed"),
+    *(c.without_se() for c in MEASURED if c.absent is None),
+    Column(Row.Z, "z vs ground truth", _number("+.2f")),
+    Column(Row.VALID, "agrees", _yes),
 )
 
 # One render over its seeds (the figures' tables): mean ± standard error
 SUMMARY_COLUMNS = (
-    *_CONFIGURATION,
-    Column("reference", "reference", lambda v: "yes" if v else ""),
-    Column("seeds", "seeds"),
-    Column("epsilon", "ε", _number(".3g"), se=True),
-    Column("epsilon_rel", "ε_rel", _percent, se=True),
-    Column("epsilon_rel_per_sample", "ε_rel (per sample)", _percent, se=True),
-    Column("epsilon_rel_image", "ε_rel, image V", _percent, se=True),
-    Column("epsilon_rel_image_per_sample", "ε_rel, image V (per sample)", _percent, se=True),
-    Column("epsilon_rel_weights", "ε_rel, weights alone (per sample)", _percent, se=True),
-    Column("V", "V (eq. 2)", _number(".3g"), se=True),
-    Column("V_image", "V (image)", _number(".3g"), se=True),
-    Column("T", "T (s)", _number(".2f"), se=True),
-    Column("z_max", "largest |z|", _number("+.2f")),
-    Column("valid", "agrees", _yes),
+    *CONFIGURATION,
+    Column(Row.REFERENCE, "reference", lambda v: "yes" if v else ""),
+    Column(Row.SEEDS, "seeds"),
+    *MEASURED,
+    Column(Row.Z_MAX, "largest |z|", _number("+.2f")),
+    Column(Row.VALID, "agrees", _yes),
 )
 
 
 def write_table(rows: Sequence[dict], columns: Sequence[Column], stem: str | os.PathLike,
                 caption: str = "") -> None:
-    """Write ``stem``.csv, .md and .tex, each atomically."""
+    """Write ``stem``.csv, .md and .tex, each atomically, once all three are made."""
     stem = os.fspath(stem)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    keys = [k for c in columns for k in c.keys()]
-    writer.writerow(keys)
-    writer.writerows([[_csv_value(row.get(k)) for k in keys] for row in rows])
-    write_text(stem + ".csv", buf.getvalue())
+    writer.writerow([k for c in columns for k in c.keys()])
+    writer.writerows([[_csv_value(v) for c in columns for v in c.values(row)] for row in rows])
 
     cells = [[c.cell(row) for c in columns] for row in rows]
     md = ["| " + " | ".join(c.title for c in columns) + " |",
           "|" + "|".join("---" for _ in columns) + "|"]
     md += ["| " + " | ".join(r) + " |" for r in cells]
-    write_text(stem + ".md", (f"{caption}\n\n" if caption else "") + "\n".join(md) + "\n")
 
     tex = [r"\begin{tabular}{" + "l" * len(columns) + "}", r"\hline",
            " & ".join(_latex(c.title) for c in columns) + r" \\", r"\hline"]
@@ -136,6 +160,8 @@ def write_table(rows: Sequence[dict], columns: Sequence[Column], stem: str | os.
     if caption:
         tex = [r"\begin{table}", r"\centering", *tex, r"\caption{" + _latex(caption) + "}",
                r"\end{table}"]
+    write_text(stem + ".csv", buf.getvalue())
+    write_text(stem + ".md", (f"{caption}\n\n" if caption else "") + "\n".join(md) + "\n")
     write_text(stem + ".tex", "\n".join(tex) + "\n")
 
 
@@ -176,10 +202,11 @@ def _latex(text: str) -> str:
 def material_rows(materials: dict) -> tuple[list[dict], list[Column]]:
     """Rows and columns of Table 1 from ``localbalance.materials.load_materials()``.
 
-    Each entry's own keys become columns (in first-seen order), vectors as (r, g, b).
+    Each entry's own keys become columns (in first-seen order), vectors as (r, g, b); a
+    cell of a key that a material does not have (a lambert's roughness) is empty.
     """
-    rows, keys = [], {}
-    for mid, entry in materials.items():
-        rows.append({**entry, "id": mid})
+    keys = {}
+    for entry in materials.values():
         keys.update(dict.fromkeys(k for k in entry if k != "id"))
-    return rows, [Column("id", "#")] + [Column(k, k, _vector) for k in keys]
+    rows = [{**dict.fromkeys(keys), **entry, "id": mid} for mid, entry in materials.items()]
+    return rows, [Column("id", "#")] + [Column(k, k, _vector, absent="") for k in keys]

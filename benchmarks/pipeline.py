@@ -1,0 +1,101 @@
+"""Where the time of the last pipeline run went: the summed seconds per rule, from its
+Snakemake benchmark files (results/BUDGET/benchmarks/RULE/...tsv, one per job).
+
+The last run is the newest Snakemake log (.snakemake/log/*.snakemake.log): only the
+benchmark files written since it started count, and its first and last timestamps give
+the run's wall time. ``--json FILE`` also writes the numbers (with the machine, the
+commit and the date) for the documents that quote them.
+
+    python benchmarks/pipeline.py [--budget default] [--all] [--json run.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+# Snakemake's timestamps in its log: "[Tue Dec 15 08:45:12 2026]"
+STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$", re.M)
+
+
+def last_run(workdir: Path) -> tuple[Path, dt.datetime, dt.datetime] | None:
+    """(log, start, end) of the newest Snakemake log, or None if there is none."""
+    logs = sorted((workdir / ".snakemake/log").glob("*.snakemake.log"), key=lambda p: p.stat().st_mtime)
+    if not logs:
+        return None
+    stamps = [dt.datetime.strptime(" ".join(s.split()), "%a %b %d %H:%M:%S %Y")
+              for s in STAMP.findall(logs[-1].read_text(errors="replace"))]
+    if not stamps:
+        return None
+    return logs[-1], stamps[0], stamps[-1]
+
+
+def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
+    """rule -> {jobs, seconds (summed), max_rss_mb (largest)} of the benchmark files under
+    ``folder`` written at or after ``since`` (a POSIX time; None: all)."""
+    rules: dict[str, dict] = {}
+    for path in sorted(folder.rglob("*.tsv")):
+        if since is not None and path.stat().st_mtime < since:
+            continue
+        rule = path.relative_to(folder).parts[0].removesuffix(".tsv")
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+        entry = rules.setdefault(rule, {"jobs": 0, "seconds": 0.0, "max_rss_mb": 0.0})
+        for row in rows:
+            entry["jobs"] += 1
+            entry["seconds"] += float(row["s"])
+            rss = row.get("max_rss", "NA")
+            if rss not in ("", "NA", "-"):
+                entry["max_rss_mb"] = max(entry["max_rss_mb"], float(rss))
+    return dict(sorted(rules.items(), key=lambda kv: -kv[1]["seconds"]))
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--budget", default="default", help="the budget of the run (default: default)")
+    p.add_argument("--workdir", type=Path, default=ROOT, help="the workflow's folder (default: this checkout)")
+    p.add_argument("--all", action="store_true", help="every benchmark file, not only the last run's")
+    p.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    args = p.parse_args(argv)
+
+    folder = args.workdir / "results" / args.budget / "benchmarks"
+    if not folder.is_dir():
+        print(f"pipeline.py: no benchmark files in {folder}; run the pipeline first", file=sys.stderr)
+        return 2
+    run = None if args.all else last_run(args.workdir)
+    if not args.all and run is None:
+        print(f"pipeline.py: no Snakemake log in {args.workdir / '.snakemake/log'}; use --all", file=sys.stderr)
+        return 2
+    since = None if run is None else run[1].timestamp()
+    rules = per_rule(folder, since)
+    total = sum(r["seconds"] for r in rules.values())
+    print(f"{'rule':<16} {'jobs':>5} {'seconds':>9} {'share':>6} {'max RSS (MB)':>13}")
+    for rule, r in rules.items():
+        print(f"{rule:<16} {r['jobs']:>5} {r['seconds']:>9.1f} {r['seconds'] / total:>6.1%} {r['max_rss_mb']:>13.0f}")
+    print(f"{'total':<16} {sum(r['jobs'] for r in rules.values()):>5} {total:>9.1f}")
+    wall = None
+    if run is not None:
+        wall = (run[2] - run[1]).total_seconds()
+        print(f"wall time of the run ({run[0].name}): {wall:.0f} s ({run[1]} to {run[2]})")
+    if args.json:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=args.workdir, capture_output=True,
+                                text=True).stdout.strip() or None
+        data = {"budget": args.budget, "rules": rules, "summed_seconds": total, "wall_seconds": wall,
+                "start": run and run[1].isoformat(), "end": run and run[2].isoformat(), "commit": commit,
+                "machine": {"system": platform.platform(), "processor": platform.processor() or platform.machine(),
+                            "cpus": os.cpu_count()}}
+        args.json.write_text(json.dumps(data, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
