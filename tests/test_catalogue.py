@@ -122,8 +122,9 @@ def test_learners_figure_has_every_learner_on_every_seed():
 
 
 def test_learners_figure_names_its_ceiling_and_its_timed_panel():
-    """Caught: the ceiling taken as the row of the largest M (a learner given a larger M
-    than the ceiling's would become it)."""
+    """The ceiling is the configured Newton run at the budget's N (its M*K needs it), also
+    when a learner has a larger M. Caught: the ceiling named at the learners' N (its name
+    then -N4096, a render whose M*K = 6144 exceeds N)."""
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
     fig = catalogue.figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]

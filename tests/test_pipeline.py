@@ -76,15 +76,14 @@ def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
     return jobs
 
 
-def planned_outputs(proc: subprocess.CompletedProcess, rule: str) -> list[str]:
-    """The outputs of every job of one rule in a dry run's job list."""
-    text = proc.stdout + proc.stderr
-    blocks = re.split(r"\n(?=(?:local)?rule \S+:\n)", text)
-    out = []
-    for block in blocks:
-        if re.match(rf"(?:local)?rule {re.escape(rule)}:\n", block):
-            m = re.search(r"^\s+output: (.*)$", block, re.M)
-            out += m[1].split(", ") if m else []
+def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
+    """rule -> the output files of its jobs, from `snakemake --summary` (no job runs)."""
+    text = snakemake(workdir, "--summary", *args).stdout
+    table = text[text.index("output_file\t"):].splitlines()[1:]
+    out: dict[str, list[str]] = {}
+    for line in table:
+        path, _, rule, *_ = line.split("\t")
+        out.setdefault(rule, []).append(path)
     return out
 
 
@@ -125,12 +124,11 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
     proc = snakemake(workdir, "-n", "figures", "--config", f"budget={budget}")
     assert planned(proc) == expected_jobs(plan)
     results = f"results/{budget}"
-    renders = sorted(planned_outputs(proc, "render"))
-    assert renders == sorted(plan.job_folder(results, sc, seed, s) for sc, seed, s in plan.jobs)
-    assert sorted(planned_outputs(proc, "render_batch")) == sorted(
+    outputs = planned_outputs(workdir, "figures", "--config", f"budget={budget}")
+    assert sorted(outputs["render"]) == sorted(plan.job_folder(results, sc, seed, s) for sc, seed, s in plan.jobs)
+    assert sorted(outputs["render_batch"]) == sorted(
         f"{results}/renders/{sc}/seed{seed}/{group}" for sc, seed, group in plan.batches)
-    assert sorted(planned_outputs(proc, "timing")) == sorted(
-        f"{results}/timing/{sc}/{ref}.json" for sc, ref in plan.timings)
+    assert sorted(outputs["timing"]) == sorted(f"{results}/timing/{sc}/{ref}.json" for sc, ref in plan.timings)
     assert not (workdir / "results").exists()
 
 

@@ -19,11 +19,12 @@ from localbalance.vocabulary import Row, Stat
 def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", rays=3.0, seed=1,
                 V_render=None, weights=None):
     """A render folder written by outputs.write: a grey image of this luminance, both
-    variances equal (so N·Var(pixel mean) = variance), stats of one seed."""
+    variances equal (so N·Var(pixel mean) = variance), stats of one seed; its standard
+    error that of 16 independent pixels, sqrt(Σ variance / N) / 16."""
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
+    stats = {Stat.MEAN_LUMINANCE: float(lum.mean()), Stat.STANDARD_ERROR: math.sqrt(var.sum() / spp) / 16,Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
              Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
              Stat.EFFICIENCY: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
              Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
@@ -217,3 +218,25 @@ def test_learners_figure_draws_the_ceiling_the_catalogue_names(tmp_path):
     assert "ceiling: newton, M = 16, K = 2" in labels
     with pytest.raises(ValueError, match="no row of box's ceiling s2-global-M1024-K6"):
         draw.learners_figure(rows, renders, {"box": "s2-global-M1024-K6"})
+
+
+def test_plot_and_table_jobs_load_neither_mitsuba_nor_drjit():
+    """Every package module the plot and table scripts import, imported in a fresh
+    interpreter, loads neither Mitsuba nor Dr.Jit (a plot job stays cheap). Caught: an
+    ``import mitsuba`` added to figures/tonemap.py."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from localbalance.pipeline import provenance
+
+    scripts = Path(__file__).resolve().parents[1] / "workflow/scripts"
+    modules = provenance.closure(scripts / "plot.py", scripts / "figure_table.py", scripts / "table_materials.py")
+    names = ["localbalance" + ("" if m == "__init__" else f".{m}") for m in modules]
+    code = ("import importlib, sys\n"
+            f"for name in {names!r}: importlib.import_module(name)\n"
+            "loaded = sorted(m for m in sys.modules if m.split('.')[0] in ('mitsuba', 'drjit'))\n"
+            "assert not loaded, loaded\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "localbalance.figures.plots" in names and "localbalance.measure.analysis" in names

@@ -41,6 +41,8 @@ class Stat:
     EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
     EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
     EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
+    MEAN_LUMINANCE = "mean_luminance"   # the image's mean luminance
+    STANDARD_ERROR = "standard_error"   # its standard error (the z test against a ground truth)
     STRATEGIES = "strategies"           # their names, in the order of the weights
     LEARNING = "learning"               # one of MODES
     M = "learn_spp"

@@ -66,7 +66,7 @@ for _kind, _what in FIGURE_KINDS.items():
         log:
             f"{LOGS}/figures/{{fig}}_{{slug}}.log",
         benchmark:
-            benchmark(f"plot_{_kind}", "fig")
+            benchmark(f"plot_{_kind}", "fig", "slug")
         wildcard_constraints:
             fig="|".join(f for f, e in CATALOGUE.items() if e.kind == _kind) or "^$",
         localrule: True

@@ -28,7 +28,7 @@ rule figure_table:
     log:
         f"{LOGS}/tables/{{fig}}_{{slug}}.log",
     benchmark:
-        benchmark("figure_table", "fig")
+        benchmark("figure_table", "fig", "slug")
     wildcard_constraints:
         fig="|".join(MEASURED_FIGURES),
     conda:

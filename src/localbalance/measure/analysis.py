@@ -20,7 +20,6 @@ import numpy as np
 
 from ..files.outputs import Render
 from ..vocabulary import Row, Stat
-from .metrics import luminance, standard_error_of_mean, variance_of_mean
 
 # ε_rel columns per sample -> the stats key of their ε = 1/(V·N): eq. 2's V or the image's
 PER_SAMPLE = {
@@ -29,20 +28,11 @@ PER_SAMPLE = {
 }
 
 
-def mean_and_error(render: Render) -> tuple[float, float]:
-    """Image mean luminance and its standard error.
-
-    Pixels are independent; a pixel's mean of N samples in pairs has the variance
-    metrics.variance_of_mean / N, from both of its variances.
-    """
-    per_sample = variance_of_mean(render.variance, render.variance_image)
-    return float(luminance(render.image).mean()), standard_error_of_mean(per_sample, render.spp)
-
-
 def z_score(render: Render, groundtruth: Render) -> float:
-    """(mean − ground-truth mean) in units of the combined standard error of both."""
-    mean, err = mean_and_error(render)
-    gt_mean, gt_err = mean_and_error(groundtruth)
+    """(mean − ground-truth mean) in units of the combined standard error of both, from
+    the image mean luminance and its standard error that each render measured (stats)."""
+    mean, err = float(render.stats[Stat.MEAN_LUMINANCE]), float(render.stats[Stat.STANDARD_ERROR])
+    gt_mean, gt_err = float(groundtruth.stats[Stat.MEAN_LUMINANCE]), float(groundtruth.stats[Stat.STANDARD_ERROR])
     combined = math.hypot(err, gt_err)
     if combined == 0.0:
         return 0.0 if mean == gt_mean else math.inf

@@ -1,0 +1,89 @@
+"""`localbalance batch`: several series of one scene and seed in one process write exactly
+the folders that separate `localbalance render` runs write (but their clocks), all of
+them or none, and bad input stops it before anything renders."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from localbalance.files import outputs
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = str(ROOT / "tests/data/cornell.xml")
+# stats that are clocks (or follow from them): the only ones a batch may change
+CLOCKS = {"time_s", "time_learn_s", "time_render_s", "time_compile_s", "samples_per_second",
+          "efficiency", "efficiency_image", "job_wall_clock_s", "efficiency_job_clock",
+          "efficiency_image_job_clock"}
+SERIES = {  # --out -> the series' render options
+    "learned/K{K}": "--learning global --iterations 1,2 --learn-spp 4 --spp 16 --resolution 8 --learner grid-reuse",
+    "reference": "--learning none --spp 16 --resolution 8",
+    "other-film/K{K}": "--learning direct --iterations 1 --learn-spp 4 --spp 12 --resolution 12",
+}
+FOLDERS = ("learned/K1", "learned/K2", "reference", "other-film/K1")
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "localbalance", *args], capture_output=True, text=True,
+                          timeout=600, cwd=ROOT)
+
+
+def batch(out: Path, series: dict[str, str], *extra: str) -> subprocess.CompletedProcess:
+    args = [a for folder, options in series.items() for a in ("--series", str(out / folder), options)]
+    return cli("batch", SCENE, *args, "--seed", "3", "--threads", "2", *extra)
+
+
+def _same_folder(a: Path, b: Path) -> None:
+    assert sorted(p.name for p in a.iterdir()) == sorted(p.name for p in b.iterdir())
+    for name in (outputs.IMAGE, outputs.VARIANCE, outputs.WEIGHTS):
+        if (a / name).exists():
+            assert (a / name).read_bytes() == (b / name).read_bytes(), (a, name)
+    if (a / outputs.HISTORY).exists():
+        with np.load(a / outputs.HISTORY) as x, np.load(b / outputs.HISTORY) as y:
+            assert sorted(x.files) == sorted(y.files)
+            for key in x.files:
+                np.testing.assert_array_equal(x[key], y[key])
+    sa, sb = (json.loads((f / outputs.STATS).read_text()) for f in (a, b))
+    assert sa.keys() == sb.keys()
+    assert {k: v for k, v in sa.items() if k not in CLOCKS} == {k: v for k, v in sb.items() if k not in CLOCKS}
+
+
+@pytest.mark.slow
+def test_batch_writes_what_separate_renders_write(tmp_path):
+    """Two films, a learner and a reference in one process, against one process each.
+    Caught: the batch's series sharing one scene loaded at the first series' film (the
+    12x12 series then rendered 8x8)."""
+    proc = batch(tmp_path / "batch", SERIES)
+    assert proc.returncode == 0, proc.stderr
+    for folder, options in SERIES.items():
+        proc = cli("render", SCENE, "--out", str(tmp_path / "alone" / folder), *options.split(),
+                   "--seed", "3", "--threads", "2")
+        assert proc.returncode == 0, proc.stderr
+    for folder in FOLDERS:
+        _same_folder(tmp_path / "batch" / folder, tmp_path / "alone" / folder)
+
+
+BAD = {  # series options -> what the one-line error names
+    "a batch option in a series": ({"a": "--learning none --spp 16 --seed 2"}, "--series 1 (", "--seed is the batch's"),
+    "the scene again": ({"a": f"{SCENE} --learning none --spp 16"}, "--series 1 (", "unrecognized arguments"),
+    "bad learn-spp": ({"a": "--learning none --spp 16", "b": "--learning global --iterations 1 --learn-spp 3 --spp 16"},
+                      "--series 2 (", "--learn-spp: must be a non-negative even number"),
+    "M*K above N": ({"a": "--learning none --spp 16", "b/K{K}": "--learning global --iterations 1,8 --learn-spp 4 "
+                                                                 "--spp 16"}, "--series 2 (", "--spp: the total budget"),
+    "unclosed quote": ({"a": "--learning 'none"}, "--series 1 (", "quotation"),
+}
+
+
+@pytest.mark.parametrize("case", BAD)
+def test_bad_series_stop_the_batch_before_anything_renders(tmp_path, case):
+    series, where, what = BAD[case]
+    proc = batch(tmp_path / "out", series)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and where in lines[0] and what in lines[0], proc.stderr
+    assert not (tmp_path / "out").exists()
