@@ -4,9 +4,12 @@ Snakemake benchmark files (results/BUDGET/benchmarks/RULE/...tsv, one per job).
 The last run is the newest Snakemake log (.snakemake/log/*.snakemake.log): only the
 benchmark files written since it started count, and its first and last timestamps give
 the run's wall time. ``--json FILE`` also writes the numbers (with the machine, the
-commit and the date) for the documents that quote them.
+commit and the date) for the documents that quote them. ``--estimate RATE`` instead
+predicts a run of the budget from the samples its jobs trace (the catalogue's plan) at
+RATE million samples per second, before running it.
 
     python benchmarks/pipeline.py [--budget default] [--all] [--json run.json]
+    python benchmarks/pipeline.py --budget default --estimate 2.5
 """
 
 from __future__ import annotations
@@ -59,13 +62,63 @@ def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
     return dict(sorted(rules.items(), key=lambda kv: -kv[1]["seconds"]))
 
 
+def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
+    """kind of job -> (jobs, samples) of a run of ``budget``, from the catalogue's plan."""
+    import yaml
+
+    from localbalance.files.scenes import parse_resolution
+    from localbalance.pipeline import catalogue
+
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    plan = catalogue.plan({**config, "budget": budget})
+    b = plan.budget
+    kinds: dict[str, list] = {}
+
+    def add(kind, samples):
+        entry = kinds.setdefault(kind, [0, 0])
+        entry[0] += 1
+        entry[1] += samples
+
+    for scene, seed, series in plan.jobs:
+        r = catalogue.parse(series)
+        add("render: references" if r.learning == "none" else f"render: M = {r.M}", plan.samples(series))
+    for (scene, seed, group), series in plan.batches.items():
+        add(f"render_batch: {group}", sum(plan.samples(s) for s in series))
+    w, h = parse_resolution(b["resolution"])
+    pixels = (w // b["stride"]) * (h // b["stride"])
+    for scene in config["scenes"]:
+        for _ in ("direct", "global"):
+            add("groundtruth (path)", b["groundtruth_spp"] * pixels)
+    render_spp = b["timing"].get("render_spp")
+    for (scene, reference), names in plan.timings.items():
+        per_round = 0
+        for series in dict.fromkeys(catalogue.parse(n).series for n in names):
+            r, args = catalogue.parse(series), plan.cli_arguments(series)
+            N = int(args[args.index("--spp") + 1])
+            ks = sorted({catalogue.parse(n).K or 0 for n in names if catalogue.parse(n).series == series})
+            M = r.M or 0
+            per_round += max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
+        add("timing", per_round * pixels * (b["timing"]["rounds"] + 1))   # and a warm-up round
+    print(f"{'kind of job':<28} {'jobs':>5} {'G samples':>10} {'s at ' + str(rate) + ' M/s':>14}")
+    for kind, (jobs, samples) in kinds.items():
+        print(f"{kind:<28} {jobs:>5} {samples / 1e9:>10.3f} {samples / rate / 1e6:>14.0f}")
+    total = sum(s for _, s in kinds.values())
+    print(f"{'total':<28} {sum(j for j, _ in kinds.values()):>5} {total / 1e9:>10.3f} {total / rate / 1e6:>14.0f}")
+    return {k: tuple(v) for k, v in kinds.items()}
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--budget", default="default", help="the budget of the run (default: default)")
     p.add_argument("--workdir", type=Path, default=ROOT, help="the workflow's folder (default: this checkout)")
     p.add_argument("--all", action="store_true", help="every benchmark file, not only the last run's")
     p.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    p.add_argument("--estimate", type=float, metavar="RATE",
+                   help="predict a run of the budget at RATE million samples per second instead")
     args = p.parse_args(argv)
+    if args.estimate:
+        estimate(args.budget, args.estimate)
+        return 0
 
     folder = args.workdir / "results" / args.budget / "benchmarks"
     if not folder.is_dir():

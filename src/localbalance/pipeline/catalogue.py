@@ -28,6 +28,7 @@ from functools import cached_property
 
 from ..defaults import check_budget as check_learning_budget
 from ..defaults import check_weights
+from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
 from ..vocabulary import (FIGURE_KINDS, LEARNED_MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES,
                           reference_weights)
@@ -106,12 +107,6 @@ def render_name(strategies: int, learning: str = "none", M: int | None = None, K
 
 # ----------------------------------------------------------------------- the budget
 
-def _film_size(resolution) -> int | None:
-    """The width of a square budget resolution (R or RxR), else None."""
-    w, _, h = str(resolution).lower().partition("x")
-    return int(w) if not h or h == w else None
-
-
 def _spp(budget: dict, N: int) -> int | None:
     """A name's N part: None where N is the budget's own."""
     return None if N == budget["spp"] else N
@@ -120,8 +115,7 @@ def _spp(budget: dict, N: int) -> int | None:
 def _film(budget: dict, F: int) -> int | None:
     """A name's film part: None where an F² film at the film study's stride is the budget's own."""
     lattice = budget["film_study"]["lattice"]
-    own = _film_size(budget["resolution"])
-    return None if own == F and budget["stride"] == F // lattice else F
+    return None if parse_resolution(budget["resolution"]) == (F, F) and budget["stride"] == F // lattice else F
 
 
 def check_budget(name: str, budget: dict) -> None:
@@ -149,9 +143,8 @@ def check_budget(name: str, budget: dict) -> None:
             check_weights((1 - alpha0, alpha0))
         except ValueError as e:
             raise ValueError(f"budgets.{name}.alpha0: {alpha0:g}: {e}") from None
-    w, _, h = str(budget["resolution"]).lower().partition("x")
-    stride = budget["stride"]
-    if int(w) % stride or int(h or w) % stride:
+    (w, h), stride = parse_resolution(budget["resolution"]), budget["stride"]
+    if w % stride or h % stride:
         raise ValueError(f"budgets.{name}.stride: {stride} does not divide the resolution {budget['resolution']}; "
                          f"allowed: a divisor of the film's width and height")
     for F in films["films"]:
@@ -398,6 +391,16 @@ class Plan:
 
     def cli_arguments(self, series: str) -> list[str]:
         return cli_arguments(series, self.series_iterations, self.budget)
+
+    def samples(self, series: str) -> int:
+        """The samples one job of a series traces: K·M learning samples per pixel for its
+        largest K, and N − K·M for the render of each K, times the lattice's pixels."""
+        r, args = parse(series), self.cli_arguments(series)
+        N, stride = int(args[args.index("--spp") + 1]), int(args[args.index("--stride") + 1])
+        w, h = parse_resolution(args[args.index("--resolution") + 1])
+        ks = self.series_iterations[series] if r.learning != "none" else [0]
+        per_pixel = max(ks) * (r.M or 0) + sum(N - k * (r.M or 0) for k in ks)
+        return per_pixel * (w // stride) * (h // stride)
 
     @property
     def series(self) -> list[tuple[str, int, str]]:
