@@ -29,7 +29,8 @@ for _name, _budget in config["budgets"].items():
 PLAN = catalogue.plan(config)  # once per DAG build
 CATALOGUE = PLAN.figures
 SCENES = config["scenes"]
-TIMING_SEED = BUDGET["seeds"]["render"][0]  # the timing stage times the first seed's renders
+# the timing stage times the first seed's renders
+TIMING_SEED = BUDGET["seeds"]["render"][0]
 RESULTS = f"results/{BUDGET_NAME}"
 FIGURES = f"figures/{BUDGET_NAME}"
 LOGS = f"logs/{BUDGET_NAME}"
@@ -71,7 +72,8 @@ def timing_file(scene, reference):
 
 def measured_rows(fig):
     """Per (scene, render, seed): the folders of the render, its reference and ground truth,
-    and the timing (JSON and the folder it timed) where the timing stage times the render."""
+    and the timing (JSON and the folder it timed) where the timing stage times the render.
+    """
     if fig == "validation":
         triples = PLAN.renders
     else:
@@ -158,7 +160,12 @@ def table_files():
 
 
 def benchmark(rule, *wildcards):
-    """The Snakemake benchmark file of one job: benchmarks/RULE/... (benchmarks/pipeline.py sums them)."""
+    """The Snakemake benchmark file of one job, benchmarks/RULE/...: benchmarks/pipeline.py
+    sums them per rule."""
     if not wildcards:
         return f"{RESULTS}/benchmarks/{rule}.tsv"
-    return f"{RESULTS}/benchmarks/{rule}/" + "/".join(f"{{{w}}}" for w in wildcards) + ".tsv"
+    return (
+        f"{RESULTS}/benchmarks/{rule}/"
+        + "/".join(f"{{{w}}}" for w in wildcards)
+        + ".tsv"
+    )

@@ -77,7 +77,13 @@ def batch_series(w, output):
     """`--series OUT OPTIONS` of every series of one batch job."""
     series = PLAN.batches[w.scene, int(w.seed), w.group]
     return " ".join(
-        shlex.join(["--series", series_out(f"{output[0]}/{s}", s), shlex.join(PLAN.cli_arguments(s))])
+        shlex.join(
+            [
+                "--series",
+                series_out(f"{output[0]}/{s}", s),
+                shlex.join(PLAN.cli_arguments(s)),
+            ]
+        )
         for s in series
     )
 

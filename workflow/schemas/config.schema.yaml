@@ -131,7 +131,7 @@ $defs:
         additionalProperties: false
         required: [rounds]
         properties:
-          rounds: {$ref: "#/$defs/count"}
+          rounds: {description: "R, the timed rounds (a standard error needs two)", type: integer, minimum: 2}
           render_spp:
             description: render samples per pixel timed per round (default that of localbalance time)
             $ref: "#/$defs/even"
