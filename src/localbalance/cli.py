@@ -254,7 +254,6 @@ def _batch_series(args) -> list:
 def _batch(args) -> None:
     """`localbalance batch`: every series validated before any renders, all written at the end."""
     renders = _batch_series(args)
-    out_dirs = [_out_dirs(r) for r in renders]
     try:
         variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
@@ -263,14 +262,19 @@ def _batch(args) -> None:
     from .method.batch import Series, SeriesError, run_batch
     from .method.run import ConfigError, versions
 
-    series = []
-    for i, r in enumerate(renders, 1):
+    def in_series(i, message):
+        return UsageError(f"--series {i + 1} ({renders[i].out}): {message}")
+
+    series, out_dirs = [], []
+    for i, r in enumerate(renders):
         try:
+            out_dirs += _out_dirs(r)
             config = _configuration(r)
             config.validate()
-        except (ConfigError, UsageError) as e:
-            message = f"{_option(r, e.parameter)}: {e.message}" if isinstance(e, ConfigError) else str(e)
-            raise UsageError(f"--series {i} ({r.out}): {message}") from None
+        except ConfigError as e:
+            raise in_series(i, f"{_option(r, e.parameter)}: {e.message}") from None
+        except UsageError as e:
+            raise in_series(i, e) from None
         series.append(Series(config, r.iterations, r.resolution))
 
     def load(size):
@@ -286,10 +290,8 @@ def _batch(args) -> None:
     try:
         results = run_batch(load, series, loaded=loaded)
     except SeriesError as e:
-        r = renders[e.index]
-        raise UsageError(f"--series {e.index + 1} ({r.out}): {_option(r, e.error.parameter)}: "
-                         f"{e.error.message}") from None
-    outputs.write([r for rs in results for r in rs], [d for ds in out_dirs for d in ds],
+        raise in_series(e.index, f"{_option(renders[e.index], e.error.parameter)}: {e.error.message}") from None
+    outputs.write([r for rs in results for r in rs], out_dirs,
                   {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 
 
