@@ -89,6 +89,9 @@ def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
     for scene in config["scenes"]:
         for _ in ("direct", "global"):
             add("groundtruth (path)", b["groundtruth_spp"] * pixels)
+    lattice = b["film_study"]["lattice"] ** 2
+    for _ in plan.film_groundtruths:
+        add("groundtruth_film (path)", b["film_study"].get("groundtruth_spp", b["groundtruth_spp"]) * lattice)
     render_spp = b["timing"].get("render_spp")
     for (scene, reference), names in plan.timings.items():
         per_round = 0

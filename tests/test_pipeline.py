@@ -29,6 +29,7 @@ CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
 SMOKE = PLANS["smoke"]
 TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
+RENDERS = {"render", "render_batch", "groundtruth", "groundtruth_film", "timing"}  # the jobs of the CLI
 # every figure of the smoke budget, from the catalogue of the configured scenes
 FIGURE_FILES = tuple(f.stem for f in SMOKE.figures.values())
 
@@ -91,7 +92,8 @@ def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
     """The job count of every rule of `figures`, from the catalogue's plan."""
     figs = plan.figures.values()
     jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len(plan.timings),
-            "groundtruth": 2 * len(plan.config["scenes"]), "material_ids": 1, "table01": 1, "validate": 1,
+            "groundtruth": 2 * len(plan.config["scenes"]), "groundtruth_film": len(plan.film_groundtruths),
+            "material_ids": 1, "table01": 1, "validate": 1,
             "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
     for kind in FIGURE_KINDS:
         jobs[f"plot_{kind}"] = sum(1 for f in figs if f.kind == kind)
@@ -180,12 +182,12 @@ def test_slurm_profile_resolves_every_job(workdir):
                      "--config", "budget=paper", "--cores", "16")
     assert planned(proc) == local
     commands = re.findall(r"localbalance (?:render|batch|groundtruth|time) .*", proc.stdout + proc.stderr)
-    assert len(commands) == local["render"] + local["render_batch"] + local["groundtruth"] + local["timing"]
+    assert len(commands) == sum(local[rule] for rule in RENDERS)
     assert all("--threads 4 " in c for c in commands)
     assert all("--variant cuda_ad_rgb " in c for c in commands if " time " not in c)
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     assert profile["executor"] == "slurm"
-    for rule in ("render", "render_batch", "groundtruth", "timing"):
+    for rule in RENDERS:
         assert profile["set-resources"][rule]["gpu"] == 1
 
 
@@ -312,7 +314,6 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
 
 
 PLOTS = {f"plot_{f.kind}" for f in SMOKE.figures.values()}
-RENDERS = {"render", "render_batch", "groundtruth", "timing"}
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
     "figures/draw": PLOTS,
     "figures/colormap": PLOTS,
@@ -360,7 +361,8 @@ def test_spp_change_reruns_the_renders(smoke, tmp_path):
     shown = {plan.job_folder("R", s, seed, n) for s, n in plan.figures["fig06"].rows() for seed in plan.seeds(s, n)}
     batches = {f for f in timed | shown if f.endswith(catalogue.BATCH_GROUPS)}
     assert jobs["render"] == len(timed | shown) - len(batches) and jobs.get("render_batch", 0) == len(batches)
-    assert jobs["timing"] == sum(1 for s, _ in plan.timings if s == scene) and "groundtruth" not in jobs
+    assert jobs["timing"] == sum(1 for s, _ in plan.timings if s == scene)
+    assert "groundtruth" not in jobs and "groundtruth_film" not in jobs
 
 
 def test_failed_render_leaves_no_output(smoke):

@@ -18,6 +18,7 @@ set-threads:
   render: 4
   render_batch: 4
   groundtruth: 4
+  groundtruth_film: 4
   timing: 4
   material_ids: 2
 set-resources:
@@ -32,6 +33,11 @@ set-resources:
     runtime: 480
     mem_mb: 16000
   groundtruth:
+    slurm_partition: gpu
+    gpu: 1
+    runtime: 240
+    mem_mb: 16000
+  groundtruth_film:
     slurm_partition: gpu
     gpu: 1
     runtime: 240

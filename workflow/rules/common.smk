@@ -60,8 +60,11 @@ def code(*entries):
     )
 
 
-def groundtruth(scene, illumination="global"):
-    """Folder of a scene's ground truth: illumination 'direct' (max_depth 2) or 'global'."""
+def groundtruth(scene, illumination="global", film=None):
+    """Folder of a scene's ground truth: illumination 'direct' (max_depth 2) or 'global',
+    on the budget's lattice, or (``film``) on the film study's lattice of an F^2 film."""
+    if film is not None:
+        return f"{RESULTS}/groundtruth/{scene}/f{film}/{illumination}"
     return f"{RESULTS}/groundtruth/{scene}/{illumination}"
 
 
@@ -94,7 +97,7 @@ def measured_rows(fig):
                 "reference": PLAN.render_folder(
                     RESULTS, scene, seed, catalogue.parse(name).reference
                 ),
-                "groundtruth": groundtruth(scene),
+                "groundtruth": groundtruth(scene, film=catalogue.parse(name).film),
                 "timing": timed and timing_file(scene, timed),
                 "timed_folder": timed
                 and PLAN.render_folder(RESULTS, scene, TIMING_SEED, name),

@@ -11,7 +11,15 @@ wildcard_constraints:
     series=catalogue.SERIES_NAME,
     group="|".join(catalogue.BATCH_GROUPS),
     illumination="direct|global",
+    film="[0-9]+",
     seed="[0-9]+",
+
+
+GROUNDTRUTH = (
+    "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
+    "--max-depth {params.max_depth} --resolution {params.resolution} --stride {params.stride} "
+    "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+)
 
 
 rule groundtruth:
@@ -38,9 +46,35 @@ rule groundtruth:
     message:
         "Ground truth of {wildcards.scene}, {wildcards.illumination} illumination, {params.spp} spp"
     shell:
-        "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
-        "--max-depth {params.max_depth} --resolution {params.resolution} --stride {params.stride} "
-        "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+        GROUNDTRUTH
+
+
+# The film study's renders of another film than the budget's are validated on their own lattice
+rule groundtruth_film:
+    input:
+        scene="scenes/{scene}/scene.xml",
+        code=code("cli"),
+    output:
+        directory(groundtruth("{scene}", "global", "{film}")),
+    log:
+        f"{LOGS}/groundtruth/{{scene}}/f{{film}}/global.log",
+    benchmark:
+        benchmark("groundtruth_film", "scene", "film")
+    conda:
+        CONDA
+    threads: lambda wildcards: workflow.cores
+    params:
+        cli=LOCALBALANCE,
+        spp=BUDGET["film_study"].get("groundtruth_spp", BUDGET["groundtruth_spp"]),
+        resolution="{film}",
+        stride=lambda w: int(w.film) // BUDGET["film_study"]["lattice"],
+        seed=BUDGET["seeds"]["groundtruth"],
+        variant=config["variant"],
+        max_depth=BUDGET["max_depth"],
+    message:
+        "Ground truth of {wildcards.scene} on the lattice of a {wildcards.film}^2 film, {params.spp} spp"
+    shell:
+        GROUNDTRUTH
 
 
 def series_out(folder, series):

@@ -122,6 +122,10 @@ $defs:
             $ref: "#/$defs/even"
             minimum: 4
           iterations: {description: the learning iterations K of its renders, $ref: "#/$defs/count"}
+          groundtruth_spp:
+            description: samples per pixel of the ground truth of each other film, if not the budget's groundtruth_spp
+            $ref: "#/$defs/even"
+            minimum: 4
           seeds: {description: how many of the render seeds (the first ones) it has, $ref: "#/$defs/count", default: 1}
       timing:
         description: >-

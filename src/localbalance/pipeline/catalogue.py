@@ -445,6 +445,13 @@ class Plan:
         return folder if r.learning == "none" else f"{folder}/K{r.K}"
 
     @cached_property
+    def film_groundtruths(self) -> list[tuple[str, int]]:
+        """(scene, film) of every ground truth on another film's lattice than the budget's:
+        the film study's renders are validated on their own lattice."""
+        return list(dict.fromkeys((scene, parse(name).film) for scene, _, name in self.renders
+                                  if parse(name).film is not None))
+
+    @cached_property
     def timings(self) -> dict[tuple[str, str], list[str]]:
         """(scene, reference) -> the renders the timing stage times against that reference
         (on the first seed): every render a timed figure shows timed, reference first."""
