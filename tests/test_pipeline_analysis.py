@@ -240,3 +240,31 @@ def test_plot_and_table_jobs_load_neither_mitsuba_nor_drjit():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "localbalance.figures.plots" in names and "localbalance.measure.analysis" in names
+
+
+def test_film_panel_plots_each_mode_against_its_film(tmp_path):
+    """Fig. 14's film study: per mode, ε_rel per sample at each film's width, read from the
+    rows the catalogue names. Caught: the panel's x taken from the lattice (the stride's
+    output width, the same for every film) instead of the film."""
+    from localbalance.figures import draw
+
+    ref = make_render(tmp_path / "ref", 1.0, [[2.0] * 4] * 2 + [[1.0] * 4] * 2, 64)
+    rows = [_summary_row(**{Row.SCENE: "statue", Row.NAME: "s2-none", Row.FILM: 16, Row.STRIDE: 4, Row.N: 64}),
+            _summary_row(**{Row.SCENE: "statue", Row.NAME: "s2-global-M8-K2", Row.LEARNING: "global",
+                            Row.REFERENCE: False, Row.FILM: 16, Row.STRIDE: 4, Row.N: 64, Row.K: 2})]
+    films = []
+    for F, eps in ((4, {"direct": 0.9, "global": 1.1}), (8, {"direct": 0.8, "global": 1.3})):
+        rows.append(_summary_row(**{Row.SCENE: "statue", Row.NAME: f"s2-none-f{F}", Row.FILM: F, Row.STRIDE: F // 4}))
+        for mode, e in eps.items():
+            name = f"s2-{mode}-M8-K2-f{F}"
+            films.append(name)
+            rows.append(_summary_row(**{Row.SCENE: "statue", Row.NAME: name, Row.LEARNING: mode, Row.FILM: F,
+                                        Row.STRIDE: F // 4, Row.REFERENCE: False, Row.K: 2,
+                                        Row.EPSILON_REL_PER_SAMPLE: e}))
+    fig = draw.decomposition_figure(rows, {"statue": ref}, {"statue": films})
+    panel = next(ax for ax in fig.axes if "lattice (M" in ax.get_xlabel())
+    lines = {c.get_label(): c.lines[0] for c in panel.containers}
+    assert set(lines) == {draw.MODE_TITLES[m] for m in draw.MODES}
+    np.testing.assert_allclose(lines[draw.MODE_TITLES["global"]].get_xdata(), [4, 8])
+    np.testing.assert_allclose(lines[draw.MODE_TITLES["global"]].get_ydata(), [110, 130])
+    assert "a 4² lattice" in panel.get_xlabel()
