@@ -62,7 +62,8 @@ def code(*entries):
 
 def groundtruth(scene, illumination="global", film=None):
     """Folder of a scene's ground truth: illumination 'direct' (max_depth 2) or 'global',
-    on the budget's lattice, or (``film``) on the film study's lattice of an F^2 film."""
+    on the budget's lattice, or (``film``) on the film study's lattice of an F^2 film.
+    """
     if film is not None:
         return f"{RESULTS}/groundtruth/{scene}/f{film}/{illumination}"
     return f"{RESULTS}/groundtruth/{scene}/{illumination}"
@@ -168,7 +169,40 @@ def benchmark(rule, *wildcards):
     if not wildcards:
         return f"{RESULTS}/benchmarks/{rule}.tsv"
     return (
-        f"{RESULTS}/benchmarks/{rule}/"
-        + "/".join(f"{{{w}}}" for w in wildcards)
+        os.path.join(f"{RESULTS}/benchmarks/{rule}", *(f"{{{w}}}" for w in wildcards))
         + ".tsv"
+    )
+
+
+def series_out(folder, series):
+    """The --out of one series: its folder, with K{K} inside it for a learning run."""
+    return folder if catalogue.parse(series).learning == "none" else f"{folder}/K{{K}}"
+
+
+def batch_series(w, output):
+    """`--series OUT OPTIONS` of every series of one batch job."""
+    series = PLAN.batches[w.scene, int(w.seed), w.group]
+    return " ".join(
+        shlex.join(
+            [
+                "--series",
+                series_out(f"{output[0]}/{s}", s),
+                shlex.join(PLAN.cli_arguments(s)),
+            ]
+        )
+        for s in series
+    )
+
+
+def timed_folders(w):
+    """The render folders timed against one reference, the reference first."""
+    names = PLAN.timings[w.scene, w.reference]
+    return [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
+
+
+def timed_jobs(w):
+    """The job folders of the renders timed against one reference."""
+    names = PLAN.timings[w.scene, w.reference]
+    return list(
+        dict.fromkeys(PLAN.job_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names)
     )

@@ -77,11 +77,6 @@ rule groundtruth_film:
         GROUNDTRUTH
 
 
-def series_out(folder, series):
-    """The --out of one series: its folder, with K{K} inside it for a learning run."""
-    return folder if catalogue.parse(series).learning == "none" else f"{folder}/K{{K}}"
-
-
 rule render:
     input:
         scene="scenes/{scene}/scene.xml",
@@ -105,21 +100,6 @@ rule render:
     shell:
         "{params.cli} render {input.scene} --out {params.out} {params.config} "
         "--seed {wildcards.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
-
-
-def batch_series(w, output):
-    """`--series OUT OPTIONS` of every series of one batch job."""
-    series = PLAN.batches[w.scene, int(w.seed), w.group]
-    return " ".join(
-        shlex.join(
-            [
-                "--series",
-                series_out(f"{output[0]}/{s}", s),
-                shlex.join(PLAN.cli_arguments(s)),
-            ]
-        )
-        for s in series
-    )
 
 
 rule render_batch:

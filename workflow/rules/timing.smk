@@ -9,20 +9,9 @@ wildcard_constraints:
     reference=r"s[0-9]+-none(-N[0-9]+)?(-f[0-9]+)?",
 
 
-def timed_folders(w):
-    """The render folders timed against one reference, the reference first."""
-    names = PLAN.timings[w.scene, w.reference]
-    return [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
-
-
 rule timing:
     input:
-        folders=lambda w: list(
-            dict.fromkeys(
-                PLAN.job_folder(RESULTS, w.scene, TIMING_SEED, n)
-                for n in PLAN.timings[w.scene, w.reference]
-            )
-        ),
+        folders=timed_jobs,
         code=code("cli"),
     output:
         timing_file("{scene}", "{reference}"),
