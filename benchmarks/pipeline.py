@@ -1,9 +1,9 @@
 """Where the time of the last pipeline run went: the summed seconds per rule, from its
 Snakemake benchmark files (results/BUDGET/benchmarks/RULE/...tsv, one per job).
 
-The last run is the newest Snakemake log (.snakemake/log/*.snakemake.log): only the
-benchmark files written since it started count, and its first and last timestamps give
-the run's wall time. ``--json FILE`` also writes the numbers (with the machine, the
+The last run is that of the newest Snakemake log (.snakemake/log/*.snakemake.log) that
+is not a dry run's: only the benchmark files written since it started count, and its
+first and last timestamps give the run's wall time (from the start its name records). ``--json FILE`` also writes the numbers (with the machine, the
 commit and the date) for the documents that quote them. ``--estimate RATE`` instead
 predicts a run of the budget from the samples its jobs trace (the catalogue's plan) at
 RATE million samples per second, before running it.
@@ -31,15 +31,19 @@ STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$", re.M)
 
 
 def last_run(workdir: Path) -> tuple[Path, dt.datetime, dt.datetime] | None:
-    """(log, start, end) of the newest Snakemake log, or None if there is none."""
+    """(log, start, end) of the newest Snakemake log of a run that ran jobs (not a dry
+    run), or None if there is none."""
     logs = sorted((workdir / ".snakemake/log").glob("*.snakemake.log"), key=lambda p: p.stat().st_mtime)
-    if not logs:
-        return None
-    stamps = [dt.datetime.strptime(" ".join(s.split()), "%a %b %d %H:%M:%S %Y")
-              for s in STAMP.findall(logs[-1].read_text(errors="replace"))]
-    if not stamps:
-        return None
-    return logs[-1], stamps[0], stamps[-1]
+    for log in reversed(logs):
+        text = log.read_text(errors="replace")
+        stamps = [dt.datetime.strptime(" ".join(s.split()), "%a %b %d %H:%M:%S %Y") for s in STAMP.findall(text)]
+        if stamps and "dry-run" not in text:
+            try:   # the log is named after the run's start: 2026-12-15T085601.123456.snakemake.log
+                start = dt.datetime.strptime(log.name.split(".")[0], "%Y-%m-%dT%H%M%S")
+            except ValueError:
+                start = stamps[0]
+            return log, min(start, stamps[0]), stamps[-1]
+    return None
 
 
 def per_rule(folder: Path, since: float | None) -> dict[str, dict]:

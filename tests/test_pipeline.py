@@ -10,6 +10,7 @@ the tests of targets and reruns reuse it.
 from __future__ import annotations
 
 import csv
+import json
 import os
 import re
 import shutil
@@ -294,6 +295,23 @@ def test_every_render_agrees_with_the_ground_truth(smoke):
     bad = [(r["scene"], r["name"], r["z"]) for r in rows if r["valid"] != "True"]
     assert not bad
     assert all(abs(float(r["z"])) < 4 for r in rows)
+
+
+def test_time_per_rule_of_the_last_run(smoke, tmp_path):
+    """benchmarks/pipeline.py sums the benchmark files of the smoke run per rule: every job
+    the catalogue plans, once (the run made them all). Caught: the benchmark files of the
+    plots named by figure only (two figures of one kind overwrote each other's)."""
+    out = tmp_path / "run.json"
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks/pipeline.py"), "--budget", "smoke",
+                           "--workdir", str(smoke), "--all", "--json", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    rules = json.loads(out.read_text())["rules"]
+    expected = {rule: n for rule, n in expected_jobs(SMOKE).items()
+                if rule not in SMOKE.figures and rule != "figures"}
+    assert {rule: r["jobs"] for rule, r in rules.items()} == expected
+    assert all(r["seconds"] > 0 for r in rules.values())
+    assert "total" in proc.stdout
 
 
 def test_second_run_has_nothing_to_do(smoke, workdir):
