@@ -3,8 +3,9 @@ Snakemake benchmark files (results/BUDGET/benchmarks/RULE/...tsv, one per job).
 
 The last run is that of the newest Snakemake log (.snakemake/log/*.snakemake.log) that
 is not a dry run's: only the benchmark files written since it started count, and its
-first and last timestamps give the run's wall time (from the start its name records). ``--json FILE`` also writes the numbers (with the machine, the
-commit and the date) for the documents that quote them. ``--estimate RATE`` instead
+wall time runs from the start its name records to its last timestamp. ``--json FILE``
+also writes the numbers (with the machine, the commit and the date) for the documents
+that quote them. ``--estimate RATE`` instead
 predicts a run of the budget from the samples its jobs trace (the catalogue's plan) at
 RATE million samples per second, before running it.
 
