@@ -9,6 +9,7 @@ the tests of targets and reruns reuse it.
 
 from __future__ import annotations
 
+import copy
 import csv
 import json
 import os
@@ -20,6 +21,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import update_config, validate
 
 from localbalance.pipeline import catalogue
 from localbalance.vocabulary import FIGURE_KINDS
@@ -98,7 +101,6 @@ def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
             "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
     for kind in FIGURE_KINDS:
         jobs[f"plot_{kind}"] = sum(1 for f in figs if f.kind == kind)
-    jobs.update({f.name: 1 for f in figs})
     return {rule: n for rule, n in jobs.items() if n}
 
 
@@ -118,6 +120,7 @@ def smoke(tmp_path_factory) -> Path:
 
 # --- dry runs, lint, format -------------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("budget", BUDGETS)
 def test_dry_run_resolves_the_whole_dag(workdir, budget):
     """Every job the catalogue plans, and every render folder: each series alone or in its
@@ -135,6 +138,7 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
     assert not (workdir / "results").exists()
 
 
+@pytest.mark.slow
 def test_tables_target_draws_nothing(workdir):
     jobs = planned(snakemake(workdir, "-n", "tables", "--config", "budget=smoke"))
     expected = expected_jobs(SMOKE)
@@ -142,6 +146,7 @@ def test_tables_target_draws_nothing(workdir):
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 
+@pytest.mark.slow
 def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
     path = tmp_path / "subset.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["statue"],
@@ -162,6 +167,7 @@ def test_paper_budget_has_the_supplementals_counts():
     assert prof["shown_iterations"] == [1, 8, 16] and len(prof["learn_spp"]) > 1
 
 
+@pytest.mark.slow
 def test_lint_reports_nothing(workdir):
     proc = snakemake(workdir, "--lint", "--config", "budget=smoke")
     out = proc.stdout + proc.stderr
@@ -177,6 +183,7 @@ def test_snakefmt_clean():
     assert proc.returncode == 0, proc.stderr
 
 
+@pytest.mark.slow
 def test_slurm_profile_resolves_every_job(workdir):
     local = planned(snakemake(workdir, "-n", "figures", "--config", "budget=paper"))
     proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
@@ -216,7 +223,26 @@ BAD = {
 }
 
 
+def _checked(override: dict) -> None:
+    """The checks the workflow runs on a configuration before any job (common.smk): the
+    schema's, then the catalogue's; in this process."""
+    config = copy.deepcopy(CONFIG)
+    update_config(config, {"budget": "smoke", **override})
+    validate(config, str(ROOT / "workflow/schemas/config.schema.yaml"))
+    catalogue.check_config(config)
+
+
 @pytest.mark.parametrize("case", BAD)
+def test_bad_config_is_refused_naming_the_key(case):
+    override, expected = BAD[case]
+    with pytest.raises((WorkflowError, ValueError)) as error:
+        _checked(override)
+    for text in expected:
+        assert text in str(error.value), (text, str(error.value))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["odd spp", "M*K above N"])   # one of the schema, one of the catalogue
 def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
     override, expected = BAD[case]
     path = tmp_path / "bad.yaml"
@@ -231,6 +257,7 @@ def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
 
 # --- the smoke budget end to end -------------------------------------------------------
 
+@pytest.mark.slow
 def test_every_figure_is_a_valid_pdf_and_png(smoke):
     from PIL import Image
 
@@ -253,6 +280,7 @@ def _number(text: str) -> float:
     return float(text)
 
 
+@pytest.mark.slow
 def test_every_table_has_its_rows(smoke):
     """Every figure's table has a row per render the catalogue says it shows, timed where
     the timing stage times it (ε_rel per sample over the time ratio) and saying "not timed"
@@ -288,6 +316,7 @@ def test_every_table_has_its_rows(smoke):
     assert {float(r["epsilon_rel_weights"]) for r in learners if r["reference"] == "True"} == {1.0}
 
 
+@pytest.mark.slow
 def test_every_render_agrees_with_the_ground_truth(smoke):
     """One validation row per render and seed the catalogue plans, each agreeing."""
     rows = _rows(smoke / "figures/smoke/validation.csv")
@@ -297,6 +326,7 @@ def test_every_render_agrees_with_the_ground_truth(smoke):
     assert all(abs(float(r["z"])) < 4 for r in rows)
 
 
+@pytest.mark.slow
 def test_time_per_rule_of_the_last_run(smoke, tmp_path):
     """benchmarks/pipeline.py sums the benchmark files of the smoke run per rule: every job
     the catalogue plans, once (the run made them all). Caught: the benchmark files of the
@@ -307,13 +337,13 @@ def test_time_per_rule_of_the_last_run(smoke, tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     rules = json.loads(out.read_text())["rules"]
-    expected = {rule: n for rule, n in expected_jobs(SMOKE).items()
-                if rule not in SMOKE.figures and rule != "figures"}
+    expected = {rule: n for rule, n in expected_jobs(SMOKE).items() if rule != "figures"}
     assert {rule: r["jobs"] for rule, r in rules.items()} == expected
     assert all(r["seconds"] > 0 for r in rules.values())
     assert "total" in proc.stdout
 
 
+@pytest.mark.slow
 def test_second_run_has_nothing_to_do(smoke, workdir):
     for target in (["figures"], []):  # `figures` is the default target
         proc = snakemake(smoke, "-n", *target, "--config", "budget=smoke")
@@ -322,6 +352,7 @@ def test_second_run_has_nothing_to_do(smoke, workdir):
     assert fresh == planned(snakemake(workdir, "-n", "figures", "--config", "budget=smoke"))
 
 
+@pytest.mark.slow
 def test_single_figure_target_runs_only_its_own_jobs(smoke):
     for path in (smoke / "figures/smoke").glob("fig06_*"):
         path.unlink()
@@ -345,6 +376,7 @@ RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `f
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module", RERUNS)
 def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module):
     """A copy of the finished smoke run (modification times kept); one module of its package
@@ -366,6 +398,7 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
     assert "Nothing to be done" in snakemake(wd2, "-n", "figures", "--config", "budget=smoke").stdout
 
 
+@pytest.mark.slow
 def test_spp_change_reruns_the_renders(smoke, tmp_path):
     """fig06 at another N: its series, and the timing of its scene (which times every timed
     render of the scene, so those rerender too), not the ground truth."""
@@ -383,6 +416,7 @@ def test_spp_change_reruns_the_renders(smoke, tmp_path):
     assert "groundtruth" not in jobs and "groundtruth_film" not in jobs
 
 
+@pytest.mark.slow
 def test_failed_render_leaves_no_output(smoke):
     target = "results/smoke/renders/cornell-box/seed1/s2-global-M64"  # M*K = 128 > N: the CLI refuses
     proc = snakemake(smoke, target, "--cores", "2", "--config", "budget=smoke", check=False)
@@ -392,6 +426,7 @@ def test_failed_render_leaves_no_output(smoke):
                                              "budget=smoke").stdout
 
 
+@pytest.mark.slow
 def test_report_has_every_figure_and_table(smoke):
     snakemake(smoke, "--report", "report.html", "--config", "budget=smoke")
     html = (smoke / "report.html").read_text()

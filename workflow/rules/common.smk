@@ -18,14 +18,10 @@ from localbalance.vocabulary import FIGURE_KINDS
 min_version("9.0")
 
 validate(config, "../schemas/config.schema.yaml")
+catalogue.check_config(config)
 
 BUDGET_NAME = config["budget"]
 BUDGET = config["budgets"][BUDGET_NAME]
-for _name, _budget in config["budgets"].items():
-    try:
-        catalogue.check_budget(_name, _budget)
-    except ValueError as e:
-        raise ValueError(f"config {e}") from None
 PLAN = catalogue.plan(config)  # once per DAG build
 CATALOGUE = PLAN.figures
 SCENES = config["scenes"]
