@@ -29,6 +29,7 @@ import numpy as np
 from ..defaults import W_MIN
 from ..vocabulary import OBJECTIVES, PAPER_OBJECTIVE
 from . import newton, pooling, sums
+from .sums import cost_per_strategy
 
 # Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
 # logistic(θ_B − θ_L) crosses from 0.5 to the clamp (θ_B − θ_L = ±2.2) in about 8 steps.
@@ -108,7 +109,7 @@ class Learner:
         if self.spec.pooled:
             used = {k: data[k] for k in self._read}
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
-        efficiency = (newton.Efficiency.of(weights, sums, M, sums.cost_per_strategy(data))
+        efficiency = (newton.Efficiency.of(weights, sums, M, cost_per_strategy(data))
                       if self.objective == "efficiency" else None)
         if self.spec.estimate == "newton":
             out = newton.newton_step(weights, data, data["count"], efficiency)
