@@ -48,8 +48,9 @@ def last_run(workdir: Path) -> tuple[Path, dt.datetime, dt.datetime] | None:
 
 
 def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
-    """rule -> {jobs, seconds (summed), max_rss_mb (largest)} of the benchmark files under
-    ``folder`` written at or after ``since`` (a POSIX time; None: all)."""
+    """rule -> {jobs, seconds (wall, summed), cpu_seconds (summed), max_rss_mb (largest)}
+    of the benchmark files under ``folder`` written at or after ``since`` (a POSIX time;
+    None: all). On a loaded machine the wall seconds grow and the CPU seconds do not."""
     rules: dict[str, dict] = {}
     for path in sorted(folder.rglob("*.tsv")):
         if since is not None and path.stat().st_mtime < since:
@@ -57,10 +58,11 @@ def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
         rule = path.relative_to(folder).parts[0].removesuffix(".tsv")
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f, delimiter="\t"))
-        entry = rules.setdefault(rule, {"jobs": 0, "seconds": 0.0, "max_rss_mb": 0.0})
+        entry = rules.setdefault(rule, {"jobs": 0, "seconds": 0.0, "cpu_seconds": 0.0, "max_rss_mb": 0.0})
         for row in rows:
             entry["jobs"] += 1
             entry["seconds"] += float(row["s"])
+            entry["cpu_seconds"] += float(row["cpu_time"])
             rss = row.get("max_rss", "NA")
             if rss not in ("", "NA", "-"):
                 entry["max_rss_mb"] = max(entry["max_rss_mb"], float(rss))
@@ -139,10 +141,12 @@ def main(argv=None) -> int:
     since = None if run is None else run[1].timestamp()
     rules = per_rule(folder, since)
     total = sum(r["seconds"] for r in rules.values())
-    print(f"{'rule':<16} {'jobs':>5} {'seconds':>9} {'share':>6} {'max RSS (MB)':>13}")
+    cpu = sum(r["cpu_seconds"] for r in rules.values())
+    print(f"{'rule':<20} {'jobs':>5} {'seconds':>9} {'share':>6} {'CPU s':>8} {'max RSS (MB)':>13}")
     for rule, r in rules.items():
-        print(f"{rule:<16} {r['jobs']:>5} {r['seconds']:>9.1f} {r['seconds'] / total:>6.1%} {r['max_rss_mb']:>13.0f}")
-    print(f"{'total':<16} {sum(r['jobs'] for r in rules.values()):>5} {total:>9.1f}")
+        print(f"{rule:<20} {r['jobs']:>5} {r['seconds']:>9.1f} {r['seconds'] / total:>6.1%} "
+              f"{r['cpu_seconds']:>8.1f} {r['max_rss_mb']:>13.0f}")
+    print(f"{'total':<20} {sum(r['jobs'] for r in rules.values()):>5} {total:>9.1f} {'':>6} {cpu:>8.1f}")
     wall = None
     if run is not None:
         wall = (run[2] - run[1]).total_seconds()
@@ -150,7 +154,8 @@ def main(argv=None) -> int:
     if args.json:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=args.workdir, capture_output=True,
                                 text=True).stdout.strip() or None
-        data = {"budget": args.budget, "rules": rules, "summed_seconds": total, "wall_seconds": wall,
+        data = {"budget": args.budget, "rules": rules, "summed_seconds": total, "summed_cpu_seconds": cpu,
+                "wall_seconds": wall,
                 "start": run and run[1].isoformat(), "end": run and run[2].isoformat(), "commit": commit,
                 "machine": {"system": platform.platform(), "processor": platform.processor() or platform.machine(),
                             "cpus": os.cpu_count()}}
