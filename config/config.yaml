@@ -62,7 +62,8 @@ budgets:
     iterations: [1, 2]
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
-    learner_comparison: {learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
+    # its own N for the learners, as the default budget's, so that CI runs that path too
+    learner_comparison: {spp: 48, learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
     film_study: {lattice: 16, films: [16, 32, 64], iterations: 2, seeds: 1}
     timing: {rounds: 2, render_spp: 8}
     alpha0: [0.1, 0.5, 0.9]

@@ -53,13 +53,20 @@ def test_batched_series_live_in_their_group_folder():
     """The learners' own series render together per scene and seed (one job's folder holds
     them); a series another figure shows too renders alone. Caught: a series shared by the
     learners' and another figure put into the batch (the figures' groups not intersected)."""
+    N = CONFIG["budgets"]["smoke"]["learner_comparison"]["spp"]
     plan = catalogue.plan(config_for("smoke"))
     batch = plan.batches["cornell-box", 1, "learners"]
-    assert "s2-global-M8-grid" in batch and "s2-global-M8" not in batch   # newton is the curves' too
-    assert plan.job_folder("R", "cornell-box", 1, "s2-global-M8-K2-grid") == "R/renders/cornell-box/seed1/learners"
-    assert (plan.render_folder("R", "cornell-box", 1, "s2-global-M8-K2-grid")
-            == "R/renders/cornell-box/seed1/learners/s2-global-M8-grid/K2")
-    assert plan.job_folder("R", "cornell-box", 1, "s2-global-M8-K2") == "R/renders/cornell-box/seed1/s2-global-M8"
+    assert f"s2-global-M8-grid-N{N}" in batch and "s2-none" not in batch   # the ceiling's reference is all's
+    assert (plan.job_folder("R", "cornell-box", 1, f"s2-global-M8-K2-grid-N{N}")
+            == "R/renders/cornell-box/seed1/learners")
+    assert (plan.render_folder("R", "cornell-box", 1, f"s2-global-M8-K2-grid-N{N}")
+            == f"R/renders/cornell-box/seed1/learners/s2-global-M8-grid-N{N}/K2")
+    assert plan.job_folder("R", "cornell-box", 1, "s2-none") == "R/renders/cornell-box/seed1/s2-none"
+    # the default budget's Newton at the learners' N is the film study's too, at the budget's film
+    plan = catalogue.plan(config_for("default"))
+    N = CONFIG["budgets"]["default"]["learner_comparison"]["spp"]
+    assert plan.job_folder("R", "statue", 1, f"s2-global-M128-K8-N{N}") == f"R/renders/statue/seed1/s2-global-M128-N{N}"
+    assert f"s2-global-M128-grid-N{N}" in plan.batches["statue", 1, "learners"]
     for config in (config_for("smoke"), config_for("default")):
         plan = catalogue.plan(config)
         for (scene, seed, group), series in plan.batches.items():
