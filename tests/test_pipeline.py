@@ -417,13 +417,25 @@ def test_spp_change_reruns_the_renders(smoke, tmp_path):
 
 
 @pytest.mark.slow
-def test_failed_render_leaves_no_output(smoke):
-    target = "results/smoke/renders/cornell-box/seed1/s2-global-M64"  # M*K = 128 > N: the CLI refuses
-    proc = snakemake(smoke, target, "--cores", "2", "--config", "budget=smoke", check=False)
-    assert proc.returncode != 0
-    assert not (smoke / target).exists()
-    assert "Nothing to be done" in snakemake(smoke, "-n", "figures", "--config",
-                                             "budget=smoke").stdout
+def test_failed_render_leaves_no_output(tmp_path):
+    """A scene that Mitsuba cannot load: the render job and the batch job fail, and neither
+    leaves its folder (nor a part of it) behind."""
+    wd = _copy_workflow(tmp_path / "wf")
+    (wd / "scenes").unlink()
+    broken = wd / "scenes/broken/scene.xml"
+    broken.parent.mkdir(parents=True)
+    broken.write_text((ROOT / "scenes/cornell-box/scene.xml").read_text().replace(
+        '<film type="hdrfilm">', '<film type="no-such-film">'))
+    path = tmp_path / "broken.yaml"
+    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["broken"], "convergence_scene": "broken",
+                                    "scene_settings": {"broken": {"curves": "fig02"}}}))
+    for target in ("results/smoke/renders/broken/seed1/s2-none", "results/smoke/renders/broken/seed1/learners"):
+        proc = snakemake(wd, target, "--cores", "2", "--configfile", str(path), check=False)
+        assert proc.returncode != 0 and "no-such-film" in (wd / "logs" / target.replace("results/", "", 1)).with_suffix(
+            ".log").read_text()
+        parent = (wd / target).parent
+        assert not (wd / target).exists()
+        assert not parent.exists() or not any(p.name.startswith(".") for p in parent.iterdir())
 
 
 @pytest.mark.slow
