@@ -133,6 +133,7 @@ SUMMARY_COLUMNS = (
     *CONFIGURATION,
     Column(Row.REFERENCE, "reference", lambda v: "yes" if v else ""),
     Column(Row.SEEDS, "seeds"),
+    Column(Row.TIMED, "timed", lambda v: "yes" if v else NOT_TIMED),
     *MEASURED,
     Column(Row.Z_MAX, "largest |z|", _number("+.2f")),
     Column(Row.VALID, "agrees", _yes),
