@@ -90,16 +90,17 @@ def test_cli_writes_every_output(tmp_path):
     history = np.load(out / "weights_history.npz")
     assert history["weights"].shape == (3, 8, 12, 2)
     stats = json.loads((out / "stats.json").read_text())
-    for key in ("variance", "variance_image", "efficiency_image", "efficiency_image_per_sample",
-                "time_s", "time_learn_s", "time_render_s", "efficiency", "efficiency_per_sample",
+    for key in ("variance", "variance_image", "efficiency_image_job_clock", "efficiency_image_per_sample",
+                "job_wall_clock_s", "time_learn_s", "time_render_s", "efficiency_job_clock", "efficiency_per_sample",
+                "rays_per_sample", "rays_per_sample_by_type", "film_resolution", "stride",
                 "spp", "learn_spp", "iterations", "learning", "strategies", "alpha0", "max_depth", "resolution",
                 "samples_per_second", "invalid_samples", "variant", "seed", "mitsuba", "drjit"):
         assert key in stats, key
     assert stats["resolution"] == [12, 8] and stats["spp"] == 32 and stats["variant"] == "llvm_ad_rgb"
     assert stats["pixel_jitter"] is True
-    assert stats["efficiency"] == pytest.approx(1 / (stats["variance"] * stats["time_s"]))
+    assert stats["efficiency_job_clock"] == pytest.approx(1 / (stats["variance"] * stats["job_wall_clock_s"]))
     assert stats["efficiency_per_sample"] == pytest.approx(1 / (stats["variance"] * 32))
-    assert stats["efficiency_image"] == pytest.approx(1 / (stats["variance_image"] * stats["time_s"]))
+    assert stats["efficiency_image_job_clock"] == pytest.approx(1 / (stats["variance_image"] * stats["job_wall_clock_s"]))
     assert stats["efficiency_image_per_sample"] == pytest.approx(1 / (stats["variance_image"] * 32))
     assert not [n for n in os.listdir(tmp_path) if "partial" in n]
 

@@ -64,8 +64,9 @@ def test_eq2_variance_matches_pixel_centre_renders_on_the_cornell_box():
 
 def test_image_variance_is_that_of_independent_jittered_samples():
     """V_image from pairs estimates Var(F) of one jittered sample: per pixel it agrees with
-    the plain sample variance of a pass of independent samples (no pairs), within the
-    standard error of the mean over pixels of their ratio."""
+    the plain sample variance of a pass of independent samples (no pairs): their per-pixel
+    differences average to 0 within the standard error of that mean (a mean of per-pixel
+    ratios would not: the ratio of two noisy estimates is biased upwards)."""
     scene = load_cornell(16)
     config = render.Configuration(spp=4096, seed=4)
     integrator = render.make_integrator(config)
@@ -74,9 +75,11 @@ def test_image_variance_is_that_of_independent_jittered_samples():
     plain = (single["yy"] - single["y"] ** 2 / 4096) / 4095
     paired = render.run(scene, config, progress=False, integrator=integrator)
     lit = plain > 0
-    ratio = paired.variance_image.ravel()[lit] / plain[lit]
-    se = ratio.std(ddof=1) / np.sqrt(ratio.size)
-    assert abs(ratio.mean() - 1) < Z * se, f"V_image / independent-sample variance = {ratio.mean():.3f} ± {se:.3f}"
+    difference = paired.variance_image.ravel()[lit] - plain[lit]
+    se = difference.std(ddof=1) / np.sqrt(difference.size)
+    assert abs(difference.mean()) < Z * se, \
+        f"V_image − independent-sample variance = {difference.mean():.4f} ± {se:.4f} (of {plain.mean():.4f})"
+    assert Z * se < 0.1 * plain[lit].mean(), "the comparison resolves 10 % of the variance"
     # and it is not eq. 2's: here the footprint term is a large part of it
     assert paired.stats["variance"] < 0.7 * paired.stats["variance_image"]
 

@@ -20,9 +20,9 @@ def make_render(path, luminance, variance, spp, time_s, learning="none"):
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
-             Stat.EFFICIENCY: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
-             Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
+    stats = {Stat.V: V, Stat.V_IMAGE: V, Stat.JOB_CLOCK: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
+             Stat.EFFICIENCY_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
+             Stat.EFFICIENCY_IMAGE_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
              Stat.LEARNING: learning, Stat.M: 0, Stat.K: 0, Stat.STRATEGIES: ["light", "brdf"],
              Stat.ALPHA0: 0.5, Stat.SEED: 1}
     rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()

@@ -76,21 +76,26 @@ def weight_list(text: str) -> tuple[float, ...]:
 
 
 VARIANCES = ("Two variances of one sample's luminance are measured, as two samples share each camera ray: "
-             "eq. 2's V at a fixed primary hit (stats.json `variance`, `efficiency`, "
-             "`efficiency_per_sample`; variance.exr channel Y), which the weights change and the "
+             "eq. 2's V at a fixed primary hit (stats.json `variance`, `efficiency_per_sample`, "
+             "`efficiency_job_clock`; variance.exr channel Y), which the weights change and the "
              "supplemental reports, and the jittered image's, which adds the spread over the pixel's "
-             "footprint (`variance_image`, `efficiency_image`, `efficiency_image_per_sample`; channel image).")
+             "footprint (`variance_image`, `efficiency_image_per_sample`, `efficiency_image_job_clock`; "
+             "channel image).")
 
 # Library parameters (render.ConfigError.parameter) -> the options that set them
 OPTIONS = {"strategies": "--strategies", "learning": "--learning", "iterations": "--iterations",
            "learn_spp": "--learn-spp", "spp": "--spp", "max_depth": "--max-depth", "learner": "--learner",
-           "objective": "--objective"}
+           "objective": "--objective", "stride": "--stride"}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", help="Mitsuba scene file (XML)")
     p.add_argument("--out", required=True, help="output folder (created; files appear whole or not at all)")
     p.add_argument("--resolution", type=resolution, help="R or WxH: overrides the film size ($resx, $resy)")
+    p.add_argument("--stride", type=positive_int, default=defaults.STRIDE,
+                   help="S: render and measure only the lattice of the film's pixels at offset (S/2, S/2) of each "
+                        "SxS block, each sampled over its own film pixel; every output is (W/S)x(H/S); S must "
+                        f"divide the film's width and height (default {defaults.STRIDE}: every pixel)")
     p.add_argument("--max-depth", type=int, default=6,
                    help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite (default 6)")
     p.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default 0)")
@@ -156,7 +161,8 @@ def _configuration(args):
     return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
                          learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
                          seed=args.seed, learning_in_image=not args.exclude_learning_samples,
-                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective)
+                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective,
+                         stride=args.stride)
 
 
 def _option(args, parameter: str) -> str:
@@ -195,7 +201,7 @@ def _main(argv) -> None:
         if config is not None:
             results = run_series(scene, config, args.iterations)
         else:
-            results = [groundtruth(scene, args.spp, args.max_depth, args.seed)]
+            results = [groundtruth(scene, args.spp, args.max_depth, args.seed, stride=args.stride)]
     except ConfigError as e:
         raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
     except SceneLoadError as e:

@@ -7,7 +7,9 @@ from __future__ import annotations
 
 MAX_DEPTH = 6            # Mitsuba's meaning: 1 emitters seen directly, 2 direct lighting, -1 infinite
 RR_DEPTH = 5             # depth from which Russian roulette may end paths
-MAX_WAVEFRONT = 1 << 21  # most samples in one pass, so that memory does not grow with spp
+MAX_WAVEFRONT = 1 << 24  # most samples in one pass (a kernel launch, between progress reports)
+MAX_LANES = 1 << 18      # most lanes of one pass, each looping over its samples: its memory
+STRIDE = 1               # the lattice of the film that is rendered: every S-th pixel each way
 PAIR = 2                 # primary-hit samples per camera ray (eq. 2's V from their spread)
 MIN_SPP = 2 * PAIR       # a phase of two pairs: the image's variance needs one
 W_MIN = 0.1              # every weight stays in [0.1, 1 − 0.1·(S−1)]: the supplemental's clamp
@@ -33,3 +35,11 @@ def check_weights(weights: tuple[float, ...]) -> None:
         raise ValueError(f"weights must sum to 1, got {sum(weights):g}")
     if min(weights) < W_MIN - 1e-9:
         raise ValueError(f"each weight must be at least {W_MIN} (so at most {1 - W_MIN * (len(weights) - 1):g})")
+
+
+def check_stride(stride: int, film_size: tuple[int, int] | None = None) -> None:
+    """ValueError unless ``stride`` is a positive integer dividing the film's width and height."""
+    if not isinstance(stride, int) or stride < 1:
+        raise ValueError(f"must be a positive integer, got {stride!r}")
+    if film_size is not None and (film_size[0] % stride or film_size[1] % stride):
+        raise ValueError(f"must divide the film's width and height ({film_size[0]}x{film_size[1]}), got {stride}")

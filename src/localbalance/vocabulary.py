@@ -27,19 +27,36 @@ def reference_weights(strategies: int) -> tuple[float, ...]:
     return (0.5, 0.5) if strategies == 2 else (1 / 3,) * 3
 
 
+# The rays a sample traces, by type, in the order of stats.json's rays_per_sample_by_type:
+# the camera ray (one per pair of samples), the ray into the scene of the emitters alone
+# that gives p_L for every direction, the shadow rays of next-event estimation, and the
+# closest-hit rays (x → z, then the path's BSDF samples).
+RAY_TYPES = ("camera", "emitter_scene", "shadow", "closest_hit")
+
+
 class Stat:
     """The keys of stats.json that the measurements read (method.run writes them)."""
 
     V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
     V_IMAGE = "variance_image"          # the jittered image's per-sample V
     V_RENDER = "variance_render"        # eq. 2's V of the final render alone: the learned weights'
-    T = "time_s"                        # learning + rendering, s (compilation apart)
+    JOB_CLOCK = "job_wall_clock_s"      # the job's own clock: learning + rendering, s (compilation apart)
+    T_LEARN = "time_learn_s"            # of which learning
+    T_LEARN_ITERATIONS = "time_learn_iterations_s"   # [s] of each learning iteration, pass and step
+    T_RENDER = "time_render_s"          # of which the final render
+    T_COMPILE = "time_compile_s"        # the warm-up that compiles every kernel, apart
     N = "spp"                           # total samples per pixel, learning included
     N_IMAGE = "spp_image"               # samples per pixel averaged into the image
-    EFFICIENCY = "efficiency"           # 1/(V·T)
+    EFFICIENCY_JOB_CLOCK = "efficiency_job_clock"                # 1/(V·T), T the job's own clock
     EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
-    EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
+    EFFICIENCY_IMAGE_JOB_CLOCK = "efficiency_image_job_clock"    # 1/(V_image·T), T the job's own clock
     EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
+    RAYS_PER_SAMPLE = "rays_per_sample"                  # all of the run's samples, learning included
+    RAYS_PER_SAMPLE_BY_TYPE = "rays_per_sample_by_type"  # {RAY_TYPES[i]: rays per sample}
+    RESOLUTION = "resolution"           # [W, H] of the outputs: the lattice
+    FILM_RESOLUTION = "film_resolution" # [W, H] of the film the lattice is taken from
+    STRIDE = "stride"                   # the lattice's stride S: outputs are (W/S)×(H/S)
+    RECONSTRUCTION_FILTER = "reconstruction_filter"   # the film's; the estimates are box-filter means
     STRATEGIES = "strategies"           # their names, in the order of the weights
     LEARNING = "learning"               # one of MODES
     M = "learn_spp"

@@ -72,7 +72,10 @@ def load_scene(path: str, size: tuple[int, int] | None):
         if size:
             _resize_films(state, size)
         scene = mi.parser.instantiate(config, state)
-    except Exception as e:  # Mitsuba raises RuntimeError, its message often on several lines
+    except RuntimeError as e:
+        # What Mitsuba raises for a file it cannot load (its C++ exceptions reach Python as
+        # RuntimeError, the message often on several lines); anything else is a bug of
+        # ours and keeps its traceback.
         message = " ".join(line.strip() for line in str(e).splitlines() if line.strip()) or type(e).__name__
         raise SceneLoadError(f"scene: cannot load {path!r}: {message}") from None
     finally:

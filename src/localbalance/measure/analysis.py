@@ -20,9 +20,9 @@ from .metrics import luminance, standard_error_of_mean, variance_of_mean
 
 # ε_rel columns -> the stats key of their ε: eq. 2's V or the image's, timed or per sample
 EFFICIENCIES = {
-    "epsilon_rel": Stat.EFFICIENCY,
+    "epsilon_rel": Stat.EFFICIENCY_JOB_CLOCK,
     "epsilon_rel_per_sample": Stat.EFFICIENCY_PER_SAMPLE,
-    "epsilon_rel_image": Stat.EFFICIENCY_IMAGE,
+    "epsilon_rel_image": Stat.EFFICIENCY_IMAGE_JOB_CLOCK,
     "epsilon_rel_image_per_sample": Stat.EFFICIENCY_IMAGE_PER_SAMPLE,
 }
 
@@ -64,8 +64,8 @@ def efficiency_map(render: Render, reference: Render, image: bool = False) -> np
     def variance(r):
         return r.variance_image if image else r.variance
 
-    num = variance(reference) * float(reference.stats[Stat.T])
-    den = variance(render) * float(render.stats[Stat.T])
+    num = variance(reference) * float(reference.stats[Stat.JOB_CLOCK])
+    den = variance(render) * float(render.stats[Stat.JOB_CLOCK])
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = num / den
     ratio[(num <= 0) | (den <= 0) | ~np.isfinite(ratio)] = np.nan
@@ -102,8 +102,8 @@ def measure(render: Render, reference: Render, groundtruth: Render, false_alarm_
         "spp": render.spp,
         "V": float(s[Stat.V]),
         "V_image": float(s[Stat.V_IMAGE]),
-        "T": float(s[Stat.T]),
-        "epsilon": float(s[Stat.EFFICIENCY]),
+        "T": float(s[Stat.JOB_CLOCK]),
+        "epsilon": float(s[Stat.EFFICIENCY_JOB_CLOCK]),
         **{column: relative_efficiency(render, reference, column) for column in EFFICIENCIES},
         "epsilon_rel_weights": weights_efficiency(render, reference),
         "z": z,

@@ -5,8 +5,8 @@ weights (light, BRDF, and optionally uniform hemisphere), divides by the *mixtur
 density, and estimates the incident radiance along the chosen direction by continuing
 the path with Mitsuba's usual next-event estimation + BSDF sampling (balance heuristic).
 Per pass it returns per-pixel sums (passes.py): RGB, luminance and its square, the
-spread within pairs of samples sharing a camera ray, and the sums from which
-learning.py takes Newton steps on the variance.
+spread within pairs of samples sharing a camera ray, the rays traced by type, and the
+sums from which the learners take their steps.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import mitsuba as mi
 import numpy as np
 from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
 
-from ..defaults import MAX_WAVEFRONT, PAIR
+from ..defaults import MAX_LANES, MAX_WAVEFRONT, PAIR
 from ..learning.sums import LearningSample, sample_terms
 from ..vocabulary import MODES, STRATEGIES, reference_weights
 from .passes import accumulate, sample_pixels
@@ -47,7 +47,11 @@ class LocalBalanceIntegrator(ADIntegrator):
          strategies use 1/3 each. Per-pixel weights come from ``set_weights``. (Default: 0.5)
      * - max_wavefront
        - |int|
-       - Most samples in one pass, so that memory does not grow with spp. (Default: 2^21)
+       - Most samples in one pass (a kernel launch, between two progress reports). (Default: 2^24)
+     * - max_lanes
+       - |int|
+       - Most lanes of one pass, each looping over its share of a pixel's samples: the
+         pass's memory, which does not grow with spp. (Default: 2^18)
      * - next_event
        - |bool|
        - Deeper vertices sample the emitters too (next-event estimation, combined with
@@ -65,11 +69,13 @@ class LocalBalanceIntegrator(ADIntegrator):
             raise ValueError(f"strategies: must be 2 or 3, got {count}")
         self.strategies = STRATEGIES[count]
         self.max_wavefront = props.get("max_wavefront", MAX_WAVEFRONT)
+        self.max_lanes = props.get("max_lanes", MAX_LANES)
         self.next_event = props.get("next_event", True)
         alpha = props.get("alpha", 0.5)
         self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
         self.weights: np.ndarray | None = None
-        self._emitter_scenes: dict[int, mi.Scene] = {}
+        self._emitter_scene: tuple[mi.Scene, mi.Scene] | None = None   # (scene, its emitters' scene)
+        self._channels: dict[frozenset, dict[str, int]] = {}
 
     # ---------------------------------------------------------------- weights
 
@@ -106,33 +112,49 @@ class LocalBalanceIntegrator(ADIntegrator):
 
     def sample_pass(self, scene: mi.Scene, sensor: mi.Sensor, weights: np.ndarray,
                     seed: int, spp: int, learning: str = "none", group: int = 2,
-                    jitter: bool = True, sums=frozenset()) -> dict[str, np.ndarray]:
-        """Render ``spp`` samples per pixel with fixed per-pixel ``weights``: per-pixel sums.
+                    jitter: bool = True, sums=frozenset(), stride: int = 1) -> dict[str, np.ndarray]:
+        """Render ``spp`` samples per lattice pixel with fixed per-pixel ``weights``: per-pixel sums.
 
-        See ``passes.sample_pixels`` (``group``, ``jitter``); for ``learning`` =
+        See ``passes.sample_pixels`` (``group``, ``jitter``, ``stride``); for ``learning`` =
         direct/global the sums of ``learning.sample_terms`` over that mode's integrand
         are added: the Newton sums, and the further groups of ``sums`` that a learner
         asks for (learning.SUM_GROUPS).
         """
         if learning not in MODES:
             raise ValueError(f"learning: must be one of {', '.join(MODES)}, got {learning!r}")
+        groups = frozenset(sums)
+        weights = [mi.Float(weights[:, i]) for i in range(weights.shape[1])]
 
-        def estimate(sampler, ray, pixel):
-            w = [dr.gather(mi.Float, mi.Float(weights[:, i]), pixel) for i in range(weights.shape[1])]
-            L, sample = self._sample_paths(scene, sampler, ray, w, learning)
-            return L, (sample_terms(sample, sums) if learning != "none" else {})
+        def estimate(sampler, ray, pixel, hit):
+            w = [dr.gather(mi.Float, w_s, pixel) for w_s in weights]
+            L, sample, rays = self._sample_paths(scene, sampler, ray, hit, w, learning)
+            return L, (sample_terms(sample, groups) if learning != "none" else {}), rays
 
-        return sample_pixels(scene, sensor, seed, spp, estimate, group, jitter)
+        channels = self.channels(groups) if learning != "none" else {}
+        return sample_pixels(scene, sensor, seed, spp, estimate, channels, group, jitter, stride, self.max_lanes)
 
-    def _sample_paths(self, scene, sampler, ray, w, learning):
-        """Per sample: the RGB estimate and what it tells the learners (a LearningSample)."""
+    def channels(self, groups: frozenset) -> dict[str, int]:
+        """The learning terms' names and channel counts for the sum ``groups``: those that
+        ``sample_terms`` gives, found once on a one-lane sample."""
+        if groups not in self._channels:
+            S = len(self.strategies)
+            zero, no = mi.Float(0.0), mi.Bool(False)
+            sample = LearningSample(F2=zero, Y=zero, r=(zero,) * (S - 1), p_s=(zero,) * S, p=zero, delta=no,
+                                    pick=mi.UInt32(0), rays=zero, normal=mi.Vector3f(0.0), material=zero,
+                                    depth=zero, lit=no)
+            self._channels[groups] = {k: len(v) for k, v in sample_terms(sample, groups).items()}
+        return self._channels[groups]
+
+    def _sample_paths(self, scene, sampler, ray, hit, w, learning):
+        """Per sample: the RGB estimate, what it tells the learners (a LearningSample) and
+        the rays it traced by type (beyond the camera ray, whose primary ``hit`` it is given)."""
         ctx = mi.BSDFContext()
         three = len(self.strategies) == 3
         w_L, w_B = w[0], w[1]
         w_U = w[2] if three else mi.Float(0.0)
 
         # ----------------------- Primary hit x and its emission
-        si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=True)
+        si = hit.compute_surface_interaction(ray, mi.RayFlags.All)
         Le_x = si.emitter(scene).eval(si) if self.max_depth >= 1 else mi.Spectrum(0.0)
         active = si.is_valid() & (self.max_depth >= 2)
         bsdf = si.bsdf(ray)
@@ -160,6 +182,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         # ----------------------- Densities: one function per strategy, for every ω
         f, p_B = bsdf.eval_pdf(ctx, si, ω_local, active)     # f includes the cosine
         p_L, produced_L = self._light_density(scene, si, ω, ds_L, pick_L, active)
+        traced_E = mi.Bool(active)   # a copy: `active &=` below changes it in place
         p_U = dr.select(ω_local.z * si.wi.z > 0, dr.inv_two_pi, 0.0) if three else mi.Float(0.0)
         p = w_B * p_B + w_L * p_L + w_U * p_U
 
@@ -177,7 +200,9 @@ class LocalBalanceIntegrator(ADIntegrator):
         ray_x = si.spawn_ray(ω)
         si_z = scene.ray_intersect(ray_x, active)
         Le_z = dr.select(active, si_z.emitter(scene).eval(si_z, active), 0.0)
-        L_z, rays_z = self._reflected(scene, sampler, si_z, active)
+        L_z, shadow, closest = self._reflected(scene, sampler, si_z, active)
+        rays = {"emitter_scene": dr.select(traced_E, 1.0, 0.0), "shadow": shadow,
+                "closest_hit": dr.select(active, 1.0, 0.0) + closest}
 
         F_direct = β * Le_z
         F_global = F_direct + β * L_z
@@ -197,13 +222,12 @@ class LocalBalanceIntegrator(ADIntegrator):
             F2=dr.square(Y_learn), Y=Y_learn, r=r,
             p_s=(p_L, p_B, p_U) if three else (p_L, p_B), p=p, delta=delta,
             pick=dr.select(pick_B, mi.UInt32(1), dr.select(pick_L, mi.UInt32(0), mi.UInt32(2))),
-            # camera ray (shared by a pair), the emitter-scene ray of p_L, x → z, then the path
-            rays=1.0 / PAIR + dr.select(valid, 1.0, 0.0) + dr.select(active, 1.0, 0.0) + rays_z,
+            rays=1.0 / PAIR + sum(rays.values()),   # the camera ray, shared by a pair, and the rest
             normal=dr.select(valid, si.sh_frame.n * facing, 0.0),
             material=mi.Float(dr.reinterpret_array(mi.UInt32, bsdf)),   # the BSDF's registry id
             depth=dr.select(valid, si.t, 0.0),
             lit=pick_L & active & dr.any(Le_z > 0.0))
-        return Le_x + F_global, sample
+        return Le_x + F_global, sample, rays
 
     def _light_density(self, scene, si, ω, ds_L, pick_L, active):
         """p_L(ω) for every ω, blocked or not, and whether the light sample ``ds_L`` succeeded.
@@ -232,18 +256,20 @@ class LocalBalanceIntegrator(ADIntegrator):
         return p_L, produced & pick_L
 
     def emitter_scene(self, scene: mi.Scene) -> mi.Scene:
-        """A scene of the shapes of ``scene``'s area emitters alone (built once per scene)."""
-        key = id(scene)
-        if key not in self._emitter_scenes:
+        """A scene of the shapes of ``scene``'s area emitters alone, built once for the last
+        scene seen. The entry keeps its scene and is matched by identity (``is``): an id
+        alone is reused by another scene once the first is collected."""
+        if self._emitter_scene is None or self._emitter_scene[0] is not scene:
             shapes = {f"emitter_{i}": shape for i, shape in enumerate(scene.shapes())
                       if shape.is_emitter()}
-            self._emitter_scenes[key] = mi.load_dict({"type": "scene", **shapes})
-        return self._emitter_scenes[key]
+            self._emitter_scene = (scene, mi.load_dict({"type": "scene", **shapes}))
+        return self._emitter_scene[1]
 
     @dr.syntax
     def _reflected(self, scene, sampler, si, active):
         """Radiance leaving ``si`` (the vertex after x) towards x, without its emission,
-        and the number of rays traced for it.
+        and the rays traced for it: shadow rays (next-event visibility) and closest-hit
+        rays (BSDF samples).
 
         Mitsuba's path tracer from vertex 2 on: next-event estimation and BSDF sampling,
         combined by the balance heuristic (BSDF sampling alone without ``next_event``),
@@ -252,7 +278,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         ctx = mi.BSDFContext()
         L = mi.Spectrum(0.0)
         β = mi.Spectrum(1.0)
-        rays = mi.Float(0.0)
+        shadow, closest = mi.Float(0.0), mi.Float(0.0)
         depth = mi.UInt32(1)
         active = mi.Bool(active)
 
@@ -263,6 +289,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             # ------------------- Emitter sampling
             active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth) & self.next_event
             ds, em_weight = scene.sample_emitter_direction(si, sampler.next_2d(), True, active_em)
+            shadow += dr.select(active_em, 1.0, 0.0)   # its visibility test, traced for every active lane
             active_em &= ds.pdf != 0.0
             f_em, p_B_em = bsdf.eval_pdf(ctx, si, si.to_local(ds.d), active_em)
             mis_em = dr.select(ds.delta, 1.0, mis_weight(ds.pdf, p_B_em))
@@ -277,7 +304,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             mis_bs = dr.select(bs_delta | (not self.next_event), 1.0, mis_weight(bs.pdf, p_L_next))
             β *= bs_weight
             L += dr.select(active_next, β * mis_bs * ds.emitter.eval(si_next, active_next), 0.0)
-            rays += dr.select(active_em, 1.0, 0.0) + dr.select(active_next, 1.0, 0.0)
+            closest += dr.select(active_next, 1.0, 0.0)
 
             # ------------------- Russian roulette
             si = si_next
@@ -288,7 +315,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             rr_continue = sampler.next_1d() < rr_prob
             β[rr_active] *= dr.rcp(rr_prob)
             active = active_next & (~rr_active | rr_continue) & (β_max != 0.0)
-        return L, rays
+        return L, shadow, closest
 
 
 mi.register_integrator("localbalance", lambda props: LocalBalanceIntegrator(props))

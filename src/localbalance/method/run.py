@@ -4,11 +4,17 @@ The total budget N includes the K·M learning samples; each learning iteration i
 of M samples with that iteration's weights, the final render a phase of N − K·M samples
 with the learned ones. Every phase is unbiased, so by default all are averaged into the
 image and their variances are pooled by sample count.
+
+With a stride S, only the lattice of the film's pixels is rendered and measured (in each
+S×S block the pixel at offset (⌊S/2⌋, ⌊S/2⌋), sampled over its own film pixel), and
+every output is (W/S)×(H/S): the lattice is a systematic sample of the film's pixels, one
+per block, so its mean V estimates the film's.
 """
 
 from __future__ import annotations
 
 import contextlib
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -18,13 +24,13 @@ import mitsuba as mi
 import numpy as np
 
 from .. import defaults
-from ..defaults import MAX_DEPTH, MAX_WAVEFRONT, PAIR
+from ..defaults import MAX_DEPTH, MAX_LANES, MAX_WAVEFRONT, PAIR, STRIDE
 from ..files.outputs import Result
 from ..learning import learners
 from ..measure import metrics
-from ..vocabulary import MODES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, Stat, reference_weights
+from ..vocabulary import MODES, PAPER_LEARNER, PAPER_OBJECTIVE, RAY_TYPES, STRATEGIES, Stat, reference_weights
 from . import integrator as integrator_module   # its class: looked up per call (a variant switch rebinds it)
-from .passes import accumulate, sample_pixels
+from .passes import accumulate, lattice_size, sample_pixels
 from .progress import Progress
 
 
@@ -44,12 +50,22 @@ def check_spp(spp: int) -> None:
         raise ConfigError("spp", str(e)) from None
 
 
+def check_stride(stride: int, film: tuple[int, int] | None = None) -> None:
+    """Raise ConfigError unless ``stride`` is allowed on a film of size ``film`` (defaults.check_stride)."""
+    try:
+        defaults.check_stride(stride, film)
+    except ValueError as e:
+        raise ConfigError("stride", str(e)) from None
+
+
 @dataclass(frozen=True)
 class Configuration:
     """What one render does; ``weights0`` in the order of vocabulary.STRATEGIES.
 
     ``pixel_jitter=False`` traces every camera sample through its pixel's centre (an
     aliased image whose variance is eq. 2's at the centre; for tests and experiments).
+    ``stride`` S renders the lattice of every S-th film pixel each way (it must divide the
+    film's width and height).
     """
 
     strategies: int = 2
@@ -63,6 +79,7 @@ class Configuration:
     learning_in_image: bool = True
     max_wavefront: int = MAX_WAVEFRONT
     pixel_jitter: bool = True
+    stride: int = STRIDE
     learner: str = PAPER_LEARNER
     objective: str = PAPER_OBJECTIVE
 
@@ -87,6 +104,7 @@ class Configuration:
         if bad:
             raise ConfigError(*bad)
         check_spp(self.spp)
+        check_stride(self.stride)
         if self.iterations < 0:
             raise ConfigError("iterations", f"must be a non-negative integer, got {self.iterations}")
         if self.learn_spp < 0 or self.learn_spp % PAIR:
@@ -112,18 +130,30 @@ class Configuration:
 
 
 def film_size(scene: mi.Scene) -> tuple[int, int]:
-    """(width, height) of the scene's first sensor."""
+    """(width, height) of the scene's first sensor's film."""
     w, h = scene.sensors()[0].film().crop_size()
     return int(w), int(h)
 
 
+def reconstruction_filter(scene: mi.Scene) -> str:
+    """The name of the film's reconstruction filter; a line on stderr unless it is a box:
+    the per-pixel estimates are box-filter means whatever the film says."""
+    rfilter = scene.sensors()[0].film().rfilter()
+    name = rfilter.class_name()
+    if not rfilter.is_box_filter():
+        print(f"localbalance: warning: the film's reconstruction filter {name} is ignored: "
+              "every pixel is the plain (box-filter) mean of its samples", file=sys.stderr)
+    return name
+
+
 def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple[int, int],
             strategies: tuple[str, ...] = (), weights=None, history=None, rendered: bool = True,
-            **stats) -> Result:
-    """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (method.md §3);
-    ``stats`` are added to the measurements (``strategies`` as their names). ``rendered``:
-    the last phase is a render with the final weights, whose own V is measured apart (the
-    weights without the learning samples)."""
+            rays: np.ndarray | None = None, **stats) -> Result:
+    """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (method.md §3),
+    on an output of ``size`` (W, H); ``stats`` are added to the measurements (``strategies``
+    as their names). ``rendered``: the last phase is a render with the final weights, whose
+    own V is measured apart (the weights without the learning samples). ``rays`` (P,
+    len(RAY_TYPES)): the rays the run's N samples per pixel traced, by type."""
     width, height = size
     N_image = sum(counts)
     image = sum(p["rgb"] for p in phases) / N_image
@@ -131,13 +161,18 @@ def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple
     V, V_img = float(V_eq2.mean()), float(V_image.mean())
     V_render = (float(metrics.variances(phases[-1:], counts[-1:])[0].mean())
                 if rendered and counts and counts[-1] >= 4 else None)
+    if rays is not None:
+        per_type = rays.mean(axis=0) / N
+        stats = {Stat.RAYS_PER_SAMPLE: float(per_type.sum()),
+                 Stat.RAYS_PER_SAMPLE_BY_TYPE: dict(zip(RAY_TYPES, map(float, per_type))), **stats}
     stats = {
         Stat.V: V, Stat.V_IMAGE: V_img, Stat.V_RENDER: V_render,
-        Stat.T: T, Stat.N: N, Stat.N_IMAGE: N_image,
-        Stat.EFFICIENCY: metrics.efficiency(V, T), Stat.EFFICIENCY_PER_SAMPLE: metrics.efficiency(V, N),
-        Stat.EFFICIENCY_IMAGE: metrics.efficiency(V_img, T),
+        Stat.JOB_CLOCK: T, Stat.N: N, Stat.N_IMAGE: N_image,
+        Stat.EFFICIENCY_JOB_CLOCK: metrics.efficiency(V, T),
+        Stat.EFFICIENCY_PER_SAMPLE: metrics.efficiency(V, N),
+        Stat.EFFICIENCY_IMAGE_JOB_CLOCK: metrics.efficiency(V_img, T),
         Stat.EFFICIENCY_IMAGE_PER_SAMPLE: metrics.efficiency(V_img, N),
-        "resolution": [width, height], "samples_per_camera_ray": PAIR,
+        Stat.RESOLUTION: [width, height], "samples_per_camera_ray": PAIR,
         "samples_per_second": N * V_eq2.size / T if T > 0 else None,
         "mean_luminance": float(metrics.luminance(image).mean()),
         "standard_error": metrics.standard_error_of_mean(
@@ -152,6 +187,15 @@ def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple
                   history=np.zeros((0, height, width, 0)) if history is None
                   else np.stack(history).reshape(len(history), height, width, S),
                   strategies=strategies, stats=stats)
+
+
+def lattice(scene: mi.Scene, stride: int) -> tuple[tuple[int, int], tuple[int, int], dict]:
+    """The film's size, the lattice's, and the stats that describe them (ConfigError for a
+    stride that does not divide the film)."""
+    film = film_size(scene)
+    check_stride(stride, film)
+    return film, lattice_size(film, stride), {Stat.FILM_RESOLUTION: list(film), Stat.STRIDE: stride,
+                                              Stat.RECONSTRUCTION_FILTER: reconstruction_filter(scene)}
 
 
 def make_integrator(config: Configuration, cls=None, **parameters):
@@ -180,7 +224,8 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
 
     The result for K is the one ``run`` gives with ``iterations=K`` and the same seed,
     bit for bit: learning iterations and final renders keep their own seeds. Its T is
-    the learning time up to iteration K plus its own render time.
+    the learning time up to iteration K (each iteration's in T_LEARN_ITERATIONS) plus its
+    own render time.
     """
     ks = sorted(set(iterations))
     if config.learning == "none" and ks != [0]:
@@ -190,9 +235,9 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
         if not config.learning_in_image and config.spp - k * config.learn_spp < 4:
             raise ConfigError("spp", "fewer than 4 samples per pixel are left for the image; keep the "
                                      "learning samples in it or raise spp above iterations x learn_spp")
+    _, (width, height), lattice_stats = lattice(scene, config.stride)
     integrator = integrator or make_integrator(config)
     sensor = scene.sensors()[0]
-    width, height = film_size(scene)
     P = width * height
     M = config.learn_spp
 
@@ -201,7 +246,8 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
     def passes(mode, weights):
         groups = learner.groups if mode != "none" else frozenset()
         return lambda seed, spp: integrator.sample_pass(scene, sensor, weights, seed, spp, mode,
-                                                         jitter=config.pixel_jitter, sums=groups)
+                                                         jitter=config.pixel_jitter, sums=groups,
+                                                         stride=config.stride)
 
     weights = np.tile(np.asarray(config.initial_weights, np.float32), (P, 1))
 
@@ -212,7 +258,8 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
     time_compile = time.perf_counter() - t0
 
     history, learned, counts_learned = [weights], [], []
-    time_learn, results = 0.0, []
+    rays_learned = np.zeros((P, len(RAY_TYPES)))
+    time_learn, time_iterations, results = 0.0, [], []
     total = (ks[-1] * M + sum(config.spp - k * M for k in ks)) * P
     with Progress(total) if progress else contextlib.nullcontext() as meter:
         for k in range(ks[-1] + 1):
@@ -222,19 +269,22 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                 N_render = config.spp - k * M
                 phases = list(learned) if config.learning_in_image else []
                 counts = list(counts_learned) if config.learning_in_image else []
+                rays = rays_learned
                 if N_render > 0:
                     phases.append(accumulate(passes("none", weights), N_render, P, config.max_wavefront,
                                              config.seed, phase=0, progress=meter))
                     counts.append(N_render)
+                    rays = rays + phases[-1]["rays_by_type"]
                 dr.sync_thread()
                 time_render = time.perf_counter() - t0
                 results.append(measure(
                     phases, counts, config.spp, time_learn + time_render, (width, height),
-                    STRATEGIES[config.strategies], weights, history, N_render > 0,
+                    STRATEGIES[config.strategies], weights, history, N_render > 0, rays,
                     **{Stat.M: M, Stat.K: k, Stat.LEARNING: config.learning, Stat.SEED: config.seed,
                        Stat.ALPHA0: float(config.initial_weights[1]), Stat.LEARNER: config.learner,
-                       Stat.OBJECTIVE: config.objective},
-                    time_learn_s=time_learn, time_render_s=time_render, time_compile_s=time_compile,
+                       Stat.OBJECTIVE: config.objective, Stat.T_LEARN: time_learn,
+                       Stat.T_LEARN_ITERATIONS: list(time_iterations),
+                       Stat.T_RENDER: time_render, Stat.T_COMPILE: time_compile, **lattice_stats},
                     learning_in_image=config.learning_in_image,
                     weights0=list(map(float, config.initial_weights)),
                     max_depth=config.max_depth, pixel_jitter=config.pixel_jitter))
@@ -246,27 +296,32 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                               config.seed, phase=1 + k, progress=meter)
             weights = learner.step(weights, sums, M)
             dr.sync_thread()
-            time_learn += time.perf_counter() - t0
+            time_iterations.append(time.perf_counter() - t0)
+            time_learn += time_iterations[-1]
             history.append(weights)
             learned.append(sums)
             counts_learned.append(M)
+            rays_learned = rays_learned + sums["rays_by_type"]
     return results
 
 
 def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
-                max_wavefront: int = MAX_WAVEFRONT, progress: bool = True) -> Result:
-    """Mitsuba's own ``path`` integrator, with the same per-pixel sums and measurements."""
+                max_wavefront: int = MAX_WAVEFRONT, progress: bool = True, stride: int = STRIDE,
+                max_lanes: int = MAX_LANES) -> Result:
+    """Mitsuba's own ``path`` integrator through the project's (lattice) camera, with the
+    same per-pixel sums and measurements (no ray counts: ``path`` traces its own)."""
     check_spp(spp)
+    _, (width, height), lattice_stats = lattice(scene, stride)
     path = mi.load_dict({"type": "path", "max_depth": max_depth})
     sensor = scene.sensors()[0]
-    width, height = film_size(scene)
     P = width * height
 
-    def estimate(sampler, ray, pixel):
-        return path.sample(scene, sampler, ray, None, True)[0], {}
+    def estimate(sampler, ray, pixel, hit):
+        return path.sample(scene, sampler, ray, None, True)[0], {}, {}
 
     def pass_fn(s, n):
-        return sample_pixels(scene, sensor, s, n, estimate)
+        return sample_pixels(scene, sensor, s, n, estimate, {}, stride=stride, max_lanes=max_lanes,
+                             primary_hits=False)
 
     pass_fn(0xFFFFFFFF, PAIR)
     t0 = time.perf_counter()
@@ -275,7 +330,7 @@ def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
     dr.sync_thread()
     T = time.perf_counter() - t0
     return measure([sums], [spp], spp, T, (width, height), max_depth=max_depth, seed=seed,
-                   integrator="path")
+                   integrator="path", **lattice_stats)
 
 
 def versions() -> dict:
