@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 from localbalance.files import outputs
+from localbalance.vocabulary import Stat
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = str(ROOT / "tests/data/cornell.xml")
 # stats that are clocks (or follow from them): the only ones a batch may change
-CLOCKS = {"time_s", "time_learn_s", "time_render_s", "time_compile_s", "samples_per_second",
-          "efficiency", "efficiency_image", "job_wall_clock_s", "efficiency_job_clock",
-          "efficiency_image_job_clock"}
+CLOCKS = {Stat.JOB_CLOCK, Stat.T_LEARN, Stat.T_LEARN_ITERATIONS, Stat.T_RENDER, Stat.T_COMPILE,
+          Stat.EFFICIENCY_JOB_CLOCK, Stat.EFFICIENCY_IMAGE_JOB_CLOCK, "samples_per_second"}
 SERIES = {  # --out -> the series' render options
     "learned/K{K}": "--learning global --iterations 1,2 --learn-spp 4 --spp 16 --resolution 8 --learner grid-reuse",
     "reference": "--learning none --spp 16 --resolution 8",

@@ -25,9 +25,9 @@ def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", ray
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
     stats = {Stat.MEAN_LUMINANCE: float(lum.mean()), Stat.STANDARD_ERROR: math.sqrt(var.sum() / spp) / 16,Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
-             Stat.T: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
-             Stat.EFFICIENCY: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
-             Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
+             Stat.JOB_CLOCK: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
+             Stat.EFFICIENCY_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
+             Stat.EFFICIENCY_IMAGE_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
              Stat.LEARNING: learning, Stat.M: 0 if learning == "none" else 8, Stat.K: 0 if learning == "none" else 2,
              Stat.STRATEGIES: ["light", "brdf"], Stat.ALPHA0: 0.5, Stat.SEED: seed, Stat.LEARNER: "newton",
              Stat.OBJECTIVE: "variance", Stat.FILM_RESOLUTION: [16, 16], Stat.STRIDE: 4, Stat.RAYS_PER_SAMPLE: rays}

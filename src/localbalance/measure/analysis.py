@@ -95,13 +95,13 @@ def table_row(render: Render, reference: Render, groundtruth: Render, false_alar
         Row.STRIDE: int(s[Stat.STRIDE]),
         Row.V: float(s[Stat.V]),
         Row.V_IMAGE: float(s[Stat.V_IMAGE]),
-        Row.T_JOB_CLOCK: float(s[Stat.T]),
+        Row.T_JOB_CLOCK: float(s[Stat.JOB_CLOCK]),
         **{column: relative_efficiency(render, reference, key) for column, key in PER_SAMPLE.items()},
         Row.EPSILON_REL_WEIGHTS: weights_efficiency(render, reference),
         Row.RAYS: float(s[Stat.RAYS_PER_SAMPLE]),
         Row.EPSILON_REL_RAYS: relative_efficiency(render, reference, Stat.EFFICIENCY_PER_SAMPLE)
         * float(reference.stats[Stat.RAYS_PER_SAMPLE]) / float(s[Stat.RAYS_PER_SAMPLE]),
-        Row.EPSILON_REL_JOB_CLOCK: relative_efficiency(render, reference, Stat.EFFICIENCY),
+        Row.EPSILON_REL_JOB_CLOCK: relative_efficiency(render, reference, Stat.EFFICIENCY_JOB_CLOCK),
         Row.Z: z,
         Row.VALID: bool(abs(z) < z_threshold(false_alarm_rate)),
     }
