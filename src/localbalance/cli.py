@@ -142,6 +142,21 @@ def build_parser() -> argparse.ArgumentParser:
                                    "stats.json. " + VARIANCES)
     _common(g)
     g.add_argument("--spp", type=positive_int, default=1024, help="samples per pixel (default 1024)")
+
+    t = sub.add_parser("time", help="time render folders' configurations against a reference, side by side",
+                       description="Re-run the configuration of every render folder (from its stats.json) and of "
+                                   "the reference REF_DIR in one process, interleaved over R rounds after a warm-up "
+                                   "round, and write each folder's whole-run time T (learning included) as the "
+                                   "median over the rounds of T / T_ref, with its standard error, to a JSON file.")
+    t.add_argument("reference", metavar="REF_DIR", help="the reference's render folder (fixed weights)")
+    t.add_argument("folders", metavar="DIR", nargs="+",
+                   help="render folders of the same scene, film, N, max depth and variant")
+    t.add_argument("--rounds", type=int, required=True, help="R, timed rounds (at least 2)")
+    t.add_argument("--out", required=True, help="the JSON file (written whole or not at all)")
+    t.add_argument("--render-spp", type=positive_int, default=defaults.TIMING_RENDER_SPP,
+                   help="most render samples per pixel timed; the render's time is scaled to its "
+                        f"N - K*M samples (default {defaults.TIMING_RENDER_SPP})")
+    t.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
     return parser
 
 
@@ -175,8 +190,24 @@ def _out_dirs(args) -> list[str]:
     return [args.out.replace("{K}", str(k)) for k in ks]
 
 
+def _time(args) -> None:
+    """`localbalance time`: the JSON of method.timing, written whole."""
+    import json
+
+    from .files.atomic import write_text
+    from .method.timing import TimingError, time_folders
+
+    try:
+        report = time_folders(args.reference, args.folders, args.rounds, args.render_spp, args.threads)
+    except TimingError as e:
+        raise UsageError(str(e)) from None
+    write_text(args.out, json.dumps(report, indent=2) + "\n")
+
+
 def _main(argv) -> None:
     args = build_parser().parse_args(argv)
+    if args.command == "time":
+        return _time(args)
     out_dirs = _out_dirs(args)
     try:
         variant = backend.set_variant(args.variant)

@@ -48,3 +48,32 @@ class Stat:
     SEED = "seed"
     LEARNER = "learner"                 # a name of learning.learners.LEARNERS
     OBJECTIVE = "objective"             # one of OBJECTIVES
+    # the rest of a render's configuration, as `localbalance time` re-runs it
+    SCENE = "scene"                     # the scene file, absolute path
+    RESOLUTION = "resolution"           # [W, H] of the outputs
+    MAX_DEPTH = "max_depth"
+    WEIGHTS0 = "weights0"               # starting weights, in the order of STRATEGIES
+    LEARNING_IN_IMAGE = "learning_in_image"
+    PIXEL_JITTER = "pixel_jitter"
+    VARIANT = "variant"
+    INTEGRATOR = "integrator"           # "path" in a ground truth's folder, absent in a render's
+    T_LEARN = "time_learn_s"            # the learning iterations' share of T
+    T_RENDER = "time_render_s"          # the final render's share of T
+
+
+class Timed:
+    """The keys of `localbalance time`'s JSON (method.timing writes them)."""
+
+    FOLDERS = "folders"                 # folder -> its measurements, below
+    RATIO = "time_ratio"                # median over the rounds of T / T_ref, same round
+    RATIO_SE = "time_ratio_se"          # its standard error (STANDARD_ERROR says how)
+    SECONDS = "seconds"                 # the folder's whole-run T, median over the rounds
+    ROUND_RATIOS = "round_ratios"       # T / T_ref of every round
+    ROUND_SECONDS = "round_seconds"     # T of every round
+    RENDER_SPP_TIMED = "render_spp_timed"   # render samples per pixel timed (scaled to N − K·M)
+    WALL = "wall_seconds"               # what a round spent on the run that timed it (median; shared by its K's)
+    REFERENCE = "reference"             # the folder every ratio is relative to
+    ROUNDS = "rounds"
+    RENDER_SPP = "render_spp"           # the most render samples per pixel timed
+    STANDARD_ERROR = "standard_error"   # how time_ratio_se is computed
+    ORDER = "order"                     # the order of the configurations in the rounds

@@ -174,13 +174,14 @@ def run(scene: mi.Scene, config: Configuration, progress: bool = True,
 
 
 def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int],
-               progress: bool = True, integrator=None) -> list[Result]:
+               progress: bool = True, integrator=None, render_spp: int | None = None) -> list[Result]:
     """One learning run of max(iterations) Newton iterations, and after each K of
     ``iterations`` a render of the rest of the budget, N − K·M, with the weights of K.
 
     The result for K is the one ``run`` gives with ``iterations=K`` and the same seed,
     bit for bit: learning iterations and final renders keep their own seeds. Its T is
-    the learning time up to iteration K plus its own render time.
+    the learning time up to iteration K plus its own render time. ``render_spp`` renders
+    at most that many samples per K instead (method.timing times the render on fewer).
     """
     ks = sorted(set(iterations))
     if config.learning == "none" and ks != [0]:
@@ -213,13 +214,17 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
 
     history, learned, counts_learned = [weights], [], []
     time_learn, results = 0.0, []
-    total = (ks[-1] * M + sum(config.spp - k * M for k in ks)) * P
+
+    def render_count(k):
+        return min(config.spp - k * M, render_spp or config.spp)
+
+    total = (ks[-1] * M + sum(render_count(k) for k in ks)) * P
     with Progress(total) if progress else contextlib.nullcontext() as meter:
         for k in range(ks[-1] + 1):
             if k in ks:
                 # ------------------- Render the rest of the budget with the weights of K = k
                 t0 = time.perf_counter()
-                N_render = config.spp - k * M
+                N_render = render_count(k)
                 phases = list(learned) if config.learning_in_image else []
                 counts = list(counts_learned) if config.learning_in_image else []
                 if N_render > 0:

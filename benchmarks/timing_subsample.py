@@ -1,0 +1,120 @@
+"""Does timing fewer render samples keep the whole run's time ratio? Measured side by side.
+
+`localbalance time` may time a configuration's render phase on n < N − K·M samples and
+scale its time by the sample count (method.timing). Here every configuration is timed both
+ways in one process: with its whole render ("full") and with renders of n samples for each
+n of --render-spp, each mode against the reference timed the same way, interleaved (per
+round every mode times every run, in alternating order: method.timing.clock), after a
+warm-up round. Per configuration and n: the median over rounds of T / T_ref and its
+standard error (1.2533·σ/√R), and the reduced ratio over the full one, paired by round.
+Prints a table and a JSON report.
+
+The configurations are the default budget's: 32² outputs (by default a 32² film; with
+--stride a lattice of a larger film, once Configuration has a stride), N = 8192, the
+reference, newton at M = 32 and 128 with global and direct learning, and grid-reuse-pooled
+with the efficiency objective, each at K = 1, 8, 16 from one learning run per round.
+
+    python benchmarks/timing_subsample.py [--scene scenes/cornell-indirect/scene.xml]
+        [--resolution 32] [--rounds 5] [--render-spp 256 1024] [--threads 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+
+from localbalance import backend
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def configurations(spp: int, max_depth: int, seed: int, ks):
+    """name -> (Configuration of the largest K, the K's timed from its learning run)."""
+    from localbalance.method.run import Configuration
+
+    runs = {"reference": (Configuration(spp=spp, max_depth=max_depth, seed=seed), (0,))}
+    for learning, M, learner, objective in (("global", 128, "newton", "variance"),
+                                            ("direct", 128, "newton", "variance"),
+                                            ("global", 32, "newton", "variance"),
+                                            ("direct", 32, "newton", "variance"),
+                                            ("global", 128, "grid-reuse-pooled", "efficiency")):
+        name = f"{learning} M={M} {learner}" + (f" {objective}" if objective != "variance" else "")
+        runs[name] = (Configuration(learning=learning, iterations=max(ks), learn_spp=M, spp=spp,
+                                    max_depth=max_depth, seed=seed, learner=learner, objective=objective), ks)
+    return runs
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
+    p.add_argument("--resolution", type=int, default=32)
+    p.add_argument("--spp", type=int, default=8192)
+    p.add_argument("--max-depth", type=int, default=6)
+    p.add_argument("--iterations", type=int, nargs="+", default=[1, 8, 16])
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--rounds", type=int, default=5)
+    p.add_argument("--render-spp", type=int, nargs="+", default=[256, 1024])
+    p.add_argument("--variant", default="llvm_ad_rgb")
+    p.add_argument("--threads", type=int)
+    p.add_argument("--json", help="also write the report here")
+    args = p.parse_args()
+    variant = backend.set_variant(args.variant)
+    from localbalance.files.scenes import load_scene
+    from localbalance.method import timing
+
+    scene = load_scene(args.scene, (args.resolution, args.resolution))
+    if args.threads:
+        backend.set_threads(args.threads)
+    import drjit as dr
+
+    configs = configurations(args.spp, args.max_depth, args.seed, tuple(args.iterations))
+    plan = {name: timing.Series(config, {k: (name,) for k in ks}) for name, (config, ks) in configs.items()}
+    modes = [None, *args.render_spp]                     # None: the whole render
+    runs = [(mode, name) for mode in modes for name in plan]
+    load, start = os.getloadavg(), time.perf_counter()
+    seconds, _ = timing.clock(scene, [(plan[name], mode) for mode, name in runs], args.rounds)
+    T = {(mode, name, k): seconds[i][k] for i, (mode, name) in enumerate(runs) for k in plan[name].ks}
+
+    rows = []
+    for name, series in plan.items():
+        for k in series.ks:
+            row = {"configuration": name, "K": k}
+            ratios = {mode: [t / t_ref for t, t_ref in zip(T[(mode, name, k)], T[(mode, "reference", 0)])]
+                      for mode in modes}
+            for mode in modes:
+                ratio, se = timing.median_and_error(ratios[mode])
+                row[mode or "full"] = {"ratio": ratio, "se": se, "seconds": statistics.median(T[(mode, name, k)]),
+                                       "rounds": ratios[mode]}
+                if mode:   # paired by round: the reduced ratio over the full one
+                    row[mode]["over_full"], row[mode]["over_full_se"] = timing.median_and_error(
+                        [a / b for a, b in zip(ratios[mode], ratios[None])])
+            rows.append(row)
+    report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+              "spp": args.spp, "max_depth": args.max_depth, "rounds": args.rounds, "variant": variant,
+              "threads": dr.thread_count(), **timing.machine(), "load_average_before": list(load),
+              "load_average_after": list(os.getloadavg()), "seconds": time.perf_counter() - start, "rows": rows}
+
+    print(f"{report['scene']}, {args.resolution}², N = {args.spp}, {args.rounds} rounds, {dr.thread_count()} threads, "
+          f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}; median T/T_ref ± SE, and reduced / full")
+    print(f"{'configuration':<40} {'K':>3} {'full':>15}" + "".join(f" {f'n={n}':>15} {'/full (paired)':>15}"
+                                                              for n in args.render_spp))
+    for row in rows:
+        full = row["full"]
+        line = f"{row['configuration']:<40} {row['K']:>3} {full['ratio']:8.4f} ± {full['se']:.4f}"
+        for n in args.render_spp:
+            line += (f" {row[n]['ratio']:8.4f} ± {row[n]['se']:.4f}"
+                     f" {row[n]['over_full']:8.4f} ± {row[n]['over_full_se']:.4f}")
+        print(line)
+    text = json.dumps(report, indent=2)
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            f.write(text + "\n")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

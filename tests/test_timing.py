@@ -1,0 +1,139 @@
+"""`localbalance time`: the mechanics of the clock as ratios (method.timing), on real render
+folders. The speed itself is measured by benchmarks/timing_subsample.py, never asserted here."""
+
+import json
+import shutil
+import statistics
+
+import pytest
+
+from conftest import CORNELL
+from localbalance import cli
+from localbalance.files.scenes import load_scene
+from localbalance.method import run as render
+from localbalance.method import timing
+from localbalance.vocabulary import Stat, Timed
+
+N, M = 64, 8
+
+
+@pytest.fixture(scope="module")
+def folders(tmp_path_factory):
+    """Render folders of `localbalance render` (in process): the reference, a global series
+    K = 1, 2, a direct run, the same reference at another seed, at another N, of another
+    scene file, and a ground truth."""
+    root = tmp_path_factory.mktemp("folders")
+    other_scene = root / "cornell-copy.xml"
+    shutil.copy(CORNELL, other_scene)
+    common = ["--resolution", "8"]
+    runs = {
+        "ref": [CORNELL, "--spp", str(N), "--seed", "1"],
+        "global-K{K}": [CORNELL, "--spp", str(N), "--learning", "global", "--iterations", "1,2",
+                        "--learn-spp", str(M), "--seed", "1"],
+        "direct-K1": [CORNELL, "--spp", str(N), "--learning", "direct", "--iterations", "1",
+                      "--learn-spp", str(M), "--seed", "1"],
+        "ref-seed2": [CORNELL, "--spp", str(N), "--seed", "2"],
+        "ref-N32": [CORNELL, "--spp", "32", "--seed", "1"],
+        "other-scene": [str(other_scene), "--spp", str(N), "--seed", "1"],
+    }
+    for name, args in runs.items():
+        assert cli.main(["render", *args, *common, "--out", str(root / name)]) == 0
+    assert cli.main(["groundtruth", CORNELL, "--spp", str(N), *common, "--out", str(root / "gt")]) == 0
+    return root
+
+
+def run_time(folders, names, out, *extra):
+    return cli.main(["time", str(folders / "ref"), *(str(folders / n) for n in names),
+                     "--out", str(out), *extra])
+
+
+def test_the_report_of_every_folder(folders, tmp_path):
+    """Every folder (the reference too) gets its median ratio, its standard error from the
+    rounds' spread, its whole-run seconds and the rounds' values; the reference's ratio is
+    exactly 1. Caught: ratios taken against the previous round's reference time (the
+    rounds' ratios no longer equal T / T_ref of their round); the standard error without the
+    median's 1.2533."""
+    out = tmp_path / "time.json"
+    names = ["global-K1", "global-K2", "direct-K1", "ref-seed2"]
+    assert run_time(folders, names, out, "--rounds", "3", "--render-spp", "16") == 0
+    report = json.loads(out.read_text())
+    assert report[Timed.ROUNDS] == 3 and report[Timed.RENDER_SPP] == 16
+    assert report[Timed.REFERENCE] == str(folders / "ref")
+    for key in ("variant", "threads", "machine", "cores", Timed.STANDARD_ERROR, Timed.ORDER):
+        assert key in report, key
+    entries = report[Timed.FOLDERS]
+    assert list(entries) == [str(folders / n) for n in ["ref", *names]]
+    ref = entries[str(folders / "ref")]
+    assert ref[Timed.RATIO] == 1.0 and ref[Timed.RATIO_SE] == 0.0
+    for name, entry in entries.items():
+        T, ratios = entry[Timed.ROUND_SECONDS], entry[Timed.ROUND_RATIOS]
+        assert len(T) == len(ratios) == 3 and min(T) > 0
+        assert ratios == pytest.approx([t / t_ref for t, t_ref in zip(T, ref[Timed.ROUND_SECONDS])], rel=1e-12)
+        assert entry[Timed.RATIO] == pytest.approx(statistics.median(ratios), rel=1e-12)
+        assert entry[Timed.RATIO_SE] == pytest.approx(1.2533 * statistics.stdev(ratios) / 3 ** 0.5, rel=1e-4)
+        assert entry[Timed.SECONDS] == pytest.approx(statistics.median(T), rel=1e-12)
+
+
+def test_ks_of_one_series_share_one_learning_run(folders):
+    """Folders of one configuration but K form one run with every K; another seed, another
+    mode or the reference are runs of their own. Caught: grouping by the whole
+    configuration, K included (one learning run per K)."""
+    names = ["ref", "global-K1", "global-K2", "direct-K1", "ref-seed2"]
+    stats = timing.check_folders(str(folders / "ref"), [str(folders / n) for n in names[1:]])
+    plan = timing.group(stats)
+    folders_of = [{k: [f.split("/")[-1] for f in fs] for k, fs in s.folders.items()} for s in plan]
+    assert folders_of == [{0: ["ref"]}, {1: ["global-K1"], 2: ["global-K2"]}, {1: ["direct-K1"]},
+                          {0: ["ref-seed2"]}]
+    assert plan[1].config.iterations == 2 and plan[1].ks == [1, 2]
+    assert plan[1].config == render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1)
+
+
+def test_a_reduced_render_is_scaled_to_the_whole_run(folders):
+    """The render phase is timed on at most render_spp samples (run_series renders that
+    many, the learning in full) and its time scaled to N − K·M; without a reduction
+    nothing is scaled. Caught: scaling by n / (N − K·M) instead of its inverse; run_series
+    ignoring render_spp (timing the whole render while scaling it)."""
+    config = render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1)
+    stats = {Stat.T_LEARN: 0.5, Stat.T_RENDER: 0.25}
+    assert timing.render_spp_timed(config, 16) == 16 and timing.render_spp_timed(config, None) == N - 2 * M
+    assert timing.render_spp_timed(config, 1024) == N - 2 * M
+    assert timing.whole_run_seconds(stats, config, 16) == pytest.approx(0.5 + 0.25 * (N - 2 * M) / 16)
+    assert timing.whole_run_seconds(stats, config, N - 2 * M) == pytest.approx(0.75)
+    scene = load_scene(CORNELL, (8, 8))
+    series = render.run_series(scene, config, [1, 2], progress=False, render_spp=16)
+    assert [r.stats[Stat.N_IMAGE] for r in series] == [M + 16, 2 * M + 16]
+    full = render.run_series(scene, config, [1, 2], progress=False)
+    assert [r.stats[Stat.N_IMAGE] for r in full] == [N, N]
+
+
+BAD = [
+    (["ref-seed2"], ["--rounds", "0"], "--rounds"),
+    (["ref-seed2"], ["--rounds", "-1"], "--rounds"),
+    (["ref-seed2"], ["--rounds", "1"], "--rounds"),
+    (["missing"], ["--rounds", "2"], "missing: not a render folder"),
+    (["ref-N32"], ["--rounds", "2"], "spp"),
+    (["other-scene"], ["--rounds", "2"], "scene"),
+    (["gt"], ["--rounds", "2"], "ground truth"),
+    (["ref-seed2"], ["--rounds", "2", "--render-spp", "7"], "--render-spp"),
+]
+
+
+@pytest.mark.parametrize("names,extra,needle", BAD)
+def test_bad_input_one_line_exit_2_nothing_written(folders, tmp_path, capsys, names, extra, needle):
+    """Caught: a missing folder raising FileNotFoundError (a traceback); a folder of another
+    N or scene timed against the reference as if it were one of its configurations."""
+    out = tmp_path / "time.json"
+    assert run_time(folders, names, out, *extra) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists() and not list(tmp_path.iterdir())
+
+
+def test_the_reference_must_have_fixed_weights(folders, tmp_path, capsys):
+    """Caught: a learned reference accepted (every ratio then relative to a learning run)."""
+    out = tmp_path / "time.json"
+    assert cli.main(["time", str(folders / "global-K1"), str(folders / "ref"), "--rounds", "2",
+                     "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "fixed weights" in err, err
+    assert not out.exists()
