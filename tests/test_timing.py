@@ -85,7 +85,8 @@ def test_ks_of_one_series_share_one_learning_run(folders):
     assert folders_of == [{0: ["ref"]}, {1: ["global-K1"], 2: ["global-K2"]}, {1: ["direct-K1"]},
                           {0: ["ref-seed2"]}]
     assert plan[1].config.iterations == 2 and plan[1].ks == [1, 2]
-    assert plan[1].config == render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1)
+    assert plan[1].config == render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1,
+                                                  weights0=(0.5, 0.5))
 
 
 def test_a_reduced_render_is_scaled_to_the_whole_run(folders):
@@ -111,8 +112,8 @@ BAD = [
     (["ref-seed2"], ["--rounds", "-1"], "--rounds"),
     (["ref-seed2"], ["--rounds", "1"], "--rounds"),
     (["missing"], ["--rounds", "2"], "missing: not a render folder"),
-    (["ref-N32"], ["--rounds", "2"], "spp"),
-    (["other-scene"], ["--rounds", "2"], "scene"),
+    (["ref-N32"], ["--rounds", "2"], "spp 32 differs"),
+    (["other-scene"], ["--rounds", "2"], "cornell-copy.xml' differs"),
     (["gt"], ["--rounds", "2"], "ground truth"),
     (["ref-seed2"], ["--rounds", "2", "--render-spp", "7"], "--render-spp"),
 ]

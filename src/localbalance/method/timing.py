@@ -110,7 +110,7 @@ def check_folders(reference: str, folders: Sequence[str]) -> dict[str, dict]:
         for key in SHARED:
             if s[key] != ref[key]:
                 raise TimingError(f"{folder}: {key} {s[key]!r} differs from the reference's {ref[key]!r} "
-                                  f"({reference}); every folder must share the reference's {', '.join(SHARED)}")
+                                  f"({reference}); the folders must share its {'/'.join(SHARED)}")
     return stats
 
 
