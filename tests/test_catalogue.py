@@ -265,7 +265,7 @@ def test_budget_check_is_configurations_own():
         catalogue.check_budget("default", bad)
     for name, budget in CONFIG["budgets"].items():
         catalogue.check_budget(name, budget)
-    with pytest.raises(ValueError, match="budgets.smoke.stride: 3 does not divide the resolution 64"):
+    with pytest.raises(ValueError, match=r"budgets.smoke.stride: must divide the film's width and height \(64x64\), got 3"):
         catalogue.check_budget("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
     study = CONFIG["budgets"]["smoke"]["film_study"]
     with pytest.raises(ValueError, match="budgets.smoke.film_study.films: 40 is not a multiple of the lattice 16"):

@@ -213,7 +213,7 @@ BAD = {
     "alpha0 outside the clamp": ({"budgets": {"smoke": {"alpha0": [0.5, 0.95]}}},
                                  ["budgets.smoke.alpha0", "0.95", "at least 0.1"]),
     "taken figure": ({"scene_settings": {"statue": {"curves": "fig02"}}}, ["statue", "fig02", "allowed"]),
-    "stride not a divisor": ({"budgets": {"smoke": {"stride": 3}}}, ["budgets.smoke.stride", "3", "divisor"]),
+    "stride not a divisor": ({"budgets": {"smoke": {"stride": 3}}}, ["budgets.smoke.stride", "got 3", "divisor"]),
     "zero stride": ({"budgets": {"smoke": {"stride": 0}}}, ["stride", "minimum of 1"]),
     "film off the lattice": ({"budgets": {"smoke": {"film_study": {"lattice": 16, "films": [24], "iterations": 2}}}},
                              ["budgets.smoke.film_study.films", "24", "lattice 16"]),

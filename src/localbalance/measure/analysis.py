@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..files.outputs import Render
-from ..vocabulary import Row, Stat
+from ..vocabulary import Row, Stat, Timed
 
 # ε_rel columns per sample -> the stats key of their ε = 1/(V·N): eq. 2's V or the image's
 PER_SAMPLE = {
@@ -168,12 +168,12 @@ def with_time_ratio(row: dict, ratio: tuple[float, float] | None) -> dict:
 def time_ratio(timing: dict, folder: str) -> tuple[float, float]:
     """(time_ratio, time_ratio_se) of a render folder in the JSON of `localbalance time`;
     KeyError naming the folder when the timing did not time it."""
-    folders = {os.path.normpath(k): v for k, v in timing["folders"].items()}
+    folders = {os.path.normpath(k): v for k, v in timing[Timed.FOLDERS].items()}
     try:
         entry = folders[os.path.normpath(folder)]
     except KeyError:
         raise KeyError(f"the timing has no folder {folder!r}; it timed {sorted(folders)}") from None
-    return float(entry[Row.TIME_RATIO]), float(entry[Row.TIME_RATIO + Row.SE])
+    return float(entry[Timed.RATIO]), float(entry[Timed.RATIO_SE])
 
 
 def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool) -> list[dict]:

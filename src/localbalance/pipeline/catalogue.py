@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 from ..defaults import check_budget as check_learning_budget
-from ..defaults import check_weights
+from ..defaults import check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
 from ..vocabulary import (FIGURE_KINDS, LEARNED_MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES,
@@ -143,10 +143,10 @@ def check_budget(name: str, budget: dict) -> None:
             check_weights((1 - alpha0, alpha0))
         except ValueError as e:
             raise ValueError(f"budgets.{name}.alpha0: {alpha0:g}: {e}") from None
-    (w, h), stride = parse_resolution(budget["resolution"]), budget["stride"]
-    if w % stride or h % stride:
-        raise ValueError(f"budgets.{name}.stride: {stride} does not divide the resolution {budget['resolution']}; "
-                         f"allowed: a divisor of the film's width and height")
+    try:
+        check_stride(budget["stride"], parse_resolution(budget["resolution"]))
+    except ValueError as e:
+        raise ValueError(f"budgets.{name}.stride: {e}; allowed: a divisor of the film's width and height") from None
     for F in films["films"]:
         if F % films["lattice"]:
             raise ValueError(f"budgets.{name}.film_study.films: {F} is not a multiple of the lattice "
