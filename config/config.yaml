@@ -87,7 +87,7 @@ budgets:
     learner_comparison: {spp: 4096, learn_spp: [32, 128], iterations: [1, 8, 16],
                          ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2,
-                 groundtruth_spp: 16384}
+                 groundtruth_spp: 8192}
     timing: {rounds: 5, render_spp: 512}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 1, groundtruth: 1001}

@@ -305,7 +305,8 @@ def test_every_table_has_its_rows(smoke):
                 assert r["epsilon_rel"] == r["time_ratio"] == ""
         md = (folder / f"{fig.stem}.md").read_text()
         assert md.count("\n| ") == len(rows) + 1  # header and rows; the caption is not a table row
-        assert ("not timed" in md) == any(r["timed"] == "False" for r in rows)
+        body = md.split("\n|---", 1)[1]   # the rows, after the header (the caption names "not timed" too)
+        assert ("not timed" in body) == any(r["timed"] == "False" for r in rows)
         assert (folder / f"{fig.stem}.tex").read_text().count(r"\\") == len(rows) + 1
     refs = [r for r in _rows(folder / "fig10_bathroom_three_strategies.csv") if r["reference"] == "True"]
     assert [r["name"] for r in refs] == ["s3-none"] and float(refs[0]["epsilon_rel"]) == 1.0
