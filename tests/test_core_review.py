@@ -25,16 +25,15 @@ import pytest
 from conftest import load_cornell
 from localbalance.method import integrator as integ
 from localbalance.learning import newton
+from localbalance.learning import sums as learning_sums
 from localbalance.measure import metrics
 from localbalance.method import run as render
 
 # ------------------------------------------------ names of the per-pass sums (update here)
 # Learning sums by strategy count, in the order two: (Σ F² r, Σ F² r²); three: (Σ F² d1,
-# Σ F² d2, Σ F² d1², Σ F² d1 d2, Σ F² d2²) — method.md §2. Taken from the project's own
-# declaration where it has one, else these names.
-_DECLARED = getattr(learning, "DERIVATIVE_SUMS", None) or getattr(integ, "DERIVATIVE_SUMS", None) or {}
-SUMS_TWO = tuple(_DECLARED.get(2, ("F2r", "F2rr")))
-SUMS_THREE = tuple(_DECLARED.get(3, ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "F2d2d2")))
+# Σ F² d2, Σ F² d1², Σ F² d1 d2, Σ F² d2²) — method.md §2: the project's own declaration.
+SUMS_TWO = learning_sums.DERIVATIVE_SUMS[2]
+SUMS_THREE = learning_sums.DERIVATIVE_SUMS[3]
 Y_SUM, YY_SUM = "y", "yy"          # Σ luminance, Σ luminance² of a pass
 
 

@@ -83,13 +83,14 @@ def test_import_sets_up_the_cpu_backend_and_registers_the_integrator():
     assert np.isfinite(out["mean"]) and out["mean"] > 0.01
 
 
-def test_import_after_drjit_warns_with_the_fix():
-    proc = python("import drjit\nimport localbalance\nimport mitsuba as mi\nmi.set_variant('llvm_ad_rgb')\n"
-                  "print(mi.load_dict({'type': 'localbalance'}))")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert "RuntimeWarning" in proc.stderr and "Traceback" not in proc.stderr
-    assert "import localbalance before drjit" in proc.stderr and "DRJIT_LIBLLVM_PATH=/" in proc.stderr
-    assert proc.stdout.startswith("LocalBalanceIntegrator")
+def test_import_after_drjit_fails_with_the_fix():
+    """drjit loaded first, without DRJIT_LIBLLVM_PATH, may have picked Debian's crashing libLLVM:
+    the import fails, naming the fix (it used to warn and go on)."""
+    proc = python("import drjit\nimport localbalance")
+    assert proc.returncode != 0
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("localbalance.backend.BackendError: drjit was imported before localbalance")
+    assert "import localbalance before drjit" in last and "DRJIT_LIBLLVM_PATH=/" in last
 
 
 # --- scene loading ----------------------------------------------------------------------------------

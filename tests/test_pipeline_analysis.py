@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from localbalance.measure.analysis import (Render, efficiency_map, mean_weights, measure
-                                   relative_efficiency, z_score, z_threshold)
+from localbalance.measure.analysis import (Render, efficiency_map, mean_weights, measure,
+                                           relative_efficiency, z_score, z_threshold)
 from localbalance.files.outputs import Result, write
 from localbalance.vocabulary import Stat
 from localbalance.measure.metrics import LUMINANCE

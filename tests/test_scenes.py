@@ -146,7 +146,7 @@ def test_generators_reproduce_committed_assets(tmp_path):
     made = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
     assert {p.parts[0] for p in made} == set(NAMES)
     committed = sorted(p.relative_to(SCENES_DIR) for p in SCENES_DIR.glob("*/*")
-                       if p.suffix not in (".md", ".png"))
+                       if p.suffix not in (".md", ".png") and p.parent.name != "__pycache__")
     assert made == committed
     for rel in made:
         assert (tmp_path / rel).read_bytes() == (SCENES_DIR / rel).read_bytes(), rel

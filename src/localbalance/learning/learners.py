@@ -16,7 +16,7 @@ samples they use:
   strategies), one Adam step per iteration on ∇_θ J from the iteration's samples.
 
 The objective J is V (``variance``, the paper's) or, for ``efficiency``, the pixel's share of
-the image's V̄·c̄ (newton.Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
+the image's V̄·c̄ (Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
 mean number of rays traced by a sample that picked strategy s.
 """
 
@@ -28,7 +28,9 @@ import numpy as np
 
 from ..defaults import W_MIN
 from ..vocabulary import OBJECTIVES, PAPER_OBJECTIVE
-from . import newton, pooling, sums
+from . import pooling
+from .newton import Efficiency, gradient_hessian, newton_step, project_weights
+from .sums import DERIVATIVE_SUMS, GRID_STEP, SUM_GROUPS, candidates, cost_per_strategy
 
 # Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
 # logistic(θ_B − θ_L) crosses from 0.5 to the clamp (θ_B − θ_L = ±2.2) in about 8 steps.
@@ -59,7 +61,7 @@ LEARNERS = {
 # Sums added over every iteration: those that do not depend on the weights (the guides,
 # the cost per strategy) whatever the learner; with reuse also the grid's.
 _COST = ("picks", "rays")
-_ALWAYS_ADDED = ("count",) + _COST + sums.SUM_GROUPS["guides"]
+_ALWAYS_ADDED = ("count",) + _COST + SUM_GROUPS["guides"]
 _REUSED = ("grid",)
 
 
@@ -81,19 +83,19 @@ class Learner:
             raise ValueError(": ".join(bad))
         self.spec, self.objective = LEARNERS[name], objective
         self.strategies, self.size = strategies, size
-        self.candidates, self.coordinates = sums.candidates(strategies)
+        self.candidates, self.coordinates = candidates(strategies)
         # grid coordinates (offset by 1, so that every neighbour has a cell) -> candidate, or −1
         self._table = np.full((self.coordinates.max() + 3,) * self.coordinates.shape[1], -1)
         self._table[tuple((self.coordinates + 1).T)] = np.arange(len(self.coordinates))
         self.added: dict[str, np.ndarray] = {}   # sums over every iteration
         self.adam = None
         # the sums its step reads (those that pooling filters)
-        estimate = ("grid",) if self.spec.estimate == "grid" else sums.DERIVATIVE_SUMS[strategies] + ("F2",)
+        estimate = ("grid",) if self.spec.estimate == "grid" else DERIVATIVE_SUMS[strategies] + ("F2",)
         self._read = estimate + ("count",) + (_COST if objective == "efficiency" else ())
 
     @property
     def groups(self) -> frozenset:
-        """The sum groups (sums.SUM_GROUPS) its learning passes must compute."""
+        """The sum groups (SUM_GROUPS) its learning passes must compute."""
         return frozenset({"grid"} if self.spec.estimate == "grid" else set()) | \
             frozenset({"guides"} if self.spec.pooled else set())
 
@@ -108,10 +110,10 @@ class Learner:
         if self.spec.pooled:
             used = {k: data[k] for k in self._read}
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
-        efficiency = (newton.Efficiency.of(weights, sums, M, sums.cost_per_strategy(data))
+        efficiency = (Efficiency.of(weights, sums, M, cost_per_strategy(data))
                       if self.objective == "efficiency" else None)
         if self.spec.estimate == "newton":
-            out = newton.newton_step(weights, data, data["count"], efficiency)
+            out = newton_step(weights, data, data["count"], efficiency)
         elif self.spec.estimate == "grid":
             out = self._grid_step(weights, data, efficiency)
         else:
@@ -139,13 +141,13 @@ class Learner:
             both = (lower >= 0) & (upper >= 0)
             a, b, c = J[rows, np.where(both, lower, best)], J[rows, best], J[rows, np.where(both, upper, best)]
             curvature = a - 2 * b + c
-            x[:, axis] += np.divide(0.5 * sums.GRID_STEP[self.strategies] * (a - c), curvature,
+            x[:, axis] += np.divide(0.5 * GRID_STEP[self.strategies] * (a - c), curvature,
                                     out=np.zeros(len(J)), where=both & (curvature > 0))
         if self.strategies == 2:
             α = np.clip(x[:, 0], W_MIN, 1 - W_MIN)
             out = np.stack([1 - α, α], axis=1)
         else:
-            out = newton.project_weights(np.concatenate([x, 1 - x.sum(axis=1, keepdims=True)], axis=1))
+            out = project_weights(np.concatenate([x, 1 - x.sum(axis=1, keepdims=True)], axis=1))
         return np.where(informed[:, None], out, weights)
 
     # ------------------------------------------------------------------ adam
@@ -159,7 +161,7 @@ class Learner:
                 dJ = efficiency.c_mean * dJ + efficiency.gradient()[:, 0]
             g = np.stack([np.zeros_like(dJ), dJ], axis=1)
         else:
-            grad, _ = newton.gradient_hessian(data, n, efficiency)
+            grad, _ = gradient_hessian(data, n, efficiency)
             g = np.concatenate([grad, np.zeros((len(grad), 1))], axis=1)
         # dimensionless: the same rate for every pixel, whatever its brightness
         scale = data["F2"] / n * (1.0 if efficiency is None else efficiency.c_mean)
@@ -175,6 +177,6 @@ class Learner:
         m_hat, v_hat = s["m"] / (1 - β1 ** s["t"]), s["v"] / (1 - β2 ** s["t"])
         θ = s["θ"] - ADAM_RATE * m_hat / (np.sqrt(v_hat) + ADAM_EPSILON)
         e = np.exp(θ - θ.max(axis=1, keepdims=True))
-        out = newton.project_weights(e / e.sum(axis=1, keepdims=True))
+        out = project_weights(e / e.sum(axis=1, keepdims=True))
         s["θ"] = np.log(out)
         return out
