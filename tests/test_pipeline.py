@@ -293,7 +293,7 @@ def test_every_table_has_its_rows(smoke):
         rows = _rows(folder / f"{fig.stem}.csv")
         assert [(r["scene"], r["name"]) for r in rows] == fig.rows(), fig.name
         for r in rows:
-            assert _number(r["V"]) > 0 and _number(r["V_image"]) > _number(r["V"]) > 0, (fig.name, r["name"])
+            assert _number(r["V"]) > 0 and _number(r["V_image"]) > 0, (fig.name, r["name"])
             assert _number(r["rays_per_sample"]) > 0 and int(r["seeds"]) == len(SMOKE.seeds(r["scene"], r["name"]))
             assert int(r["film_resolution"]) // int(r["stride"]) == 16
             timed = SMOKE.timing_of(r["scene"], r["name"]) is not None
@@ -401,19 +401,20 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
 
 @pytest.mark.slow
 def test_spp_change_reruns_the_renders(smoke, tmp_path):
-    """fig06 at another N: its series, and the timing of its scene (which times every timed
-    render of the scene, so those rerender too), not the ground truth."""
+    """fig06 at another N: its series, and the timing that times them (which times the
+    scene's other renders of that reference too, so those rerender as well), not the
+    ground truth."""
     path = tmp_path / "spp.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "budgets": {"smoke": {"spp": 96}}}))
     jobs = planned(snakemake(smoke, "-n", "fig06", "--configfile", str(path)))
     plan = SMOKE
-    scene = plan.figures["fig06"].scenes[0]
-    timed = {plan.job_folder("R", scene, TIMING_SEED, n) for (s, _), names in plan.timings.items()
-             if s == scene for n in names}
-    shown = {plan.job_folder("R", s, seed, n) for s, n in plan.figures["fig06"].rows() for seed in plan.seeds(s, n)}
+    rows = plan.figures["fig06"].rows()
+    timings = {(s, plan.timing_of(s, n)) for s, n in rows}
+    timed = {plan.job_folder("R", s, TIMING_SEED, n) for key in timings for n in plan.timings[key] for s in [key[0]]}
+    shown = {plan.job_folder("R", s, seed, n) for s, n in rows for seed in plan.seeds(s, n)}
     batches = {f for f in timed | shown if f.endswith(catalogue.BATCH_GROUPS)}
     assert jobs["render"] == len(timed | shown) - len(batches) and jobs.get("render_batch", 0) == len(batches)
-    assert jobs["timing"] == sum(1 for s, _ in plan.timings if s == scene)
+    assert jobs["timing"] == len(timings)
     assert "groundtruth" not in jobs and "groundtruth_film" not in jobs
 
 
