@@ -95,7 +95,7 @@ def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
 def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
     """The job count of every rule of `figures`, from the catalogue's plan."""
     figs = plan.figures.values()
-    jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len(plan.timings),
+    jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len({s for s, _ in plan.timings}),
             "groundtruth": 2 * len(plan.config["scenes"]), "groundtruth_film": len(plan.film_groundtruths),
             "material_ids": 1, "table01": 1, "validate": 1,
             "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
@@ -134,7 +134,7 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
     assert sorted(outputs["render"]) == sorted(plan.job_folder(results, sc, seed, s) for sc, seed, s in plan.jobs)
     assert sorted(outputs["render_batch"]) == sorted(
         f"{results}/renders/{sc}/seed{seed}/{group}" for sc, seed, group in plan.batches)
-    assert sorted(outputs["timing"]) == sorted(f"{results}/timing/{sc}/{ref}.json" for sc, ref in plan.timings)
+    assert sorted(outputs["timing"]) == sorted({f"{results}/timing/{sc}" for sc, _ in plan.timings})
     assert not (workdir / "results").exists()
 
 
@@ -189,10 +189,13 @@ def test_slurm_profile_resolves_every_job(workdir):
     proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
                      "--config", "budget=paper", "--cores", "16")
     assert planned(proc) == local
-    commands = re.findall(r"localbalance (?:render|batch|groundtruth|time) .*", proc.stdout + proc.stderr)
-    assert len(commands) == sum(local[rule] for rule in RENDERS)
-    assert all("--threads 4 " in c for c in commands)
-    assert all("--variant cuda_ad_rgb " in c for c in commands if " time " not in c)
+    text = proc.stdout + proc.stderr
+    renders = re.findall(r"localbalance (?:render|batch|groundtruth) .*", text)
+    assert len(renders) == sum(local[rule] for rule in RENDERS - {"timing"})
+    assert all("--variant cuda_ad_rgb --threads 4 " in c for c in renders)
+    # a timing job runs `localbalance time` once per reference of its scene, on its threads
+    assert len(re.findall(r"localbalance time ", text)) == len(PLANS["paper"].timings)
+    assert len(re.findall(r"THREADS=4; ", text)) == local["timing"]
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     assert profile["executor"] == "slurm"
     for rule in RENDERS:
@@ -401,20 +404,20 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
 
 @pytest.mark.slow
 def test_spp_change_reruns_the_renders(smoke, tmp_path):
-    """fig06 at another N: its series, and the timing that times them (which times the
-    scene's other renders of that reference too, so those rerender as well), not the
-    ground truth."""
+    """fig06 at another N: its series, and the timing of its scene (which times every timed
+    render of the scene, so those rerender too), not the ground truth."""
     path = tmp_path / "spp.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "budgets": {"smoke": {"spp": 96}}}))
     jobs = planned(snakemake(smoke, "-n", "fig06", "--configfile", str(path)))
     plan = SMOKE
     rows = plan.figures["fig06"].rows()
-    timings = {(s, plan.timing_of(s, n)) for s, n in rows}
-    timed = {plan.job_folder("R", s, TIMING_SEED, n) for key in timings for n in plan.timings[key] for s in [key[0]]}
+    scenes = {s for s, _ in rows}
+    timed = {plan.job_folder("R", s, TIMING_SEED, n) for (s, _), names in plan.timings.items() if s in scenes
+             for n in names}
     shown = {plan.job_folder("R", s, seed, n) for s, n in rows for seed in plan.seeds(s, n)}
     batches = {f for f in timed | shown if f.endswith(catalogue.BATCH_GROUPS)}
     assert jobs["render"] == len(timed | shown) - len(batches) and jobs.get("render_batch", 0) == len(batches)
-    assert jobs["timing"] == len(timings)
+    assert jobs["timing"] == len(scenes)
     assert "groundtruth" not in jobs and "groundtruth_film" not in jobs
 
 

@@ -65,9 +65,14 @@ def groundtruth(scene, illumination="global", film=None):
     return f"{RESULTS}/groundtruth/{scene}/{illumination}"
 
 
+def timing_folder(scene):
+    """The timing stage's folder of one scene (one job's output)."""
+    return f"{RESULTS}/timing/{scene}"
+
+
 def timing_file(scene, reference):
     """The timing stage's JSON (localbalance time) of the renders timed against ``reference``."""
-    return f"{RESULTS}/timing/{scene}/{reference}.json"
+    return f"{timing_folder(scene)}/{reference}.json"
 
 
 def measured_rows(fig):
@@ -113,7 +118,7 @@ def measured_jobs(fig):
             )
         inputs.setdefault(row["groundtruth"], None)
         if row["timing"]:
-            inputs.setdefault(row["timing"], None)
+            inputs.setdefault(timing_folder(row["scene"]), None)
     return list(inputs)
 
 
@@ -190,15 +195,37 @@ def batch_series(w, output):
     )
 
 
-def timed_folders(w):
-    """The render folders timed against one reference, the reference first."""
-    names = PLAN.timings[w.scene, w.reference]
-    return [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
+def timing_runs(w, output):
+    """The `localbalance time` commands of one scene, one per reference, joined by &&
+    (each on the job's threads, $THREADS of its shell command)."""
+    timing = BUDGET["timing"]
+    runs = []
+    for (scene, reference), names in PLAN.timings.items():
+        if scene != w.scene:
+            continue
+        folders = [PLAN.render_folder(RESULTS, scene, TIMING_SEED, n) for n in names]
+        args = [
+            "time",
+            *folders,
+            "--rounds",
+            str(timing["rounds"]),
+            "--threads",
+            str(threads),
+        ]
+        args += (
+            ["--render-spp", str(timing["render_spp"])]
+            if "render_spp" in timing
+            else []
+        )
+        runs.append(
+            f"{LOCALBALANCE} {shlex.join(args + ['--out', f'{output[0]}/{reference}.json'])}"
+        )
+    return " && ".join(runs)
 
 
 def timed_jobs(w):
-    """The job folders of the renders timed against one reference."""
-    names = PLAN.timings[w.scene, w.reference]
+    """The job folders of the renders one scene's timing job times."""
+    names = [n for (s, _), ns in PLAN.timings.items() if s == w.scene for n in ns]
     return list(
         dict.fromkeys(PLAN.job_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names)
     )

@@ -1,12 +1,9 @@
-# The timing stage: per scene and reference, one job with the machine to itself re-times,
-# with `localbalance time`, every render that a timed figure shows (Figs. 2-4, 6-10, 13
-# and the learners' objective panel, localbalance.pipeline.catalogue) against that
-# reference, interleaved over the budget's rounds, on the first seed. The tables divide
-# each render's epsilon_rel per sample by its time ratio T/T_ref.
-
-
-wildcard_constraints:
-    reference=r"s[0-9]+-none(-N[0-9]+)?(-f[0-9]+)?",
+# The timing stage: per scene, one job with the machine to itself re-times, with
+# `localbalance time`, every render that a timed figure shows (Figs. 2-4, 6-10, 13 and
+# the learners' objective panel, localbalance.pipeline.catalogue) against its reference
+# (one run per reference: the scene's, the three strategies', the learners' N), each
+# interleaved over the budget's rounds, on the first seed, into timing/{scene}/{reference}.json.
+# The tables divide each render's epsilon_rel per sample by its time ratio T/T_ref.
 
 
 rule timing:
@@ -14,25 +11,17 @@ rule timing:
         folders=timed_jobs,
         code=code("cli"),
     output:
-        timing_file("{scene}", "{reference}"),
+        directory(timing_folder("{scene}")),
     log:
-        f"{LOGS}/timing/{{scene}}/{{reference}}.log",
+        f"{LOGS}/timing/{{scene}}.log",
     benchmark:
-        benchmark("timing", "scene", "reference")
+        benchmark("timing", "scene")
     conda:
         CONDA
     threads: lambda wildcards: workflow.cores
     params:
-        cli=LOCALBALANCE,
-        folders=lambda w: shlex.join(timed_folders(w)),
-        rounds=BUDGET["timing"]["rounds"],
-        render_spp=(
-            f"--render-spp {BUDGET['timing']['render_spp']}"
-            if "render_spp" in BUDGET["timing"]
-            else ""
-        ),
+        runs=timing_runs,
     message:
-        "Time the renders of {wildcards.scene} against {wildcards.reference}, {params.rounds} rounds"
+        "Time the renders of {wildcards.scene} side by side, against each of its references"
     shell:
-        "{params.cli} time {params.folders} --rounds {params.rounds} {params.render_spp} "
-        "--threads {threads} --out {output} > {log} 2>&1"
+        "THREADS={threads}; mkdir -p {output} && ({params.runs}) > {log} 2>&1"
