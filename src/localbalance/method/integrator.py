@@ -181,28 +181,30 @@ class LocalBalanceIntegrator(ADIntegrator):
 
         # ----------------------- Densities: one function per strategy, for every ω
         f, p_B = bsdf.eval_pdf(ctx, si, ω_local, active)     # f includes the cosine
-        p_L, produced_L = self._light_density(scene, si, ω, ds_L, pick_L, active)
-        traced_E = mi.Bool(active)   # a copy: `active &=` below changes it in place
         p_U = dr.select(ω_local.z * si.wi.z > 0, dr.inv_two_pi, 0.0) if three else mi.Float(0.0)
-        p = w_B * p_B + w_L * p_L + w_U * p_U
 
-        # A sample its strategy fails to produce contributes zero.
+        # A sample its strategy fails to produce contributes zero (a light sample's own check
+        # waits for p_L, below), and so does a zero-throughput one (a direction outside the
+        # BSDF's lobe): trace nothing for them (a continuation from a back face could be NaN).
         produced = dr.select(pick_B, (bs.pdf > 0) & ((p_B > 0) | delta),
-                             dr.select(pick_L, produced_L, p_U > 0))
-        active &= produced & ((p > 0) | delta)
-        β = dr.select(delta, bs_weight, f * dr.rcp(p))
-        # A zero-throughput sample (a direction outside the BSDF's lobe) contributes zero:
-        # trace nothing for it (its continuation from a back face could even be NaN).
-        active &= dr.any(β != 0.0)
-        β = dr.select(active, β, 0.0)
+                             dr.select(pick_L, ds_L.pdf > 0, p_U > 0))
+        active &= produced & dr.select(delta, dr.any(bs_weight != 0.0), dr.any(f != 0.0))
 
-        # ----------------------- Incident radiance along ω: emission at z, then the path
+        # ----------------------- The vertex z along ω, and p_L: the first emitter along ω
         ray_x = si.spawn_ray(ω)
         si_z = scene.ray_intersect(ray_x, active)
+        traced_z = mi.Bool(active)   # a copy: `active &=` below changes it in place
+        # (a delta lobe has w_L = 0: its p_L is not needed)
+        p_L, produced_L, traced_E = self._light_density(scene, si, ω, ds_L, pick_L, active & ~delta, si_z)
+        p = w_B * p_B + w_L * p_L + w_U * p_U
+        active &= (~pick_L | produced_L) & ((p > 0) | delta)
+        β = dr.select(active, dr.select(delta, bs_weight, f * dr.rcp(p)), 0.0)
+
+        # ----------------------- Incident radiance along ω: emission at z, then the path
         Le_z = dr.select(active, si_z.emitter(scene).eval(si_z, active), 0.0)
         L_z, shadow, closest = self._reflected(scene, sampler, si_z, active)
         rays = {"emitter_scene": dr.select(traced_E, 1.0, 0.0), "shadow": shadow,
-                "closest_hit": dr.select(active, 1.0, 0.0) + closest}
+                "closest_hit": dr.select(traced_z, 1.0, 0.0) + closest}
 
         F_direct = β * Le_z
         F_global = F_direct + β * L_z
@@ -229,19 +231,25 @@ class LocalBalanceIntegrator(ADIntegrator):
             lit=pick_L & active & dr.any(Le_z > 0.0))
         return Le_x + F_global, sample, rays
 
-    def _light_density(self, scene, si, ω, ds_L, pick_L, active):
-        """p_L(ω) for every ω, blocked or not, and whether the light sample ``ds_L`` succeeded.
+    def _light_density(self, scene, si, ω, ds_L, pick_L, active, si_z):
+        """p_L(ω) for every ω, blocked or not, whether the light sample ``ds_L`` succeeded,
+        and where a ray was traced into the emitters' scene for it.
 
         The emitter that light sampling would reach along ω is the first one hit in a scene
         of the emitters alone (an occluder does not hide it); an environment emitter also
-        answers for every direction. The consistency rule of method.md §1: this one function
+        answers for every direction. Where the scene's own next hit ``si_z`` is an emitter,
+        or nothing, that is the answer and no ray is traced (the emitters' scene holds a
+        subset of the shapes). The consistency rule of method.md §1: this one function
         gives p_L for the directions of every strategy, and a light sample succeeds only
         where it gives its own emitter a non-zero density there. So a back-facing point of a
         one-sided emitter (where the sampler's ``ds.pdf`` is still non-zero), a grazing
         direction that misses the emitter it was aimed at, or an emitter hidden behind
         another is a failed sample, and contributes zero.
         """
-        si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), active)
+        on_emitter = si_z.is_valid() & (dr.reinterpret_array(mi.UInt32, si_z.shape.emitter()) != 0)
+        traced = active & si_z.is_valid() & ~on_emitter
+        si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), traced)
+        si_E = dr.select(on_emitter, si_z, si_E)
         ds = mi.DirectionSample3f(scene, si_E, si)    # first area emitter hit, else the environment
         p_first = scene.pdf_emitter_direction(si, ds, active)
         produced = (ds.emitter == ds_L.emitter) & (p_first > 0)
@@ -253,7 +261,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             ds_env.d, ds_env.emitter = ω, env_ptr
             p_L += dr.select(si_E.is_valid(), scene.pdf_emitter_direction(si, ds_env, active), 0.0)
             produced |= ds_L.emitter == env_ptr
-        return p_L, produced & pick_L
+        return p_L, produced & pick_L, traced
 
     def emitter_scene(self, scene: mi.Scene) -> mi.Scene:
         """A scene of the shapes of ``scene``'s area emitters alone, built once for the last
@@ -297,14 +305,17 @@ class LocalBalanceIntegrator(ADIntegrator):
 
             # ------------------- BSDF sampling, emission at the next vertex
             bs, bs_weight = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active_next)
+            # A failed BSDF sample (a back face, a direction outside the lobe) ends the path:
+            # nothing is traced for it (the emission along its undefined direction can be NaN).
+            active_bs = active_next & (bs.pdf > 0.0) & dr.any(bs_weight != 0.0)
             bs_delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta)
-            si_next = scene.ray_intersect(si.spawn_ray(si.to_world(bs.wo)), active_next)
+            si_next = scene.ray_intersect(si.spawn_ray(si.to_world(bs.wo)), active_bs)
             ds = mi.DirectionSample3f(scene, si_next, si)
-            p_L_next = scene.pdf_emitter_direction(si, ds, active_next & ~bs_delta & self.next_event)
+            p_L_next = scene.pdf_emitter_direction(si, ds, active_bs & ~bs_delta & self.next_event)
             mis_bs = dr.select(bs_delta | (not self.next_event), 1.0, mis_weight(bs.pdf, p_L_next))
             β *= bs_weight
-            L += dr.select(active_next, β * mis_bs * ds.emitter.eval(si_next, active_next), 0.0)
-            closest += dr.select(active_next, 1.0, 0.0)
+            L += dr.select(active_bs, β * mis_bs * ds.emitter.eval(si_next, active_bs), 0.0)
+            closest += dr.select(active_bs, 1.0, 0.0)
 
             # ------------------- Russian roulette
             si = si_next
@@ -314,7 +325,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             rr_prob = dr.minimum(β_max, 0.95)
             rr_continue = sampler.next_1d() < rr_prob
             β[rr_active] *= dr.rcp(rr_prob)
-            active = active_next & (~rr_active | rr_continue) & (β_max != 0.0)
+            active = active_bs & (~rr_active | rr_continue) & (β_max != 0.0)
         return L, shadow, closest
 
 
