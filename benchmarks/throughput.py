@@ -1,8 +1,8 @@
 """Throughput of the localbalance integrator against Mitsuba's ``path``, measured side by side.
 
 Same scene, variant, resolution, max_depth and spp; runs are interleaved and repeated, and
-the medians of the ratios are reported (these machines are noisy). Targets (issue 2):
-learning off ≥ 0.8 × path's samples/s; a learning sample ≤ 1.3 × a render sample.
+the medians of the ratios are reported (these machines are noisy). Targets (issue 15):
+learning off ≥ 0.95 × path's samples/s; a learning sample ≤ 1.05 × a render sample.
 
     python benchmarks/throughput.py [--scene tests/data/cornell.xml] [--resolution 256] [--spp 64]
 """
