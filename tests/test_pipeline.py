@@ -124,8 +124,8 @@ def smoke(tmp_path_factory) -> Path:
 @pytest.mark.parametrize("budget", BUDGETS)
 def test_dry_run_resolves_the_whole_dag(workdir, budget):
     """Every job the catalogue plans, and every render folder: each series alone or in its
-    batch. Caught: the learners' series planned both in their batch and alone (the render
-    rule's folders not excluding the batched series)."""
+    batch. Caught: Plan.jobs listing the batched series too (the render jobs then counted
+    twice)."""
     plan = PLANS[budget]
     proc = snakemake(workdir, "-n", "figures", "--config", f"budget={budget}")
     assert planned(proc) == expected_jobs(plan)
@@ -237,6 +237,9 @@ def _checked(override: dict) -> None:
 
 @pytest.mark.parametrize("case", BAD)
 def test_bad_config_is_refused_naming_the_key(case):
+    """Each bad configuration is refused by the checks the workflow runs before any job, in
+    one line naming the key and what it allows. Caught: the stride's check left out of
+    catalogue.check_budget (a stride of 3 on a 64² film then passed)."""
     override, expected = BAD[case]
     with pytest.raises((WorkflowError, ValueError)) as error:
         _checked(override)
@@ -333,8 +336,8 @@ def test_every_render_agrees_with_the_ground_truth(smoke):
 @pytest.mark.slow
 def test_time_per_rule_of_the_last_run(smoke, tmp_path):
     """benchmarks/pipeline.py sums the benchmark files of the smoke run per rule: every job
-    the catalogue plans, once (the run made them all). Caught: the benchmark files of the
-    plots named by figure only (two figures of one kind overwrote each other's)."""
+    the catalogue plans, once (the run made them all). Caught: the rule read from a
+    benchmark file's name instead of its first folder (every job then a rule of its own)."""
     out = tmp_path / "run.json"
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks/pipeline.py"), "--budget", "smoke",
                            "--workdir", str(smoke), "--all", "--json", str(out)],

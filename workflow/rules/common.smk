@@ -204,22 +204,11 @@ def timing_runs(w, output):
         if scene != w.scene:
             continue
         folders = [PLAN.render_folder(RESULTS, scene, TIMING_SEED, n) for n in names]
-        args = [
-            "time",
-            *folders,
-            "--rounds",
-            str(timing["rounds"]),
-            "--threads",
-            str(threads),
-        ]
-        args += (
-            ["--render-spp", str(timing["render_spp"])]
-            if "render_spp" in timing
-            else []
-        )
-        runs.append(
-            f"{LOCALBALANCE} {shlex.join(args + ['--out', f'{output[0]}/{reference}.json'])}"
-        )
+        args = ["time", *folders, "--rounds", str(timing["rounds"])]
+        if "render_spp" in timing:
+            args += ["--render-spp", str(timing["render_spp"])]
+        args += ["--out", f"{output[0]}/{reference}.json"]
+        runs.append(f"{LOCALBALANCE} {shlex.join(args)} --threads $THREADS")
     return " && ".join(runs)
 
 
