@@ -180,14 +180,17 @@ def series_out(folder, series):
     return folder if catalogue.parse(series).learning == "none" else f"{folder}/K{{K}}"
 
 
-def batch_series(w, output):
-    """`--series OUT OPTIONS` of every series of one batch job."""
-    series = PLAN.batches[w.scene, int(w.seed), w.group]
+def batch_series(w):
+    """`--series OUT OPTIONS` of every series of one batch job (of the wildcards alone, so
+    that Snakemake records it and reruns the batch when a series' options change)."""
+    seed = int(w.seed)
+    series = PLAN.batches[w.scene, seed, w.group]
+    folder = PLAN.job_folder(RESULTS, w.scene, seed, series[0])
     return " ".join(
         shlex.join(
             [
                 "--series",
-                series_out(f"{output[0]}/{s}", s),
+                series_out(f"{folder}/{s}", s),
                 shlex.join(PLAN.cli_arguments(s)),
             ]
         )
@@ -195,9 +198,10 @@ def batch_series(w, output):
     )
 
 
-def timing_runs(w, output):
+def timing_runs(w):
     """The `localbalance time` commands of one scene, one per reference, joined by &&
-    (each on the job's threads, $THREADS of its shell command)."""
+    (each on the job's threads, $THREADS of its shell command; of the wildcards alone, so
+    that Snakemake records them)."""
     timing = BUDGET["timing"]
     runs = []
     for (scene, reference), names in PLAN.timings.items():
@@ -207,7 +211,7 @@ def timing_runs(w, output):
         args = ["time", *folders, "--rounds", str(timing["rounds"])]
         if "render_spp" in timing:
             args += ["--render-spp", str(timing["render_spp"])]
-        args += ["--out", f"{output[0]}/{reference}.json"]
+        args += ["--out", timing_file(scene, reference)]
         runs.append(f"{LOCALBALANCE} {shlex.join(args)} --threads $THREADS")
     return " && ".join(runs)
 

@@ -93,7 +93,9 @@ rule render:
     params:
         cli=LOCALBALANCE,
         config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
-        out=lambda w, output: series_out(output[0], w.series),
+        out=lambda w: series_out(
+            PLAN.job_folder(RESULTS, w.scene, int(w.seed), w.series), w.series
+        ),
         variant=config["variant"],
     message:
         "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed}"
