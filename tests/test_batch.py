@@ -81,6 +81,9 @@ BAD = {  # series options -> what the one-line error names
 
 @pytest.mark.parametrize("case", BAD)
 def test_bad_series_stop_the_batch_before_anything_renders(tmp_path, case):
+    """One line naming the series and what is wrong, exit 2, nothing written (a bad second
+    series stops the first too). Caught: a series' --seed accepted (the batch's seeds then
+    differ from the folders' names)."""
     series, where, what = BAD[case]
     proc = batch(tmp_path / "out", series)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
