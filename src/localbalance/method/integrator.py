@@ -248,9 +248,11 @@ class LocalBalanceIntegrator(ADIntegrator):
         """
         on_emitter = si_z.is_valid() & (dr.reinterpret_array(mi.UInt32, si_z.shape.emitter()) != 0)
         traced = active & si_z.is_valid() & ~on_emitter
-        si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), traced)
-        si_E = dr.select(on_emitter, si_z, si_E)
-        ds = mi.DirectionSample3f(scene, si_E, si)    # first area emitter hit, else the environment
+        # (p_L needs the emitter point's position and normal alone)
+        si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), ray_flags=mi.RayFlags.Minimal,
+                                                       coherent=False, active=traced)
+        # the first area emitter hit, else the environment
+        ds = dr.select(on_emitter, mi.DirectionSample3f(scene, si_z, si), mi.DirectionSample3f(scene, si_E, si))
         p_first = scene.pdf_emitter_direction(si, ds, active)
         produced = (ds.emitter == ds_L.emitter) & (p_first > 0)
         p_L = p_first
@@ -259,7 +261,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             env_ptr = mi.EmitterPtr(env)
             ds_env = dr.zeros(mi.DirectionSample3f, dr.width(ω))
             ds_env.d, ds_env.emitter = ω, env_ptr
-            p_L += dr.select(si_E.is_valid(), scene.pdf_emitter_direction(si, ds_env, active), 0.0)
+            p_L += dr.select(on_emitter | si_E.is_valid(), scene.pdf_emitter_direction(si, ds_env, active), 0.0)
             produced |= ds_L.emitter == env_ptr
         return p_L, produced & pick_L, traced
 

@@ -131,7 +131,15 @@ def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int, estim
         state = (first, sampler, dr.zeros(mi.PreliminaryIntersection3f, P * C) if primary_hits else None,
                  mi.Float(0.0), tuple(zero for count in names.values() for _ in range(count)),
                  tuple(zero for _ in counted))
-        *_, lane_sums, lane_rays = dr.while_loop(state, lambda j, *_: j < end, body, label="localbalance pass")
+        def traced(*state):   # the loops of the path inside are optimised as usual
+            with dr.scoped_set_flag(dr.JitFlag.OptimizeLoops, True):
+                return body(*state)
+
+        # Every state variable of the sample loop changes, so optimising it would only trace
+        # its body (the whole integrator) a second time.
+        with dr.scoped_set_flag(dr.JitFlag.OptimizeLoops, False):
+            *_, lane_sums, lane_rays = dr.while_loop(state, lambda j, *_: j < end, traced,
+                                                     label="localbalance pass")
 
         # ------------------- Per-pixel sums: a block sum over each pixel's chunks
         lanes = lane_sums + lane_rays
