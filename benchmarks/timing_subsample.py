@@ -6,8 +6,10 @@ ways in one process: with its whole render ("full") and with renders of n sample
 n of --render-spp, each mode against the reference timed the same way, interleaved (per
 round every mode times every run, in alternating order: method.timing.clock), after a
 warm-up round. Per configuration and n: the median over rounds of T / T_ref and its
-standard error (1.2533·σ/√R), and the reduced ratio over the full one, paired by round.
-Prints a table and a JSON report.
+standard error (1.2533·σ/√R), and the reduced ratio over the full one, paired by round,
+both as `localbalance time` scales a reduced render (a fixed cost per pass and a time per
+sample: method.timing.Clocked) and by its sample count alone ("by samples"). Prints a
+table and a JSON report.
 
 The configurations are the default budget's: 32² outputs (by default a 32² film; with
 --stride a lattice of a larger film, once Configuration has a stride), N = 8192, the
@@ -76,38 +78,41 @@ def main():
     modes = [None, *args.render_spp]                     # None: the whole render
     runs = [(mode, name) for mode in modes for name in plan]
     load, start = os.getloadavg(), time.perf_counter()
-    seconds, _ = timing.clock(scene, [(plan[name], mode) for mode, name in runs], args.rounds)
-    T = {(mode, name, k): seconds[i][k] for i, (mode, name) in enumerate(runs) for k in plan[name].ks}
+    measured, _ = timing.clock(scene, [(plan[name], mode) for mode, name in runs], args.rounds)
+    per_pass = timing.fixed_costs([plan[name].config for _, name in runs], measured)
+    T = {}   # (estimate, name, K) -> T of every round; estimates: "full", "n=...", "n=... by samples"
+    for i, (mode, name) in enumerate(runs):
+        for k, clocked in measured[i].items():
+            T[(f"n={mode}" if mode else "full", name, k)] = [c.seconds(per_pass[i]) for c in clocked]
+            if mode:   # scaled by the sample count alone, the fixed cost per pass with it
+                T[(f"n={mode} by samples", name, k)] = [c.learn + c.render * c.full / c.rendered for c in clocked]
+    estimates = list(dict.fromkeys(e for e, _, _ in T))
 
     rows = []
     for name, series in plan.items():
         for k in series.ks:
+            ratios = {e: [t / t_ref for t, t_ref in zip(T[(e, name, k)], T[(e, "reference", 0)])]
+                      for e in estimates}
             row = {"configuration": name, "K": k}
-            ratios = {mode: [t / t_ref for t, t_ref in zip(T[(mode, name, k)], T[(mode, "reference", 0)])]
-                      for mode in modes}
-            for mode in modes:
-                ratio, se = timing.median_and_error(ratios[mode])
-                row[mode or "full"] = {"ratio": ratio, "se": se, "seconds": statistics.median(T[(mode, name, k)]),
-                                       "rounds": ratios[mode]}
-                if mode:   # paired by round: the reduced ratio over the full one
-                    row[mode]["over_full"], row[mode]["over_full_se"] = timing.median_and_error(
-                        [a / b for a, b in zip(ratios[mode], ratios[None])])
+            for e in estimates:
+                ratio, se = timing.median_and_error(ratios[e])
+                over, over_se = timing.median_and_error([a / b for a, b in zip(ratios[e], ratios["full"])])
+                row[e] = {"ratio": ratio, "se": se, "over_full": over, "over_full_se": over_se,
+                          "seconds": statistics.median(T[(e, name, k)]), "rounds": ratios[e]}
             rows.append(row)
     report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+              "fixed_cost_per_pass_s": dict(zip([f"{m} {n}" for m, n in runs], per_pass)),
               "spp": args.spp, "max_depth": args.max_depth, "rounds": args.rounds, "variant": variant,
               "threads": dr.thread_count(), **timing.machine(), "load_average_before": list(load),
               "load_average_after": list(os.getloadavg()), "seconds": time.perf_counter() - start, "rows": rows}
 
     print(f"{report['scene']}, {args.resolution}², N = {args.spp}, {args.rounds} rounds, {dr.thread_count()} threads, "
           f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}; median T/T_ref ± SE, and reduced / full")
-    print(f"{'configuration':<40} {'K':>3} {'full':>15}" + "".join(f" {f'n={n}':>15} {'/full (paired)':>15}"
-                                                              for n in args.render_spp))
+    print(f"{'configuration':<40} {'K':>3} {'full':>15}" + "".join(f" {e:>30}" for e in estimates[1:]))
     for row in rows:
-        full = row["full"]
-        line = f"{row['configuration']:<40} {row['K']:>3} {full['ratio']:8.4f} ± {full['se']:.4f}"
-        for n in args.render_spp:
-            line += (f" {row[n]['ratio']:8.4f} ± {row[n]['se']:.4f}"
-                     f" {row[n]['over_full']:8.4f} ± {row[n]['over_full_se']:.4f}")
+        line = f"{row['configuration']:<40} {row['K']:>3} {row['full']['ratio']:7.4f} ± {row['full']['se']:.4f}"
+        for e in estimates[1:]:
+            line += f"  {row[e]['ratio']:6.3f}±{row[e]['se']:.3f} /full {row[e]['over_full']:5.3f}±{row[e]['over_full_se']:.3f}"
         print(line)
     text = json.dumps(report, indent=2)
     if args.json:

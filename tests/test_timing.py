@@ -12,6 +12,7 @@ from localbalance import cli
 from localbalance.files.scenes import load_scene
 from localbalance.method import run as render
 from localbalance.method import timing
+from localbalance.defaults import MIN_SPP
 from localbalance.vocabulary import Stat, Timed
 
 N, M = 64, 8
@@ -89,20 +90,41 @@ def test_ks_of_one_series_share_one_learning_run(folders):
                                                   weights0=(0.5, 0.5))
 
 
-def test_a_reduced_render_is_scaled_to_the_whole_run(folders):
-    """The render phase is timed on at most render_spp samples (run_series renders that
-    many, the learning in full) and its time scaled to N − K·M; without a reduction
-    nothing is scaled. Caught: scaling by n / (N − K·M) instead of its inverse; run_series
-    ignoring render_spp (timing the whole render while scaling it)."""
-    config = render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1)
-    stats = {Stat.T_LEARN: 0.5, Stat.T_RENDER: 0.25}
-    assert timing.render_spp_timed(config, 16) == 16 and timing.render_spp_timed(config, None) == N - 2 * M
-    assert timing.render_spp_timed(config, 1024) == N - 2 * M
-    assert timing.whole_run_seconds(stats, config, 16) == pytest.approx(0.5 + 0.25 * (N - 2 * M) / 16)
-    assert timing.whole_run_seconds(stats, config, N - 2 * M) == pytest.approx(0.75)
+def test_a_reduced_render_is_scaled_to_the_whole_run():
+    """A render pass costs a fixed time plus a time per sample: from renders of n samples and
+    passes of MIN_SPP samples, the fixed cost and the time per sample are recovered, and
+    Clocked gives exactly what a cost of that form gives for the whole render's passes and
+    samples; unreduced, nothing is scaled. Caught: scaling by the sample count alone (the
+    fixed cost counted N/n times); the fixed cost taken as the MIN_SPP pass's whole time."""
+    per_pass, per_sample, learn = 0.01, 0.001, 0.5
+    runs = [timing.Clocked(learn=learn * k, render=per_pass + n * per_sample, rendered=n, full=48,
+                           pass_time=per_pass + MIN_SPP * per_sample, passes_rendered=1, passes_full=3)
+            for k, n in ((1, 16), (2, 8))]
+    assert timing.fixed_cost_per_pass(runs) == pytest.approx(per_pass, rel=1e-9)
+    for c in runs:
+        assert c.per_sample == pytest.approx(per_sample, rel=1e-9)
+        assert c.seconds(per_pass) == pytest.approx(c.learn + 3 * per_pass + 48 * per_sample, rel=1e-9)
+    whole = timing.Clocked(learn=learn, render=0.25, rendered=48, full=48, pass_time=0.0,
+                           passes_rendered=3, passes_full=3)
+    assert whole.seconds(per_pass) == learn + 0.25 and timing.fixed_cost_per_pass([whole]) == 0.0
+
+
+def test_a_round_renders_the_reduced_count_in_the_whole_runs_passes():
+    """One round of a series: run_series renders at most render_spp samples per K (the
+    learning in full), with the pass counts of the timed and the whole render and one pass
+    of MIN_SPP samples timed. Caught: run_series ignoring render_spp (timing the whole render
+    while scaling it); the pass counts of another pass size than the run's."""
     scene = load_scene(CORNELL, (8, 8))
-    series = render.run_series(scene, config, [1, 2], progress=False, render_spp=16)
-    assert [r.stats[Stat.N_IMAGE] for r in series] == [M + 16, 2 * M + 16]
+    config = render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1,
+                                  max_wavefront=8 * 8 * 16)
+    series = timing.Series(config, {1: ("a",), 2: ("b",)})
+    clocked = timing.time_series(scene, series, 16, render.make_integrator(config))
+    for k, c in clocked.items():
+        assert (c.rendered, c.full, c.passes_rendered) == (16, N - k * M, 1)
+        assert c.passes_full == -(-(N - k * M) // 16) and c.pass_time > 0 and c.render > 0
+    assert 0 < clocked[1].learn < clocked[2].learn
+    reduced = render.run_series(scene, config, [1, 2], progress=False, render_spp=16)
+    assert [r.stats[Stat.N_IMAGE] for r in reduced] == [M + 16, 2 * M + 16]
     full = render.run_series(scene, config, [1, 2], progress=False)
     assert [r.stats[Stat.N_IMAGE] for r in full] == [N, N]
 

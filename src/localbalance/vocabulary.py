@@ -72,6 +72,7 @@ class Timed:
     ROUND_SECONDS = "round_seconds"     # T of every round
     RENDER_SPP_TIMED = "render_spp_timed"   # render samples per pixel timed (scaled to N − K·M)
     WALL = "wall_seconds"               # what a round spent on the run that timed it (median; shared by its K's)
+    PER_PASS = "fixed_cost_per_pass_s"  # a render pass's fixed cost, from the reduced renders (timing.Clocked)
     REFERENCE = "reference"             # the folder every ratio is relative to
     ROUNDS = "rounds"
     RENDER_SPP = "render_spp"           # the most render samples per pixel timed

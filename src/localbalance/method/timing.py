@@ -6,15 +6,19 @@ clock carries whatever else the machine did meanwhile; here every configuration 
 of render folders is run again in one process, interleaved over R rounds, and each round
 gives one ratio T / T_ref against the reference's T of the same round:
 
-- a warm-up round first, untimed, compiles every kernel (compilation is not part of T);
+- a warm-up round first, untimed, compiles every kernel (compilation is not part of T):
+  every run at its first K, whose learning and render passes are those of the rest;
 - the rounds alternate their order (A B C …, then … C B A), so that a drift of the
   machine's speed within a round falls alike on every configuration;
 - folders that are K's of one learning series (one configuration but K) share one
   learning run per round, as their renders did: T(K) is the time of the first K
   iterations plus K's render (``run_series``);
-- the render phase may be timed on fewer samples than it had (``render_spp``): its time
-  is scaled by its sample count, N − K·M over the samples timed, which
-  benchmarks/timing_subsample.py shows keeps the ratio of the whole run;
+- the render phase may be timed on fewer samples than it had (``render_spp``): a render
+  pass costs a fixed time (tracing the kernel, launching it, the sums' transfers) plus a
+  time per sample, both solved from that render and one pass of MIN_SPP samples of the same
+  kernel, and the render of N − K·M samples is as many passes as it had and N − K·M
+  samples' time (``Clocked.seconds``; benchmarks/timing_subsample.py measures that the
+  ratio stays that of the whole run);
 - a folder's ``time_ratio`` is the median of its rounds' ratios, ``time_ratio_se`` that
   median's standard error 1.2533·σ/√R (σ the rounds' standard deviation: the median's
   for normally distributed ratios).
@@ -32,12 +36,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from .. import defaults
+from ..defaults import MIN_SPP
 from ..files.outputs import STATS, Render
-from ..vocabulary import STRATEGIES, Stat, Timed
+from ..vocabulary import Stat, Timed
 
 MEDIAN_SE = math.sqrt(math.pi / 2)   # SE(median) = 1.2533·σ/√R for normal data
 STANDARD_ERROR = f"{MEDIAN_SE:.4f}·σ/√R, σ the standard deviation of the rounds' ratios"
-ORDER = "a warm-up round, then R rounds alternating A B C … and … C B A"
+ORDER = "a warm-up round (every run at its first K), then R rounds alternating A B C … and … C B A"
 
 # stats.json keys a render folder's configuration is read from
 CONFIGURATION = (Stat.SCENE, Stat.RESOLUTION, Stat.N, Stat.MAX_DEPTH, Stat.STRATEGIES, Stat.LEARNING,
@@ -127,12 +132,49 @@ def group(stats: dict[str, dict]) -> list[Series]:
 # ----------------------------------------------------------------- the clock
 
 
-def whole_run_seconds(stats: dict, config, render_spp_timed: int) -> float:
-    """T of the whole run from one timed at ``render_spp_timed`` render samples: the
-    learning's time plus the render's, scaled to N − K·M samples."""
-    N_render = config.spp - config.learn_budget
-    render = stats[Stat.T_RENDER] * N_render / render_spp_timed if N_render else 0.0
-    return stats[Stat.T_LEARN] + render
+@dataclass(frozen=True)
+class Clocked:
+    """What one round measured of one K: the learning's time, the render's of ``rendered``
+    of its ``full`` = N − K·M samples per pixel, and a render pass of MIN_SPP samples of the
+    same kernel (``pass_time``); with the passes each render takes."""
+
+    learn: float
+    render: float
+    rendered: int
+    full: int
+    pass_time: float
+    passes_rendered: int
+    passes_full: int
+
+    @property
+    def reduced(self) -> bool:
+        return self.rendered < self.full
+
+    @property
+    def per_sample(self) -> float:
+        """The render's time per sample per pixel: the two renders' difference over their samples'."""
+        return ((self.render - self.passes_rendered * self.pass_time)
+                / (self.rendered - self.passes_rendered * MIN_SPP))
+
+    def seconds(self, per_pass: float) -> float:
+        """The whole run's T, a render pass costing ``per_pass`` and then a time per sample:
+        the learning, and the render of ``full`` samples, as many passes and samples, from
+        the one of ``rendered`` (no time per sample where it was not longer than its passes)."""
+        if not self.reduced:
+            return self.learn + self.render
+        per_sample = max(self.render - self.passes_rendered * per_pass, 0.0) / self.rendered
+        return self.learn + self.passes_full * per_pass + self.full * per_sample
+
+
+def fixed_cost_per_pass(measured: Sequence[Clocked]) -> float:
+    """A render pass's fixed cost (tracing, launching, the sums' transfers), from reduced
+    renders of one kernel: the median pass of MIN_SPP samples, less those samples' time
+    at the median time per sample (medians over every round and run: each alone is noisy)."""
+    reduced = [c for c in measured if c.reduced]
+    if not reduced:
+        return 0.0
+    per_sample = statistics.median(c.per_sample for c in reduced)
+    return statistics.median(c.pass_time for c in reduced) - MIN_SPP * per_sample
 
 
 def render_spp_timed(config, render_spp: int | None) -> int:
@@ -141,16 +183,41 @@ def render_spp_timed(config, render_spp: int | None) -> int:
     return N_render if render_spp is None else min(N_render, render_spp)
 
 
-def time_series(scene, series: Series, render_spp: int | None, integrator) -> dict[int, float]:
-    """One round of one run: the whole-run T of every K (seconds)."""
+def render_kernel(config) -> tuple:
+    """What a render pass's kernel depends on: configurations alike in it share its fixed cost."""
+    return config.strategies, config.max_depth, config.pixel_jitter
+
+
+def fixed_costs(configs: Sequence, measured: Sequence[dict[int, list[Clocked]]]) -> list[float]:
+    """Per run (its configuration, what ``clock`` measured of it), its render kernel's fixed
+    cost per pass, pooled over the runs of that kernel."""
+    kernels = [render_kernel(config) for config in configs]
+    pooled: dict[tuple, list[Clocked]] = {}
+    for key, runs in zip(kernels, measured):
+        pooled.setdefault(key, []).extend(c for clocked in runs.values() for c in clocked)
+    cost = {key: fixed_cost_per_pass(clocked) for key, clocked in pooled.items()}
+    return [cost[key] for key in kernels]
+
+
+def time_series(scene, series: Series, render_spp: int | None, integrator) -> dict[int, Clocked]:
+    """One round of one run: what was measured of every K."""
+    from .passes import pass_sizes
     from .run import run_series
 
     results = run_series(scene, series.config, series.ks, progress=False, integrator=integrator,
                          render_spp=render_spp)
+    pass_time = 0.0
+    if render_spp is not None:   # one pass of MIN_SPP samples of the same render kernel
+        fixed = replace(series.config, learning="none", iterations=0, learn_spp=0)
+        pass_time = run_series(scene, fixed, [0], progress=False, integrator=integrator,
+                               render_spp=MIN_SPP)[0].stats[Stat.T_RENDER]
     out = {}
     for k, result in zip(series.ks, results):
         config = replace(series.config, iterations=k)
-        out[k] = whole_run_seconds(result.stats, config, render_spp_timed(config, render_spp))
+        pixels = math.prod(result.stats[Stat.RESOLUTION])
+        full, rendered = config.spp - config.learn_budget, render_spp_timed(config, render_spp)
+        out[k] = Clocked(result.stats[Stat.T_LEARN], result.stats[Stat.T_RENDER], rendered, full, pass_time,
+                         *(len(pass_sizes(n, pixels, config.max_wavefront)) for n in (rendered, full)))
     return out
 
 
@@ -167,25 +234,26 @@ def machine() -> dict:
 
 def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys.stderr):
     """Time every (series, render_spp) run over ``rounds`` rounds after an untimed warm-up
-    round, in alternating order: per run, K -> its whole-run T of every round, and the
-    run's wall time of every round."""
+    round (each at its first K: the same kernels), in alternating order: per run, K -> what every round measured (Clocked), and
+    the run's wall time of every round."""
     from .run import make_integrator
 
     integrators = [make_integrator(series.config) for series, _ in runs]
-    seconds = [{k: [] for k in series.ks} for series, _ in runs]
+    measured = [{k: [] for k in series.ks} for series, _ in runs]
     wall = [[] for _ in runs]
-    for r in range(rounds + 1):   # round 0 compiles: not kept
+    warm_up = [(Series(replace(s.config, iterations=s.ks[0]), {s.ks[0]: s.folders[s.ks[0]]}), n) for s, n in runs]
+    for r in range(rounds + 1):   # round 0 compiles (each run at its first K): not kept
         t0 = time.perf_counter()
         for i in (range(len(runs)) if r % 2 else reversed(range(len(runs)))):
             t1 = time.perf_counter()
-            times = time_series(scene, runs[i][0], runs[i][1], integrators[i])
+            times = time_series(scene, *(runs if r else warm_up)[i], integrators[i])
             if r:
                 wall[i].append(time.perf_counter() - t1)
-                for k, T in times.items():
-                    seconds[i][k].append(T)
+                for k, clocked in times.items():
+                    measured[i][k].append(clocked)
         print(f"round {r}/{rounds}{' (warm-up)' if r == 0 else ''}: {time.perf_counter() - t0:.1f} s",
               file=log, flush=True)
-    return seconds, wall
+    return measured, wall
 
 
 def prepare(reference: str, folders: Sequence[str], rounds: int, render_spp: int | None,
@@ -234,17 +302,20 @@ def time_folders(reference: str, folders: Sequence[str], rounds: int,
     import drjit as dr
 
     load, start = os.getloadavg(), time.perf_counter()
-    seconds, wall = clock(scene, [(series, render_spp) for series in plan], rounds, log)
+    measured, wall = clock(scene, [(series, render_spp) for series in plan], rounds, log)
     stage = time.perf_counter() - start
-    T_ref = seconds[next(i for i, s in enumerate(plan) if reference in s.folders.get(0, ()))][0]
+    per_pass = fixed_costs([series.config for series in plan], measured)
+    ref_index = next(i for i, s in enumerate(plan) if reference in s.folders.get(0, ()))
+    T_ref = [clocked.seconds(per_pass[ref_index]) for clocked in measured[ref_index][0]]
     report = {}
     for i, series in enumerate(plan):
         for k, names in series.folders.items():
-            T = seconds[i][k]
+            T = [clocked.seconds(per_pass[i]) for clocked in measured[i][k]]
             ratios = [t / t_ref for t, t_ref in zip(T, T_ref)]
             ratio, se = median_and_error(ratios)
             entry = {Timed.RATIO: ratio, Timed.RATIO_SE: se, Timed.SECONDS: statistics.median(T),
                      Timed.ROUND_RATIOS: ratios, Timed.ROUND_SECONDS: T, Timed.WALL: statistics.median(wall[i]),
+                     Timed.PER_PASS: per_pass[i],
                      Timed.RENDER_SPP_TIMED: render_spp_timed(replace(series.config, iterations=k), render_spp)}
             for name in names:
                 report[name] = entry
