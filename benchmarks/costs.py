@@ -39,17 +39,23 @@ KINDS = ("camera", "emitter_scene", "shadow", "closest_hit")
 FRACTIONS = (1.0, 0.5, 0.1)   # the lanes active in a kernel
 
 
-def ray_sets(scene, integrator, spp: int, seed: int) -> dict:
-    """kind -> rays of that kind (evaluated), from α = 0.5 samples of every pixel; the
-    closest-hit set holds the x → z rays and z's BSDF rays, also apart."""
+def ray_sets(scene, spp: int, seed: int, stride: int) -> dict:
+    """kind -> rays of that kind (evaluated), from α = 0.5 samples of every pixel of the
+    lattice; the closest-hit set holds the x → z rays and z's BSDF rays, also apart."""
     import drjit as dr
     import mitsuba as mi
 
-    from localbalance.method.passes import camera_rays
-
     sensor = scene.sensors()[0]
-    ray, _, _ = camera_rays(sensor, mi.UInt32(seed), spp, group=1)
-    n = dr.width(ray.o)
+    W, H = (int(v) for v in sensor.film().crop_size())
+    w = W // stride
+    n = w * (H // stride) * spp
+    index = dr.arange(mi.UInt32, n)
+    pixel = index // spp
+    rng = mi.PCG32(n, mi.UInt64(index) + (seed << 32))
+    film = (mi.Vector2f(mi.Float(pixel % w), mi.Float(pixel // w)) * stride + stride // 2
+            + mi.Vector2f(rng.next_float32(), rng.next_float32()))
+    ray, _ = sensor.sample_ray(time=0.0, sample1=0.0, sample2=film / mi.ScalarVector2f(W, H),
+                               sample3=mi.Point2f(rng.next_float32(), rng.next_float32()))
     sampler = sensor.sampler().clone()
     sampler.seed(seed, n)
     ctx = mi.BSDFContext()
@@ -96,13 +102,13 @@ def trace(kind: str, scene, emitters, rays, active):
     return si.t + si.p.x + si.sh_frame.n.y + si.uv.x + mi.Float(dr.reinterpret_array(mi.UInt32, si.shape))
 
 
-def ray_costs(scene, integrator, spp: int, seed: int, repeats: int) -> dict:
+def ray_costs(scene, integrator, spp: int, seed: int, stride: int, repeats: int) -> dict:
     """Per kind and fraction of active lanes: seconds per lane and per active ray, less
     the reading kernel's (median of interleaved repeats)."""
     import drjit as dr
     import mitsuba as mi
 
-    sets = ray_sets(scene, integrator, spp, seed)
+    sets = ray_sets(scene, spp, seed, stride)
     emitters = integrator.emitter_scene(scene)
     cases = []
     for kind, rays in sets.items():
@@ -140,7 +146,8 @@ def ray_costs(scene, integrator, spp: int, seed: int, repeats: int) -> dict:
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
-    p.add_argument("--resolution", type=int, default=64)
+    p.add_argument("--resolution", type=int, default=64, help="the film's")
+    p.add_argument("--stride", type=int, help="render the lattice of every S-th film pixel")
     p.add_argument("--learner", default="grid-reuse-pooled")
     p.add_argument("--learn-spp", type=int, default=128)
     p.add_argument("--iterations", type=int, default=8)
@@ -164,10 +171,12 @@ def main():
     import drjit as dr
 
     load = os.getloadavg()
-    configs = {"reference": Configuration(spp=args.spp, seed=args.seed)}
+    lattice = {"stride": args.stride} if args.stride else {}
+    configs = {"reference": Configuration(spp=args.spp, seed=args.seed, **lattice)}
     for objective in OBJECTIVES:
         configs[objective] = Configuration(learning="global", iterations=args.iterations, learn_spp=args.learn_spp,
-                                           spp=args.spp, seed=args.seed, learner=args.learner, objective=objective)
+                                           spp=args.spp, seed=args.seed, learner=args.learner, objective=objective,
+                                           **lattice)
     rays = {}
     for name, config in configs.items():
         stats = run(scene, config, progress=False).stats
@@ -176,10 +185,11 @@ def main():
         rays[name] = stats["rays_per_sample_by_type"]
     plan = [timing.Series(config, {config.iterations: (name,)}) for name, config in configs.items()]
     seconds, _ = timing.clock(scene, [(series, None) for series in plan], args.rounds)
-    P = args.resolution ** 2
+    P = (args.resolution // (args.stride or 1)) ** 2
     per_sample = {name: [T / (args.spp * P) for T in seconds[i][config.iterations]]
                   for i, (name, config) in enumerate(configs.items())}
-    costs = ray_costs(scene, make_integrator(configs["reference"]), args.ray_spp, args.seed, args.repeats)
+    costs = ray_costs(scene, make_integrator(configs["reference"]), args.ray_spp, args.seed, args.stride or 1,
+                      args.repeats)
 
     c = {kind: costs[kind][1.0]["per_active_ray_ns"] for kind in KINDS}
     t = {name: 1e9 * statistics.median(v) for name, v in per_sample.items()}

@@ -154,6 +154,13 @@ def main():
               "cores": os.cpu_count(), "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
               "jobs": {name: {"wall": summary(walls[name]), **{k: summary(v) for k, v in parts[name].items()}}
                        for name in jobs}}
+    start = statistics.median(walls["python -c pass"])
+    for name, entry in report["jobs"].items():   # the interpreter's start and exit, the script's own imports
+        timed_parts = [v["median"] for k, v in entry.items() if k != "wall" and isinstance(v, dict)
+                       and not k.startswith("of which")]
+        if timed_parts:
+            entry["the rest: start, exit"] = {"median": entry["wall"]["median"] - sum(timed_parts),
+                                              "of which python -c pass": start}
     for name, entry in report["jobs"].items():
         print(f"{name}: {entry['wall']['median']:.3f} s wall (min {entry['wall']['min']:.3f}, "
               f"max {entry['wall']['max']:.3f})", file=sys.stderr)

@@ -1,23 +1,23 @@
 """Does timing fewer render samples keep the whole run's time ratio? Measured side by side.
 
 `localbalance time` may time a configuration's render phase on n < N − K·M samples and
-scale its time by the sample count (method.timing). Here every configuration is timed both
-ways in one process: with its whole render ("full") and with renders of n samples for each
-n of --render-spp, each mode against the reference timed the same way, interleaved (per
-round every mode times every run, in alternating order: method.timing.clock), after a
+scale it to the whole render (method.timing.Clocked: a fixed cost per pass plus a time per
+sample). Here every configuration is timed in one process both with its whole render
+("full") and with renders of n samples for each n of --render-spp, each against the
+reference timed the same way, interleaved (per round every mode times every run, a
+configuration's modes side by side, in alternating order: method.timing.clock), after a
 warm-up round. Per configuration and n: the median over rounds of T / T_ref and its
 standard error (1.2533·σ/√R), and the reduced ratio over the full one, paired by round,
-both as `localbalance time` scales a reduced render (a fixed cost per pass and a time per
-sample: method.timing.Clocked) and by its sample count alone ("by samples"). Prints a
-table and a JSON report.
+both as `localbalance time` scales a reduced render and by its sample count alone ("by
+samples"). Prints a table and a JSON report.
 
-The configurations are the default budget's: 32² outputs (by default a 32² film; with
---stride a lattice of a larger film, once Configuration has a stride), N = 8192, the
-reference, newton at M = 32 and 128 with global and direct learning, and grid-reuse-pooled
-with the efficiency objective, each at K = 1, 8, 16 from one learning run per round.
+The configurations are the default budget's: 32² outputs (a 32² film, or with --stride
+the lattice of a larger film: --resolution 512 --stride 16), N = 8192, the reference,
+newton at M = 32 and 128 with global and direct learning, and grid-reuse-pooled with the
+efficiency objective, each at K = 1, 8, 16 from one learning run per round.
 
     python benchmarks/timing_subsample.py [--scene scenes/cornell-indirect/scene.xml]
-        [--resolution 32] [--rounds 5] [--render-spp 256 1024] [--threads 2]
+        [--resolution 512 --stride 16] [--rounds 5] [--render-spp 256 1024] [--threads 2]
 """
 
 from __future__ import annotations
@@ -34,11 +34,11 @@ from localbalance import backend
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def configurations(spp: int, max_depth: int, seed: int, ks):
+def configurations(spp: int, max_depth: int, seed: int, ks, **lattice):
     """name -> (Configuration of the largest K, the K's timed from its learning run)."""
     from localbalance.method.run import Configuration
 
-    runs = {"reference": (Configuration(spp=spp, max_depth=max_depth, seed=seed), (0,))}
+    runs = {"reference": (Configuration(spp=spp, max_depth=max_depth, seed=seed, **lattice), (0,))}
     for learning, M, learner, objective in (("global", 128, "newton", "variance"),
                                             ("direct", 128, "newton", "variance"),
                                             ("global", 32, "newton", "variance"),
@@ -46,14 +46,16 @@ def configurations(spp: int, max_depth: int, seed: int, ks):
                                             ("global", 128, "grid-reuse-pooled", "efficiency")):
         name = f"{learning} M={M} {learner}" + (f" {objective}" if objective != "variance" else "")
         runs[name] = (Configuration(learning=learning, iterations=max(ks), learn_spp=M, spp=spp,
-                                    max_depth=max_depth, seed=seed, learner=learner, objective=objective), ks)
+                                    max_depth=max_depth, seed=seed, learner=learner, objective=objective,
+                                    **lattice), ks)
     return runs
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
-    p.add_argument("--resolution", type=int, default=32)
+    p.add_argument("--resolution", type=int, default=32, help="the film's")
+    p.add_argument("--stride", type=int, help="render the lattice of every S-th film pixel")
     p.add_argument("--spp", type=int, default=8192)
     p.add_argument("--max-depth", type=int, default=6)
     p.add_argument("--iterations", type=int, nargs="+", default=[1, 8, 16])
@@ -73,10 +75,11 @@ def main():
         backend.set_threads(args.threads)
     import drjit as dr
 
-    configs = configurations(args.spp, args.max_depth, args.seed, tuple(args.iterations))
+    configs = configurations(args.spp, args.max_depth, args.seed, tuple(args.iterations),
+                             **({"stride": args.stride} if args.stride else {}))
     plan = {name: timing.Series(config, {k: (name,) for k in ks}) for name, (config, ks) in configs.items()}
     modes = [None, *args.render_spp]                     # None: the whole render
-    runs = [(mode, name) for mode in modes for name in plan]
+    runs = [(mode, name) for name in plan for mode in modes]   # a configuration's modes side by side
     load, start = os.getloadavg(), time.perf_counter()
     measured, _ = timing.clock(scene, [(plan[name], mode) for mode, name in runs], args.rounds)
     per_pass = timing.fixed_costs([plan[name].config for _, name in runs], measured)
@@ -101,12 +104,13 @@ def main():
                           "seconds": statistics.median(T[(e, name, k)]), "rounds": ratios[e]}
             rows.append(row)
     report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+              "stride": args.stride,
               "fixed_cost_per_pass_s": dict(zip([f"{m} {n}" for m, n in runs], per_pass)),
               "spp": args.spp, "max_depth": args.max_depth, "rounds": args.rounds, "variant": variant,
               "threads": dr.thread_count(), **timing.machine(), "load_average_before": list(load),
               "load_average_after": list(os.getloadavg()), "seconds": time.perf_counter() - start, "rows": rows}
 
-    print(f"{report['scene']}, {args.resolution}², N = {args.spp}, {args.rounds} rounds, {dr.thread_count()} threads, "
+    print(f"{report['scene']}, {args.resolution}² film, stride {args.stride or 1}, N = {args.spp}, {args.rounds} rounds, {dr.thread_count()} threads, "
           f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}; median T/T_ref ± SE, and reduced / full")
     print(f"{'configuration':<40} {'K':>3} {'full':>15}" + "".join(f" {e:>30}" for e in estimates[1:]))
     for row in rows:
