@@ -72,16 +72,22 @@ def ray_sets(scene, spp: int, seed: int, stride: int) -> dict:
     bs_z, _ = si_z.bsdf().sample(ctx, si_z, sampler.next_1d(), sampler.next_2d(), valid_z)
     ray_z = si_z.spawn_ray(si_z.to_world(bs_z.wo))
 
+    def rays(o, d, maxt):
+        r = mi.Ray3f(o, d)
+        r.maxt = maxt
+        return r
+
     def kept(r, mask):
         index = dr.compress(mask)
-        return mi.Ray3f(dr.gather(mi.Point3f, r.o, index), dr.gather(mi.Vector3f, r.d, index),
-                        dr.gather(mi.Float, r.maxt, index), 0.0)
+        return rays(dr.gather(mi.Point3f, r.o, index), dr.gather(mi.Vector3f, r.d, index),
+                    dr.gather(mi.Float, r.maxt, index))
 
     first, deeper = kept(ray_x, valid), kept(ray_z, valid_z & (bs_z.pdf > 0))
     sets = {"camera": mi.Ray3f(ray), "emitter_scene": first,
             "shadow": kept(shadow, valid_z & (ds_z.pdf > 0)),
-            "closest_hit": mi.Ray3f(dr.concat(first.o, deeper.o), dr.concat(first.d, deeper.d),
-                                    dr.concat(first.maxt, deeper.maxt), 0.0),
+            "closest_hit": rays(mi.Point3f(*(dr.concat([first.o[i], deeper.o[i]]) for i in range(3))),
+                                mi.Vector3f(*(dr.concat([first.d[i], deeper.d[i]]) for i in range(3))),
+                                dr.concat([first.maxt, deeper.maxt])),
             "closest_hit x->z": first, "closest_hit z->": deeper}
     for r in sets.values():
         dr.eval(r.o, r.d, r.maxt)
@@ -186,7 +192,7 @@ def main():
     plan = [timing.Series(config, {config.iterations: (name,)}) for name, config in configs.items()]
     seconds, _ = timing.clock(scene, [(series, None) for series in plan], args.rounds)
     P = (args.resolution // (args.stride or 1)) ** 2
-    per_sample = {name: [T / (args.spp * P) for T in seconds[i][config.iterations]]
+    per_sample = {name: [c.seconds(0.0) / (args.spp * P) for c in seconds[i][config.iterations]]
                   for i, (name, config) in enumerate(configs.items())}
     costs = ray_costs(scene, make_integrator(configs["reference"]), args.ray_spp, args.seed, args.stride or 1,
                       args.repeats)

@@ -15,7 +15,8 @@ It reports:
 - repeatability: per folder the second run's ratio over the first's (issue 13: within 5 %);
 - seed dependence: the ratios of one configuration at every seed, all against the first
   seed's reference, their spread, and χ² per degree of freedom from their standard errors
-  (about 1 where the ratio does not depend on the seed);
+  (about 1 where the ratio does not depend on the seed); and, machine-independent, the
+  spread over the seeds of its rays per sample (stats.json);
 - cost: each run's wall seconds per round and the stage's seconds per round (the model
   from which the pipeline chooses R), and the largest relative standard error.
 
@@ -138,6 +139,11 @@ def main():
                     if len(ratios) > 1 and min(ses) > 0 else None)
             seeds.setdefault(kind, {})[label] = {"ratios": ratios, "se": ses,
                                                  "spread": max(ratios) / min(ratios) - 1, "chi2_per_dof": chi2}
+        rays = []   # a machine-independent cost: how far it moves with the seed
+        for f in group:
+            with open(os.path.join(f, "stats.json"), encoding="utf-8") as stats:
+                rays.append(json.load(stats)["rays_per_sample"])
+        seeds[kind]["rays_per_sample"] = {"per_seed": rays, "spread": max(rays) / min(rays) - 1}
     first = runs["curves"][0]
     report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
               "stride": args.stride, "spp": args.spp, "rounds": args.rounds, "seeds": args.seeds,
@@ -162,7 +168,8 @@ def main():
         print(f"  seeds, {kind}: " + "; ".join(
             f"{label} " + ", ".join(f"{x:.4f}±{s:.4f}" for x, s in zip(v["ratios"], v["se"]))
             + (f" (χ²/dof {v['chi2_per_dof']:.2f})" if v["chi2_per_dof"] is not None else "")
-            for label, v in value.items()), file=sys.stderr)
+            for label, v in value.items() if label != "rays_per_sample")
+            + f"; rays per sample {value['rays_per_sample']['per_seed']}", file=sys.stderr)
     text = json.dumps(report, indent=2)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
