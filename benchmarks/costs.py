@@ -17,7 +17,9 @@ scene's own distributions of rays:
    with their rays per sample by type (stats ``rays_per_sample_by_type``);
 3. the model t = c₀ + Σ_type n_type·c_type: the fixed cost per sample c₀ (everything that
    is not a ray: sampling, BSDF evaluation, the sums) of each run, and each objective's
-   time per sample predicted with the reference's c₀, against the measured one.
+   time per sample predicted with the reference's c₀, against the measured one; and with
+   c₀ split into a cost per sample and one per path vertex (from the reference and the
+   variance objective), the efficiency objective's predicted.
 
     python benchmarks/costs.py [--resolution 64] [--learn-spp 128] [--iterations 8]
         [--spp 3072] [--rounds 5] [--repeats 7]
@@ -202,6 +204,13 @@ def main():
     rays_cost = {name: sum(rays[name][kind] * c[kind] for kind in KINDS) for name in configs}
     c0 = {name: t[name] - rays_cost[name] for name in configs}
     predicted = {name: c0["reference"] + rays_cost[name] for name in configs}
+    # the fixed cost as a cost per sample and one per path vertex (a closest hit: its BSDF
+    # sampling and evaluation, emitter sampling, MIS), from the reference and the variance
+    # objective; the efficiency objective's time predicted from it
+    hits = {name: rays[name]["closest_hit"] for name in configs}
+    per_vertex = (c0["variance"] - c0["reference"]) / (hits["variance"] - hits["reference"])
+    per_sample_fixed = c0["reference"] - per_vertex * hits["reference"]
+    predicted_vertices = {name: per_sample_fixed + per_vertex * hits[name] + rays_cost[name] for name in configs}
     paired = timing.median_and_error([a / b for a, b in zip(per_sample["efficiency"], per_sample["variance"])])
     report = {
         "scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
@@ -213,10 +222,13 @@ def main():
         "time_per_sample_ns": t, "time_per_sample_rounds_ns": {k: [1e9 * x for x in v] for k, v in per_sample.items()},
         "ray_time_per_sample_ns": rays_cost, "fixed_cost_per_sample_ns": c0,
         "predicted_time_per_sample_ns": predicted,
+        "fixed_cost_model_ns": {"per_sample": per_sample_fixed, "per_vertex": per_vertex},
+        "predicted_with_vertices_ns": predicted_vertices,
         "efficiency_over_variance": {
             "rays": sum(rays["efficiency"].values()) / sum(rays["variance"].values()),
             "time_measured": paired[0], "time_measured_se": paired[1],
-            "time_predicted": predicted["efficiency"] / predicted["variance"]},
+            "time_predicted": predicted["efficiency"] / predicted["variance"],
+            "time_predicted_with_vertices": predicted_vertices["efficiency"] / predicted_vertices["variance"]},
     }
     print(f"{report['scene']} {args.resolution}², {dr.thread_count()} threads, load {load[0]:.1f} -> "
           f"{os.getloadavg()[0]:.1f}", file=sys.stderr)
@@ -228,7 +240,9 @@ def main():
               f"{predicted[name]:.1f} predicted; fixed {c0[name]:.1f} ns", file=sys.stderr)
     print(f"  efficiency / variance: rays {report['efficiency_over_variance']['rays']:.3f}, time "
           f"{paired[0]:.3f} ± {paired[1]:.3f} measured, {report['efficiency_over_variance']['time_predicted']:.3f}"
-          " predicted", file=sys.stderr)
+          f" predicted by rays and a fixed cost per sample, "
+          f"{report['efficiency_over_variance']['time_predicted_with_vertices']:.3f} with one per vertex too",
+          file=sys.stderr)
     json.dump(report, sys.stdout, indent=2)
     print()
 

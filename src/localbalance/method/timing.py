@@ -68,7 +68,8 @@ def read_stats(folder: str) -> dict:
     except ValueError as e:   # json.JSONDecodeError
         raise TimingError(f"{folder}: {STATS} is not JSON ({e})") from None
     if stats.get(Stat.INTEGRATOR) == "path":
-        raise TimingError(f"{folder}: a ground truth of Mitsuba's path; only folders of `localbalance render` are timed")
+        raise TimingError(f"{folder}: a ground truth of Mitsuba's path; only folders of "
+                          "`localbalance render` are timed")
     missing = [key for key in CONFIGURATION if key not in stats]
     if missing:
         raise TimingError(f"{folder}: {STATS} lacks {', '.join(missing)} (not a folder of `localbalance render`)")
