@@ -11,7 +11,7 @@ MAX_WAVEFRONT = 1 << 21  # most samples in one pass, so that memory does not gro
 PAIR = 2                 # primary-hit samples per camera ray (eq. 2's V from their spread)
 MIN_SPP = 2 * PAIR       # a phase of two pairs: the image's variance needs one
 W_MIN = 0.1              # every weight stays in [0.1, 1 − 0.1·(S−1)]: the supplemental's clamp
-TIMING_RENDER_SPP = 512  # `localbalance time`: most render samples per pixel timed (timing_subsample.py)
+TIMING_RENDER_SPP = 512  # `localbalance time`: most render samples per pixel timed (benchmarks/timing_subsample.py)
 
 
 def check_spp(spp: int) -> None:
