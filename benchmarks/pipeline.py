@@ -100,16 +100,19 @@ def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
     for _ in plan.film_groundtruths:
         add("groundtruth_film (path)", b["film_study"].get("groundtruth_spp", b["groundtruth_spp"]) * lattice)
     render_spp = b["timing"].get("render_spp")
-    per_round: dict[str, int] = {}   # scene -> samples per pixel of one round of its timing job
+    rounds = b["timing"]["rounds"]
+    timed: dict[str, int] = {}   # scene -> samples per pixel of its timing job
     for (scene, reference), names in plan.timings.items():
         for series in dict.fromkeys(catalogue.parse(n).series for n in names):
             r, args = catalogue.parse(series), plan.cli_arguments(series)
             N = int(args[args.index("--spp") + 1])
             ks = sorted({catalogue.parse(n).K or 0 for n in names if catalogue.parse(n).series == series})
             M = r.M or 0
-            per_round[scene] = per_round.get(scene, 0) + max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
-    for samples in per_round.values():
-        add("timing", samples * pixels * (b["timing"]["rounds"] + 1))   # and a warm-up round
+            per_round = max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
+            warm_up = ks[0] * M + min(N - ks[0] * M, render_spp or N)   # each run at its first K
+            timed[scene] = timed.get(scene, 0) + rounds * per_round + warm_up
+    for samples in timed.values():
+        add("timing", samples * pixels)
     print(f"{'kind of job':<28} {'jobs':>5} {'G samples':>10} {'s at ' + str(rate) + ' M/s':>14}")
     for kind, (jobs, samples) in kinds.items():
         print(f"{kind:<28} {jobs:>5} {samples / 1e9:>10.3f} {samples / rate / 1e6:>14.0f}")
