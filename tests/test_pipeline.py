@@ -9,7 +9,9 @@ the tests of targets and reruns reuse it.
 
 from __future__ import annotations
 
+import copy
 import csv
+import json
 import os
 import re
 import shutil
@@ -19,14 +21,21 @@ from pathlib import Path
 
 import pytest
 import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import update_config, validate
 
 from localbalance.pipeline import catalogue
+from localbalance.vocabulary import FIGURE_KINDS
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGETS = ("smoke", "default", "paper")
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
+SMOKE = PLANS["smoke"]
+TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
+RENDERS = {"render", "render_batch", "groundtruth", "groundtruth_film", "timing"}  # the jobs of the CLI
 # every figure of the smoke budget, from the catalogue of the configured scenes
-FIGURE_FILES = tuple(f.stem for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values())
+FIGURE_FILES = tuple(f.stem for f in SMOKE.figures.values())
 
 
 def _copy_workflow(dest: Path, copy_src: bool = False) -> Path:
@@ -72,6 +81,29 @@ def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
     return jobs
 
 
+def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
+    """rule -> the output files of its jobs, from `snakemake --summary` (no job runs)."""
+    text = snakemake(workdir, "--summary", *args).stdout
+    table = text[text.index("output_file\t"):].splitlines()[1:]
+    out: dict[str, list[str]] = {}
+    for line in table:
+        path, _, rule, *_ = line.split("\t")
+        out.setdefault(rule, []).append(path)
+    return out
+
+
+def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
+    """The job count of every rule of `figures`, from the catalogue's plan."""
+    figs = plan.figures.values()
+    jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len({s for s, _ in plan.timings}),
+            "groundtruth": 2 * len(plan.config["scenes"]), "groundtruth_film": len(plan.film_groundtruths),
+            "material_ids": 1, "table01": 1, "validate": 1,
+            "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
+    for kind in FIGURE_KINDS:
+        jobs[f"plot_{kind}"] = sum(1 for f in figs if f.kind == kind)
+    return {rule: n for rule, n in jobs.items() if n}
+
+
 @pytest.fixture(scope="session")
 def workdir(tmp_path_factory) -> Path:
     """A copy of the workflow with no results."""
@@ -88,30 +120,42 @@ def smoke(tmp_path_factory) -> Path:
 
 # --- dry runs, lint, format -------------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("budget", BUDGETS)
 def test_dry_run_resolves_the_whole_dag(workdir, budget):
-    jobs = planned(snakemake(workdir, "-n", "figures", "--config", f"budget={budget}"))
-    assert jobs["render"] >= 20 and jobs["groundtruth"] == 8 and jobs["material_ids"] == 4
-    for rule in ("measure", "validate", "table01", "plot_scenes", "plot_colormap", "plot_curves",
-                 "plot_comparison", "plot_convergence", "plot_maps", "plot_decomposition", "figures"):
-        assert jobs.get(rule), rule
+    """Every job the catalogue plans, and every render folder: each series alone or in its
+    batch. Caught: Plan.jobs listing the batched series too (the render jobs then counted
+    twice)."""
+    plan = PLANS[budget]
+    proc = snakemake(workdir, "-n", "figures", "--config", f"budget={budget}")
+    assert planned(proc) == expected_jobs(plan)
+    results = f"results/{budget}"
+    outputs = planned_outputs(workdir, "figures", "--config", f"budget={budget}")
+    assert sorted(outputs["render"]) == sorted(plan.job_folder(results, sc, seed, s) for sc, seed, s in plan.jobs)
+    assert sorted(outputs["render_batch"]) == sorted(
+        f"{results}/renders/{sc}/seed{seed}/{group}" for sc, seed, group in plan.batches)
+    assert sorted(outputs["timing"]) == sorted({f"{results}/timing/{sc}" for sc, _ in plan.timings})
     assert not (workdir / "results").exists()
 
 
+@pytest.mark.slow
 def test_tables_target_draws_nothing(workdir):
     jobs = planned(snakemake(workdir, "-n", "tables", "--config", "budget=smoke"))
-    measured = sum(1 for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values() if f.renders)
-    assert jobs["measure"] == measured == 13 and jobs["validate"] == 1 and jobs["table01"] == 1
+    expected = expected_jobs(SMOKE)
+    assert jobs["figure_table"] == expected["figure_table"] and jobs["validate"] == 1 and jobs["table01"] == 1
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 
+@pytest.mark.slow
 def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
     path = tmp_path / "subset.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["statue"],
                                     "convergence_scene": "statue"}))
     proc = snakemake(workdir, "-n", "figures", "--configfile", str(path))
     jobs = planned(proc)
-    assert jobs["groundtruth"] == 2 and jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
+    plan = catalogue.plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "convergence_scene": "statue"})
+    assert jobs == expected_jobs(plan) and jobs["groundtruth"] == 2
+    assert jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
     assert "fig07_renders_statue" in proc.stdout and "cornell" not in proc.stdout
 
 
@@ -123,6 +167,7 @@ def test_paper_budget_has_the_supplementals_counts():
     assert prof["shown_iterations"] == [1, 8, 16] and len(prof["learn_spp"]) > 1
 
 
+@pytest.mark.slow
 def test_lint_reports_nothing(workdir):
     proc = snakemake(workdir, "--lint", "--config", "budget=smoke")
     out = proc.stdout + proc.stderr
@@ -138,17 +183,22 @@ def test_snakefmt_clean():
     assert proc.returncode == 0, proc.stderr
 
 
+@pytest.mark.slow
 def test_slurm_profile_resolves_every_job(workdir):
     local = planned(snakemake(workdir, "-n", "figures", "--config", "budget=paper"))
     proc = snakemake(workdir, "-n", "-p", "figures", "--workflow-profile", "profiles/slurm",
                      "--config", "budget=paper", "--cores", "16")
     assert planned(proc) == local
-    commands = re.findall(r"localbalance (?:render|groundtruth) .*", proc.stdout + proc.stderr)
-    assert len(commands) == local["render"] + local["groundtruth"]
-    assert all("--variant cuda_ad_rgb --threads 4 " in c for c in commands)
+    text = proc.stdout + proc.stderr
+    renders = re.findall(r"localbalance (?:render|batch|groundtruth) .*", text)
+    assert len(renders) == sum(local[rule] for rule in RENDERS - {"timing"})
+    assert all("--variant cuda_ad_rgb --threads 4 " in c for c in renders)
+    # a timing job runs `localbalance time` once per reference of its scene, on its threads
+    assert len(re.findall(r"localbalance time ", text)) == len(PLANS["paper"].timings)
+    assert len(re.findall(r"THREADS=4; ", text)) == local["timing"]
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     assert profile["executor"] == "slurm"
-    for rule in ("render", "groundtruth"):
+    for rule in RENDERS:
         assert profile["set-resources"][rule]["gpu"] == 1
 
 
@@ -166,10 +216,39 @@ BAD = {
     "alpha0 outside the clamp": ({"budgets": {"smoke": {"alpha0": [0.5, 0.95]}}},
                                  ["budgets.smoke.alpha0", "0.95", "at least 0.1"]),
     "taken figure": ({"scene_settings": {"statue": {"curves": "fig02"}}}, ["statue", "fig02", "allowed"]),
+    "stride not a divisor": ({"budgets": {"smoke": {"stride": 3}}}, ["budgets.smoke.stride", "got 3", "divisor"]),
+    "zero stride": ({"budgets": {"smoke": {"stride": 0}}}, ["stride", "minimum of 1"]),
+    "film off the lattice": ({"budgets": {"smoke": {"film_study": {"lattice": 16, "films": [24], "iterations": 2}}}},
+                             ["budgets.smoke.film_study.films", "24", "lattice 16"]),
+    "one timing round": ({"budgets": {"smoke": {"timing": {"rounds": 1}}}}, ["rounds", "minimum of 2"]),
+    "misspelt timing key": ({"budgets": {"smoke": {"timing": {"rounds": 2, "render_sp": 8}}}},
+                            ["render_sp", "not allowed"]),
 }
 
 
+def _checked(override: dict) -> None:
+    """The checks the workflow runs on a configuration before any job (common.smk): the
+    schema's, then the catalogue's; in this process."""
+    config = copy.deepcopy(CONFIG)
+    update_config(config, {"budget": "smoke", **override})
+    validate(config, str(ROOT / "workflow/schemas/config.schema.yaml"))
+    catalogue.check_config(config)
+
+
 @pytest.mark.parametrize("case", BAD)
+def test_bad_config_is_refused_naming_the_key(case):
+    """Each bad configuration is refused by the checks the workflow runs before any job, in
+    one line naming the key and what it allows. Caught: the stride's check left out of
+    catalogue.check_budget (a stride of 3 on a 64² film then passed)."""
+    override, expected = BAD[case]
+    with pytest.raises((WorkflowError, ValueError)) as error:
+        _checked(override)
+    for text in expected:
+        assert text in str(error.value), (text, str(error.value))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["odd spp", "M*K above N"])   # one of the schema, one of the catalogue
 def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
     override, expected = BAD[case]
     path = tmp_path / "bad.yaml"
@@ -184,6 +263,7 @@ def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
 
 # --- the smoke budget end to end -------------------------------------------------------
 
+@pytest.mark.slow
 def test_every_figure_is_a_valid_pdf_and_png(smoke):
     from PIL import Image
 
@@ -202,41 +282,75 @@ def _rows(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+def _number(text: str) -> float:
+    return float(text)
+
+
+@pytest.mark.slow
 def test_every_table_has_its_rows(smoke):
+    """Every figure's table has a row per render the catalogue says it shows, timed where
+    the timing stage times it (ε_rel per sample over the time ratio) and saying "not timed"
+    where not. Caught: a timed ε_rel multiplied by the time ratio instead of divided."""
     folder = smoke / "figures/smoke"
     assert len(_rows(folder / "table01_materials.csv")) == 13
-    # smoke: M in {4, 8}, K in {1, 2}, shown M 8, shown K {1, 2}, alpha0 {0.1, 0.5, 0.9}, 1 seed
-    expected = {"fig02_efficiency_cornell_box": 1 + 2 * 2 * 2, "fig06_renders_cornell_box": 1 + 2 * 2,
-                "fig09_renders_bathroom": 5, "fig10_bathroom_three_strategies": 1 + 2,
-                "fig11_convergence": 1 + 3 * 2, "fig12_efficiency_maps": 4 * 3,
-                "fig13_efficiency_bathroom": 9, "fig14_variance_decomposition": 4 * 5,
-                # per scene: a reference, each learner at M 8 and K {1, 2}, the ceiling, the
-                # efficiency objective at K {1, 2}
-                "fig15_learners": 4 * (1 + len(CONFIG["learner_comparison"]["learners"]) * 2 + 1 + 2)}
-    for stem, n in expected.items():
-        rows = _rows(folder / f"{stem}.csv")
-        assert len(rows) == n, stem
-        assert all(float(r["V"]) > 0 and float(r["V_image"]) > float(r["V"]) and float(r["T"]) > 0
-                   and float(r["epsilon"]) > 0 and r["seeds"] == "1" for r in rows), stem
-        md = (folder / f"{stem}.md").read_text()
-        assert md.count("\n| ") == n + 1  # header and rows; the caption is not a table row
-        assert (folder / f"{stem}.tex").read_text().count(r"\\") == n + 1
+    for fig in SMOKE.figures.values():
+        if not fig.renders:
+            continue
+        rows = _rows(folder / f"{fig.stem}.csv")
+        assert [(r["scene"], r["name"]) for r in rows] == fig.rows(), fig.name
+        for r in rows:
+            assert _number(r["V"]) > 0 and _number(r["V_image"]) > 0, (fig.name, r["name"])
+            assert _number(r["rays_per_sample"]) > 0 and int(r["seeds"]) == len(SMOKE.seeds(r["scene"], r["name"]))
+            assert int(r["film_resolution"]) // int(r["stride"]) == 16
+            timed = SMOKE.timing_of(r["scene"], r["name"]) is not None
+            assert (r["timed"] == "True") == timed, (fig.name, r["name"])
+            if timed:
+                assert _number(r["epsilon_rel"]) == pytest.approx(
+                    _number(r["epsilon_rel_per_sample"]) / _number(r["time_ratio"]), rel=1e-9)
+            else:
+                assert r["epsilon_rel"] == r["time_ratio"] == ""
+        md = (folder / f"{fig.stem}.md").read_text()
+        assert md.count("\n| ") == len(rows) + 1  # header and rows; the caption is not a table row
+        body = md.split("\n|---", 1)[1]   # the rows, after the header (the caption names "not timed" too)
+        assert ("not timed" in body) == any(r["timed"] == "False" for r in rows)
+        assert (folder / f"{fig.stem}.tex").read_text().count(r"\\") == len(rows) + 1
     refs = [r for r in _rows(folder / "fig10_bathroom_three_strategies.csv") if r["reference"] == "True"]
     assert [r["name"] for r in refs] == ["s3-none"] and float(refs[0]["epsilon_rel"]) == 1.0
+    assert float(refs[0]["time_ratio"]) == 1.0
     learners = _rows(folder / "fig15_learners.csv")
     assert {r["learner"] for r in learners if r["reference"] != "True"} == set(CONFIG["learner_comparison"]["learners"])
     assert all(float(r["epsilon_rel_weights"]) > 0 for r in learners)
     assert {float(r["epsilon_rel_weights"]) for r in learners if r["reference"] == "True"} == {1.0}
 
 
+@pytest.mark.slow
 def test_every_render_agrees_with_the_ground_truth(smoke):
+    """One validation row per render and seed the catalogue plans, each agreeing."""
     rows = _rows(smoke / "figures/smoke/validation.csv")
-    assert len(rows) == len({(r["scene"], r["name"], r["seed"]) for r in rows}) > 40
+    assert sorted((r["scene"], int(r["seed"]), r["name"]) for r in rows) == sorted(SMOKE.renders)
     bad = [(r["scene"], r["name"], r["z"]) for r in rows if r["valid"] != "True"]
     assert not bad
     assert all(abs(float(r["z"])) < 4 for r in rows)
 
 
+@pytest.mark.slow
+def test_time_per_rule_of_the_last_run(smoke, tmp_path):
+    """benchmarks/pipeline.py sums the benchmark files of the smoke run per rule: every job
+    the catalogue plans, once (the run made them all). Caught: the rule read from a
+    benchmark file's name instead of its first folder (every job then a rule of its own)."""
+    out = tmp_path / "run.json"
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks/pipeline.py"), "--budget", "smoke",
+                           "--workdir", str(smoke), "--all", "--json", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    rules = json.loads(out.read_text())["rules"]
+    expected = {rule: n for rule, n in expected_jobs(SMOKE).items() if rule != "figures"}
+    assert {rule: r["jobs"] for rule, r in rules.items()} == expected
+    assert all(r["seconds"] > 0 for r in rules.values())
+    assert "total" in proc.stdout
+
+
+@pytest.mark.slow
 def test_second_run_has_nothing_to_do(smoke, workdir):
     for target in (["figures"], []):  # `figures` is the default target
         proc = snakemake(smoke, "-n", *target, "--config", "budget=smoke")
@@ -245,29 +359,31 @@ def test_second_run_has_nothing_to_do(smoke, workdir):
     assert fresh == planned(snakemake(workdir, "-n", "figures", "--config", "budget=smoke"))
 
 
+@pytest.mark.slow
 def test_single_figure_target_runs_only_its_own_jobs(smoke):
     for path in (smoke / "figures/smoke").glob("fig06_*"):
         path.unlink()
     jobs = planned(snakemake(smoke, "-n", "fig06", "--config", "budget=smoke"))
-    assert jobs == {"measure": 1, "plot_comparison": 1, "fig06": 1}
+    assert jobs == {"figure_table": 1, "plot_comparison": 1, "fig06": 1}
     snakemake(smoke, "fig06", "--cores", "2", "--config", "budget=smoke")
     assert (smoke / "figures/smoke/fig06_renders_cornell_box.pdf").exists()
 
 
-PLOTS = {f"plot_{f.kind}" for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values()}
+PLOTS = {f"plot_{f.kind}" for f in SMOKE.figures.values()}
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
     "figures/draw": PLOTS,
     "figures/colormap": PLOTS,
-    "measure/analysis": PLOTS | {"measure", "validate"},
-    "pipeline/tables": PLOTS | {"measure", "validate", "table01"},
+    "measure/analysis": PLOTS | {"figure_table", "validate"},
+    "pipeline/tables": PLOTS | {"figure_table", "validate", "table01"},
     "files/matid": PLOTS | {"material_ids"},   # figures/draw.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
-    "method/integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/integrator": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate"},
     # a package's __init__ runs before its modules
-    "method/__init__": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/__init__": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate"},
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module", RERUNS)
 def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module):
     """A copy of the finished smoke run (modification times kept); one module of its package
@@ -281,29 +397,56 @@ def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module
     jobs = planned(snakemake(wd, "-n", "figures", "--config", "budget=smoke"))
     assert set(jobs) == RERUNS[module] | {"figures"}, jobs
     if "render" in jobs:
-        assert jobs["render"] == len(catalogue.series({**CONFIG, "budget": "smoke"})) and jobs["groundtruth"] == 8
+        expected = expected_jobs(SMOKE)
+        assert {rule: jobs[rule] for rule in RENDERS} == {rule: expected[rule] for rule in RENDERS}
     wd2 = tmp_path / "wf2"   # the same content in a newer file: the stamp keeps its time
     shutil.copytree(smoke, wd2, symlinks=True)
     (wd2 / "src/localbalance" / f"{module}.py").write_text(original)
     assert "Nothing to be done" in snakemake(wd2, "-n", "figures", "--config", "budget=smoke").stdout
 
 
+@pytest.mark.slow
 def test_spp_change_reruns_the_renders(smoke, tmp_path):
+    """fig06 at another N: its series, and the timing of its scene (which times every timed
+    render of the scene, so those rerender too), not the ground truth."""
     path = tmp_path / "spp.yaml"
     path.write_text(yaml.safe_dump({"budget": "smoke", "budgets": {"smoke": {"spp": 96}}}))
     jobs = planned(snakemake(smoke, "-n", "fig06", "--configfile", str(path)))
-    assert jobs["render"] == 3 and "groundtruth" not in jobs  # 3 series; the ground truth keeps its spp
+    plan = SMOKE
+    rows = plan.figures["fig06"].rows()
+    scenes = {s for s, _ in rows}
+    timed = {plan.job_folder("R", s, TIMING_SEED, n) for (s, _), names in plan.timings.items() if s in scenes
+             for n in names}
+    shown = {plan.job_folder("R", s, seed, n) for s, n in rows for seed in plan.seeds(s, n)}
+    batches = {f for f in timed | shown if f.endswith(catalogue.BATCH_GROUPS)}
+    assert jobs["render"] == len(timed | shown) - len(batches) and jobs.get("render_batch", 0) == len(batches)
+    assert jobs["timing"] == len(scenes)
+    assert "groundtruth" not in jobs and "groundtruth_film" not in jobs
 
 
-def test_failed_render_leaves_no_output(smoke):
-    target = "results/smoke/renders/cornell-box/seed1/s2-global-M64"  # M*K = 128 > N: the CLI refuses
-    proc = snakemake(smoke, target, "--cores", "2", "--config", "budget=smoke", check=False)
-    assert proc.returncode != 0
-    assert not (smoke / target).exists()
-    assert "Nothing to be done" in snakemake(smoke, "-n", "figures", "--config",
-                                             "budget=smoke").stdout
+@pytest.mark.slow
+def test_failed_render_leaves_no_output(tmp_path):
+    """A scene that Mitsuba cannot load: the render job and the batch job fail, and neither
+    leaves its folder (nor a part of it) behind."""
+    wd = _copy_workflow(tmp_path / "wf")
+    (wd / "scenes").unlink()
+    broken = wd / "scenes/broken/scene.xml"
+    broken.parent.mkdir(parents=True)
+    broken.write_text((ROOT / "scenes/cornell-box/scene.xml").read_text().replace(
+        '<film type="hdrfilm">', '<film type="no-such-film">'))
+    path = tmp_path / "broken.yaml"
+    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["broken"], "convergence_scene": "broken",
+                                    "scene_settings": {"broken": {"curves": "fig02"}}}))
+    for target in ("results/smoke/renders/broken/seed1/s2-none", "results/smoke/renders/broken/seed1/learners"):
+        proc = snakemake(wd, target, "--cores", "2", "--configfile", str(path), check=False)
+        assert proc.returncode != 0 and "no-such-film" in (wd / "logs" / target.replace("results/", "", 1)).with_suffix(
+            ".log").read_text()
+        parent = (wd / target).parent
+        assert not (wd / target).exists()
+        assert not parent.exists() or not any(p.name.startswith(".") for p in parent.iterdir())
 
 
+@pytest.mark.slow
 def test_report_has_every_figure_and_table(smoke):
     snakemake(smoke, "--report", "report.html", "--config", "budget=smoke")
     html = (smoke / "report.html").read_text()

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 
 from . import backend
@@ -76,21 +77,26 @@ def weight_list(text: str) -> tuple[float, ...]:
 
 
 VARIANCES = ("Two variances of one sample's luminance are measured, as two samples share each camera ray: "
-             "eq. 2's V at a fixed primary hit (stats.json `variance`, `efficiency`, "
-             "`efficiency_per_sample`; variance.exr channel Y), which the weights change and the "
+             "eq. 2's V at a fixed primary hit (stats.json `variance`, `efficiency_per_sample`, "
+             "`efficiency_job_clock`; variance.exr channel Y), which the weights change and the "
              "supplemental reports, and the jittered image's, which adds the spread over the pixel's "
-             "footprint (`variance_image`, `efficiency_image`, `efficiency_image_per_sample`; channel image).")
+             "footprint (`variance_image`, `efficiency_image_per_sample`, `efficiency_image_job_clock`; "
+             "channel image).")
 
 # Library parameters (render.ConfigError.parameter) -> the options that set them
 OPTIONS = {"strategies": "--strategies", "learning": "--learning", "iterations": "--iterations",
            "learn_spp": "--learn-spp", "spp": "--spp", "max_depth": "--max-depth", "learner": "--learner",
-           "objective": "--objective"}
+           "objective": "--objective", "stride": "--stride"}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", help="Mitsuba scene file (XML)")
     p.add_argument("--out", required=True, help="output folder (created; files appear whole or not at all)")
     p.add_argument("--resolution", type=resolution, help="R or WxH: overrides the film size ($resx, $resy)")
+    p.add_argument("--stride", type=positive_int, default=defaults.STRIDE,
+                   help="S: render and measure only the lattice of the film's pixels at offset (S/2, S/2) of each "
+                        "SxS block, each sampled over its own film pixel; every output is (W/S)x(H/S); S must "
+                        f"divide the film's width and height (default {defaults.STRIDE}: every pixel)")
     p.add_argument("--max-depth", type=int, default=6,
                    help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite (default 6)")
     p.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default 0)")
@@ -142,6 +148,22 @@ def build_parser() -> argparse.ArgumentParser:
                                    "stats.json. " + VARIANCES)
     _common(g)
     g.add_argument("--spp", type=positive_int, default=1024, help="samples per pixel (default 1024)")
+    _batch_parser(sub)
+
+    t = sub.add_parser("time", help="time render folders' configurations against a reference, side by side",
+                       description="Re-run the configuration of every render folder (from its stats.json) and of "
+                                   "the reference REF_DIR in one process, interleaved over R rounds after a warm-up "
+                                   "round, and write each folder's whole-run time T (learning included) as the "
+                                   "median over the rounds of T / T_ref, with its standard error, to a JSON file.")
+    t.add_argument("reference", metavar="REF_DIR", help="the reference's render folder (fixed weights)")
+    t.add_argument("folders", metavar="DIR", nargs="+",
+                   help="render folders of the same scene, film, N, max depth and variant")
+    t.add_argument("--rounds", type=int, required=True, help="R, timed rounds (at least 2)")
+    t.add_argument("--out", required=True, help="the JSON file (written whole or not at all)")
+    t.add_argument("--render-spp", type=positive_int, default=defaults.TIMING_RENDER_SPP,
+                   help="most render samples per pixel timed; the render's time is scaled to its "
+                        f"N - K*M samples (default {defaults.TIMING_RENDER_SPP})")
+    t.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
     return parser
 
 
@@ -156,7 +178,8 @@ def _configuration(args):
     return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
                          learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
                          seed=args.seed, learning_in_image=not args.exclude_learning_samples,
-                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective)
+                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective,
+                         stride=args.stride)
 
 
 def _option(args, parameter: str) -> str:
@@ -175,8 +198,26 @@ def _out_dirs(args) -> list[str]:
     return [args.out.replace("{K}", str(k)) for k in ks]
 
 
+def _time(args) -> None:
+    """`localbalance time`: the JSON of method.timing, written whole."""
+    import json
+
+    from .files.atomic import write_text
+    from .method.timing import TimingError, time_folders
+
+    try:
+        report = time_folders(args.reference, args.folders, args.rounds, args.render_spp, args.threads)
+    except TimingError as e:
+        raise UsageError(str(e)) from None
+    write_text(args.out, json.dumps(report, indent=2) + "\n")
+
+
 def _main(argv) -> None:
     args = build_parser().parse_args(argv)
+    if args.command == "time":
+        return _time(args)
+    if args.command == "batch":
+        return _batch(args)
     out_dirs = _out_dirs(args)
     try:
         variant = backend.set_variant(args.variant)
@@ -195,12 +236,100 @@ def _main(argv) -> None:
         if config is not None:
             results = run_series(scene, config, args.iterations)
         else:
-            results = [groundtruth(scene, args.spp, args.max_depth, args.seed)]
+            results = [groundtruth(scene, args.spp, args.max_depth, args.seed, stride=args.stride)]
     except ConfigError as e:
         raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
     except SceneLoadError as e:
         raise UsageError(str(e)) from None
     outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
+
+
+# ----------------------------------------------------------------------- batch
+
+# The options of a batch that its series share: `render`'s destinations and options
+BATCH_OPTIONS = {"seed": "--seed", "variant": "--variant", "threads": "--threads"}
+
+
+def _batch_parser(sub) -> None:
+    b = sub.add_parser("batch", help="several series of one scene and seed in one process",
+                       description="Render several series of one scene and seed, each as `localbalance render` "
+                                   "would, in one process: the scene loads once per film size and the kernels "
+                                   "compile once. Every folder is what that render writes (but its clocks), and "
+                                   "all of them appear, or none does.")
+    b.add_argument("scene", help="Mitsuba scene file (XML)")
+    b.add_argument("--series", nargs=2, action="append", required=True, metavar=("OUT", "OPTIONS"),
+                   help="one series: its --out and its `localbalance render` options as one argument (every "
+                        "option but the scene, --out, " + ", ".join(BATCH_OPTIONS.values()) + "); repeat it")
+    b.add_argument("--seed", type=non_negative_int, default=0, help="random seed of every series (default 0)")
+    b.add_argument("--variant", default="auto", choices=backend.VARIANTS,
+                   help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb")
+    b.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
+
+
+def _batch_series(args) -> list:
+    """Each --series as the `render` arguments it stands for; UsageError naming the series."""
+    parser = build_parser()
+    shared = [args.scene, "--seed", str(args.seed), "--variant", args.variant]
+    shared += [] if args.threads is None else ["--threads", str(args.threads)]
+    out = []
+    for i, (folder, options) in enumerate(args.series, 1):
+        where = f"--series {i} ({folder})"
+        try:
+            tokens = shlex.split(options)
+            render = parser.parse_args(["render", *shared, "--out", folder, *tokens])
+        except (ValueError, UsageError) as e:
+            raise UsageError(f"{where}: {e}") from None
+        alone = parser.parse_args(["render", *shared, "--out", folder])
+        for dest, option in {"out": "--out", **BATCH_OPTIONS}.items():
+            if getattr(render, dest) != getattr(alone, dest):
+                raise UsageError(f"{where}: {option} is the batch's option, not a series'; allowed: "
+                                 f"`localbalance render` options but the scene, --out, {', '.join(BATCH_OPTIONS.values())}")
+        out.append(render)
+    return out
+
+
+def _batch(args) -> None:
+    """`localbalance batch`: every series validated before any renders, all written at the end."""
+    renders = _batch_series(args)
+    try:
+        variant = backend.set_variant(args.variant)
+    except backend.BackendError as e:
+        raise UsageError(str(e)) from None
+    from .files import outputs
+    from .method.batch import Series, SeriesError, run_batch
+    from .method.run import ConfigError, versions
+
+    def in_series(i, message):
+        return UsageError(f"--series {i + 1} ({renders[i].out}): {message}")
+
+    series, out_dirs = [], []
+    for i, r in enumerate(renders):
+        try:
+            out_dirs += _out_dirs(r)
+            config = _configuration(r)
+            config.validate()
+        except ConfigError as e:
+            raise in_series(i, f"{_option(r, e.parameter)}: {e.message}") from None
+        except UsageError as e:
+            raise in_series(i, e) from None
+        series.append(Series(config, r.iterations, r.resolution))
+
+    def load(size):
+        try:
+            return load_scene(args.scene, size)
+        except SceneLoadError as e:
+            raise UsageError(str(e)) from None
+
+    def loaded():
+        if args.threads is not None:   # after loading: see backend.set_threads
+            backend.set_threads(args.threads)
+
+    try:
+        results = run_batch(load, series, loaded=loaded)
+    except SeriesError as e:
+        raise in_series(e.index, f"{_option(renders[e.index], e.error.parameter)}: {e.error.message}") from None
+    outputs.write([r for rs in results for r in rs], out_dirs,
+                  {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
 
 
 def main(argv=None) -> int:

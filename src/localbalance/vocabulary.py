@@ -1,6 +1,7 @@
 """The names the whole project shares: learning modes, strategies, objectives, the
-paper's choices, and the keys of ``stats.json``. Every other list of them (the CLI's
-choices, the schema's enums, the catalogue's grammar, the tables' columns) comes from
+paper's choices, the keys of ``stats.json``, the kinds of figure and the keys of the
+tables' rows. Every other list of them (the CLI's choices, the schema's enums, the
+catalogue's grammar, the plots, the report's captions, the tables' columns) comes from
 here or is tested against it. Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
 """
 
@@ -27,19 +28,38 @@ def reference_weights(strategies: int) -> tuple[float, ...]:
     return (0.5, 0.5) if strategies == 2 else (1 / 3,) * 3
 
 
+# The rays a sample traces, by type, in the order of stats.json's rays_per_sample_by_type:
+# the camera ray (one per pair of samples), the ray into the scene of the emitters alone
+# that gives p_L for every direction, the shadow rays of next-event estimation, and the
+# closest-hit rays (x → z, then the path's BSDF samples).
+RAY_TYPES = ("camera", "emitter_scene", "shadow", "closest_hit")
+
+
 class Stat:
     """The keys of stats.json that the measurements read (method.run writes them)."""
 
     V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
     V_IMAGE = "variance_image"          # the jittered image's per-sample V
     V_RENDER = "variance_render"        # eq. 2's V of the final render alone: the learned weights'
-    T = "time_s"                        # learning + rendering, s (compilation apart)
+    JOB_CLOCK = "job_wall_clock_s"      # the job's own clock: learning + rendering, s (compilation apart)
+    T_LEARN = "time_learn_s"            # of which learning
+    T_LEARN_ITERATIONS = "time_learn_iterations_s"   # [s] of each learning iteration, pass and step
+    T_RENDER = "time_render_s"          # of which the final render
+    T_COMPILE = "time_compile_s"        # the warm-up that compiles every kernel, apart
     N = "spp"                           # total samples per pixel, learning included
     N_IMAGE = "spp_image"               # samples per pixel averaged into the image
-    EFFICIENCY = "efficiency"           # 1/(V·T)
+    EFFICIENCY_JOB_CLOCK = "efficiency_job_clock"                # 1/(V·T), T the job's own clock
     EFFICIENCY_PER_SAMPLE = "efficiency_per_sample"              # 1/(V·N)
-    EFFICIENCY_IMAGE = "efficiency_image"                        # 1/(V_image·T)
+    EFFICIENCY_IMAGE_JOB_CLOCK = "efficiency_image_job_clock"    # 1/(V_image·T), T the job's own clock
     EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
+    MEAN_LUMINANCE = "mean_luminance"   # the image's mean luminance
+    STANDARD_ERROR = "standard_error"   # its standard error (the z test against a ground truth)
+    RAYS_PER_SAMPLE = "rays_per_sample"                  # all of the run's samples, learning included
+    RAYS_PER_SAMPLE_BY_TYPE = "rays_per_sample_by_type"  # {RAY_TYPES[i]: rays per sample}
+    RESOLUTION = "resolution"           # [W, H] of the outputs: the lattice
+    FILM_RESOLUTION = "film_resolution" # [W, H] of the film the lattice is taken from
+    STRIDE = "stride"                   # the lattice's stride S: outputs are (W/S)×(H/S)
+    RECONSTRUCTION_FILTER = "reconstruction_filter"   # the film's; the estimates are box-filter means
     STRATEGIES = "strategies"           # their names, in the order of the weights
     LEARNING = "learning"               # one of MODES
     M = "learn_spp"
@@ -48,3 +68,84 @@ class Stat:
     SEED = "seed"
     LEARNER = "learner"                 # a name of learning.learners.LEARNERS
     OBJECTIVE = "objective"             # one of OBJECTIVES
+    # the rest of a render's configuration, as `localbalance time` re-runs it
+    SCENE = "scene"                     # the scene file, absolute path
+    MAX_DEPTH = "max_depth"
+    WEIGHTS0 = "weights0"               # starting weights, in the order of STRATEGIES
+    LEARNING_IN_IMAGE = "learning_in_image"
+    PIXEL_JITTER = "pixel_jitter"
+    VARIANT = "variant"
+    INTEGRATOR = "integrator"           # "path" in a ground truth's folder, absent in a render's
+
+
+# The kinds of figure of the pipeline's catalogue -> what its drawing shows. Each kind has
+# a plot (figures.plots.PLOTS), a plotting rule (workflow/rules/figures.smk) and a report
+# caption (workflow/report/<kind>.rst).
+FIGURE_KINDS = {
+    "scenes": "material maps, direct and global illumination",
+    "colormap": "the colour map of the weights",
+    "curves": "relative efficiency per iteration, mean and interval over the seeds",
+    "comparison": "images, weight maps, epsilon_rel and the time ratio",
+    "convergence": "convergence from every alpha0, and its animation",
+    "maps": "per-pixel relative efficiency maps",
+    "decomposition": "eq. 2's variance against the image's, and epsilon_rel against the film resolution",
+    "learners": "the learners against Newton and the converged ceiling",
+}
+
+
+class Row:
+    """The keys of a row of the figures' tables and of the validation table
+    (measure.analysis computes them, pipeline.tables formats them, the plots and the
+    claims read them); a summarised value ``k`` has its standard error in ``k + SE``."""
+
+    SE = "_se"                                  # suffix: standard error over the seeds
+    SCENE = "scene"
+    NAME = "name"                               # the render's name (pipeline.catalogue)
+    STRATEGIES = "strategies"                   # their count
+    LEARNING = "learning"
+    M = "learn_spp"
+    K = "iterations"
+    ALPHA0 = "alpha0"
+    LEARNER = "learner"
+    OBJECTIVE = "objective"
+    N = "spp"
+    FILM = "film_resolution"                    # the film's width; the lattice's is FILM / STRIDE
+    STRIDE = "stride"
+    SEED = "seed"
+    SEEDS = "seeds"                             # how many seeds a summarised row has
+    REFERENCE = "reference"                     # whether the row is its figure's reference
+    V = "V"                                     # eq. 2's V
+    V_IMAGE = "V_image"
+    EPSILON_REL = "epsilon_rel"                 # timed: per sample over the time ratio
+    EPSILON_REL_IMAGE = "epsilon_rel_image"
+    EPSILON_REL_PER_SAMPLE = "epsilon_rel_per_sample"
+    EPSILON_REL_IMAGE_PER_SAMPLE = "epsilon_rel_image_per_sample"
+    EPSILON_REL_WEIGHTS = "epsilon_rel_weights"  # per sample, the final render's V alone
+    EPSILON_REL_JOB_CLOCK = "epsilon_rel_job_clock"  # timed by each job's own clock, for comparison
+    EPSILON_REL_RAYS = "epsilon_rel_rays"       # per sample times rays_ref / rays: rays as the cost
+    RAYS = "rays_per_sample"
+    T_JOB_CLOCK = "T_job_clock"                 # the job's own wall clock, s
+    TIMED = "timed"                             # whether the timing stage timed the row's render
+    TIME_RATIO = "time_ratio"                   # T / T_reference, measured side by side
+    Z = "z"
+    Z_MAX = "z_max"
+    VALID = "valid"
+
+
+class Timed:
+    """The keys of `localbalance time`'s JSON (method.timing writes them)."""
+
+    FOLDERS = "folders"                 # folder -> its measurements, below
+    RATIO = "time_ratio"                # median over the rounds of T / T_ref, same round
+    RATIO_SE = "time_ratio_se"          # its standard error (STANDARD_ERROR says how)
+    SECONDS = "seconds"                 # the folder's whole-run T, median over the rounds
+    ROUND_RATIOS = "round_ratios"       # T / T_ref of every round
+    ROUND_SECONDS = "round_seconds"     # T of every round
+    RENDER_SPP_TIMED = "render_spp_timed"   # render samples per pixel timed (scaled to N − K·M)
+    WALL = "wall_seconds"               # what a round spent on the run that timed it (median; shared by its K's)
+    PER_PASS = "fixed_cost_per_pass_s"  # a render pass's fixed cost, from the reduced renders (timing.Clocked)
+    REFERENCE = "reference"             # the folder every ratio is relative to
+    ROUNDS = "rounds"
+    RENDER_SPP = "render_spp"           # the most render samples per pixel timed
+    STANDARD_ERROR = "standard_error"   # how time_ratio_se is computed
+    ORDER = "order"                     # the order of the configurations in the rounds

@@ -1,14 +1,25 @@
 # Renders: the ground truth (Mitsuba's path integrator) and, per scene and seed, every
 # series of `localbalance render`: a reference, or one learning run that renders each K
-# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). Each job takes all cores so that no
-# two renders share them and pollute each other's timings; the CLI writes its folders
-# whole or not at all.
+# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). The series of one
+# batch group (the learners' figure, the film study) render together, per scene and
+# seed, in one `localbalance batch` process into renders/{scene}/seed{seed}/{group}/.
+# Each job takes all cores, so that no two renders share them; the CLI writes its
+# folders whole or not at all.
 
 
 wildcard_constraints:
     series=catalogue.SERIES_NAME,
-    kind="direct|global",
+    group="|".join(catalogue.BATCH_GROUPS),
+    illumination="direct|global",
+    film="[0-9]+",
     seed="[0-9]+",
+
+
+GROUNDTRUTH = (
+    "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
+    "--max-depth {params.max_depth} --resolution {params.resolution} --stride {params.stride} "
+    "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+)
 
 
 rule groundtruth:
@@ -16,11 +27,11 @@ rule groundtruth:
         scene="scenes/{scene}/scene.xml",
         code=code("cli"),
     output:
-        directory(f"{RESULTS}/groundtruth/{{scene}}/{{kind}}"),
+        directory(groundtruth("{scene}", "{illumination}")),
     log:
-        f"{LOGS}/groundtruth/{{scene}}/{{kind}}.log",
+        f"{LOGS}/groundtruth/{{scene}}/{{illumination}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/groundtruth/{{scene}}/{{kind}}.tsv"
+        benchmark("groundtruth", "scene", "illumination")
     conda:
         CONDA
     threads: lambda wildcards: workflow.cores
@@ -28,15 +39,42 @@ rule groundtruth:
         cli=LOCALBALANCE,
         spp=BUDGET["groundtruth_spp"],
         resolution=BUDGET["resolution"],
+        stride=BUDGET["stride"],
         seed=BUDGET["seeds"]["groundtruth"],
         variant=config["variant"],
-        max_depth=lambda w: 2 if w.kind == "direct" else BUDGET["max_depth"],
+        max_depth=lambda w: 2 if w.illumination == "direct" else BUDGET["max_depth"],
     message:
-        "Ground truth of {wildcards.scene}, {wildcards.kind} illumination, {params.spp} spp"
+        "Ground truth of {wildcards.scene}, {wildcards.illumination} illumination, {params.spp} spp"
     shell:
-        "{params.cli} groundtruth {input.scene} --out {output} --spp {params.spp} "
-        "--max-depth {params.max_depth} --resolution {params.resolution} "
-        "--seed {params.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+        GROUNDTRUTH
+
+
+# The film study's renders of another film than the budget's are validated on their own lattice
+rule groundtruth_film:
+    input:
+        scene="scenes/{scene}/scene.xml",
+        code=code("cli"),
+    output:
+        directory(groundtruth("{scene}", "global", "{film}")),
+    log:
+        f"{LOGS}/groundtruth/{{scene}}/f{{film}}/global.log",
+    benchmark:
+        benchmark("groundtruth_film", "scene", "film")
+    conda:
+        CONDA
+    threads: lambda wildcards: workflow.cores
+    params:
+        cli=LOCALBALANCE,
+        spp=BUDGET["film_study"].get("groundtruth_spp", BUDGET["groundtruth_spp"]),
+        resolution="{film}",
+        stride=lambda w: int(w.film) // BUDGET["film_study"]["lattice"],
+        seed=BUDGET["seeds"]["groundtruth"],
+        variant=config["variant"],
+        max_depth=BUDGET["max_depth"],
+    message:
+        "Ground truth of {wildcards.scene} on the lattice of a {wildcards.film}^2 film, {params.spp} spp"
+    shell:
+        GROUNDTRUTH
 
 
 rule render:
@@ -48,23 +86,43 @@ rule render:
     log:
         f"{LOGS}/renders/{{scene}}/seed{{seed}}/{{series}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/renders/{{scene}}/seed{{seed}}/{{series}}.tsv"
+        benchmark("render", "scene", "seed", "series")
     conda:
         CONDA
     threads: lambda wildcards: workflow.cores
     params:
         cli=LOCALBALANCE,
-        config=lambda w: " ".join(catalogue.cli_arguments(w.series, SERIES_ITERATIONS)),
-        out=lambda w, output: (
-            output[0] if w.series.endswith("-none") else f"{output[0]}/K{{K}}"
+        config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
+        out=lambda w: series_out(
+            PLAN.job_folder(RESULTS, w.scene, int(w.seed), w.series), w.series
         ),
-        spp=BUDGET["spp"],
-        resolution=BUDGET["resolution"],
-        max_depth=BUDGET["max_depth"],
         variant=config["variant"],
     message:
-        "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed}, {params.spp} spp"
+        "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed}"
     shell:
         "{params.cli} render {input.scene} --out {params.out} {params.config} "
-        "--spp {params.spp} --resolution {params.resolution} --max-depth {params.max_depth} "
+        "--seed {wildcards.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"
+
+
+rule render_batch:
+    input:
+        scene="scenes/{scene}/scene.xml",
+        code=code("cli"),
+    output:
+        directory(f"{RESULTS}/renders/{{scene}}/seed{{seed}}/{{group}}"),
+    log:
+        f"{LOGS}/renders/{{scene}}/seed{{seed}}/{{group}}.log",
+    benchmark:
+        benchmark("render_batch", "scene", "seed", "group")
+    conda:
+        CONDA
+    threads: lambda wildcards: workflow.cores
+    params:
+        cli=LOCALBALANCE,
+        series=batch_series,
+        variant=config["variant"],
+    message:
+        "Render {wildcards.scene} seed {wildcards.seed}: the series of the {wildcards.group} batch"
+    shell:
+        "{params.cli} batch {input.scene} {params.series} "
         "--seed {wildcards.seed} --variant {params.variant} --threads {threads} > {log} 2>&1"

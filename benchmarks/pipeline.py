@@ -1,0 +1,171 @@
+"""Where the time of the last pipeline run went: the summed seconds per rule, from its
+Snakemake benchmark files (results/BUDGET/benchmarks/RULE/...tsv, one per job).
+
+The last run is that of the newest Snakemake log (.snakemake/log/*.snakemake.log) that
+is not a dry run's: only the benchmark files written since it started count, and its
+wall time runs from the start its name records to its last timestamp. ``--json FILE``
+also writes the numbers (with the machine, the commit and the date) for the documents
+that quote them. ``--estimate RATE`` instead
+predicts a run of the budget from the samples its jobs trace (the catalogue's plan) at
+RATE million samples per second, before running it.
+
+    python benchmarks/pipeline.py [--budget default] [--all] [--json run.json]
+    python benchmarks/pipeline.py --budget default --estimate 2.5
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+# Snakemake's timestamps in its log: "[Tue Dec 15 08:45:12 2026]"
+STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$", re.M)
+
+
+def last_run(workdir: Path) -> tuple[Path, dt.datetime, dt.datetime] | None:
+    """(log, start, end) of the newest Snakemake log of a run that ran jobs (not a dry
+    run), or None if there is none."""
+    logs = sorted((workdir / ".snakemake/log").glob("*.snakemake.log"), key=lambda p: p.stat().st_mtime)
+    for log in reversed(logs):
+        text = log.read_text(errors="replace")
+        stamps = [dt.datetime.strptime(" ".join(s.split()), "%a %b %d %H:%M:%S %Y") for s in STAMP.findall(text)]
+        if stamps and "dry-run" not in text:
+            try:   # the log is named after the run's start: 2026-12-15T085601.123456.snakemake.log
+                start = dt.datetime.strptime(log.name.split(".")[0], "%Y-%m-%dT%H%M%S")
+            except ValueError:
+                start = stamps[0]
+            return log, min(start, stamps[0]), stamps[-1]
+    return None
+
+
+def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
+    """rule -> {jobs, seconds (wall, summed), cpu_seconds (summed), max_rss_mb (largest)}
+    of the benchmark files under ``folder`` written at or after ``since`` (a POSIX time;
+    None: all). On a loaded machine the wall seconds grow and the CPU seconds do not."""
+    rules: dict[str, dict] = {}
+    for path in sorted(folder.rglob("*.tsv")):
+        if since is not None and path.stat().st_mtime < since:
+            continue
+        rule = path.relative_to(folder).parts[0].removesuffix(".tsv")
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+        entry = rules.setdefault(rule, {"jobs": 0, "seconds": 0.0, "cpu_seconds": 0.0, "max_rss_mb": 0.0})
+        for row in rows:
+            entry["jobs"] += 1
+            entry["seconds"] += float(row["s"])
+            entry["cpu_seconds"] += float(row["cpu_time"])
+            rss = row.get("max_rss", "NA")
+            if rss not in ("", "NA", "-"):
+                entry["max_rss_mb"] = max(entry["max_rss_mb"], float(rss))
+    return dict(sorted(rules.items(), key=lambda kv: -kv[1]["seconds"]))
+
+
+def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
+    """kind of job -> (jobs, samples) of a run of ``budget``, from the catalogue's plan."""
+    import yaml
+
+    from localbalance.files.scenes import parse_resolution
+    from localbalance.pipeline import catalogue
+
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    plan = catalogue.plan({**config, "budget": budget})
+    b = plan.budget
+    kinds: dict[str, list] = {}
+
+    def add(kind, samples):
+        entry = kinds.setdefault(kind, [0, 0])
+        entry[0] += 1
+        entry[1] += samples
+
+    for scene, seed, series in plan.jobs:
+        r = catalogue.parse(series)
+        add("render: references" if r.learning == "none" else f"render: M = {r.M}", plan.samples(series))
+    for (scene, seed, group), series in plan.batches.items():
+        add(f"render_batch: {group}", sum(plan.samples(s) for s in series))
+    w, h = parse_resolution(b["resolution"])
+    pixels = (w // b["stride"]) * (h // b["stride"])
+    for scene in config["scenes"]:
+        for _ in ("direct", "global"):
+            add("groundtruth (path)", b["groundtruth_spp"] * pixels)
+    lattice = b["film_study"]["lattice"] ** 2
+    for _ in plan.film_groundtruths:
+        add("groundtruth_film (path)", b["film_study"].get("groundtruth_spp", b["groundtruth_spp"]) * lattice)
+    render_spp = b["timing"].get("render_spp")
+    rounds = b["timing"]["rounds"]
+    timed: dict[str, int] = {}   # scene -> samples per pixel of its timing job
+    for (scene, reference), names in plan.timings.items():
+        for series in dict.fromkeys(catalogue.parse(n).series for n in names):
+            r, args = catalogue.parse(series), plan.cli_arguments(series)
+            N = int(args[args.index("--spp") + 1])
+            ks = sorted({catalogue.parse(n).K or 0 for n in names if catalogue.parse(n).series == series})
+            M = r.M or 0
+            per_round = max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
+            warm_up = ks[0] * M + min(N - ks[0] * M, render_spp or N)   # each run at its first K
+            timed[scene] = timed.get(scene, 0) + rounds * per_round + warm_up
+    for samples in timed.values():
+        add("timing", samples * pixels)
+    print(f"{'kind of job':<28} {'jobs':>5} {'G samples':>10} {'s at ' + str(rate) + ' M/s':>14}")
+    for kind, (jobs, samples) in kinds.items():
+        print(f"{kind:<28} {jobs:>5} {samples / 1e9:>10.3f} {samples / rate / 1e6:>14.0f}")
+    total = sum(s for _, s in kinds.values())
+    print(f"{'total':<28} {sum(j for j, _ in kinds.values()):>5} {total / 1e9:>10.3f} {total / rate / 1e6:>14.0f}")
+    return {k: tuple(v) for k, v in kinds.items()}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--budget", default="default", help="the budget of the run (default: default)")
+    p.add_argument("--workdir", type=Path, default=ROOT, help="the workflow's folder (default: this checkout)")
+    p.add_argument("--all", action="store_true", help="every benchmark file, not only the last run's")
+    p.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    p.add_argument("--estimate", type=float, metavar="RATE",
+                   help="predict a run of the budget at RATE million samples per second instead")
+    args = p.parse_args(argv)
+    if args.estimate:
+        estimate(args.budget, args.estimate)
+        return 0
+
+    folder = args.workdir / "results" / args.budget / "benchmarks"
+    if not folder.is_dir():
+        print(f"pipeline.py: no benchmark files in {folder}; run the pipeline first", file=sys.stderr)
+        return 2
+    run = None if args.all else last_run(args.workdir)
+    if not args.all and run is None:
+        print(f"pipeline.py: no Snakemake log in {args.workdir / '.snakemake/log'}; use --all", file=sys.stderr)
+        return 2
+    since = None if run is None else run[1].timestamp()
+    rules = per_rule(folder, since)
+    total = sum(r["seconds"] for r in rules.values())
+    cpu = sum(r["cpu_seconds"] for r in rules.values())
+    print(f"{'rule':<20} {'jobs':>5} {'seconds':>9} {'share':>6} {'CPU s':>8} {'max RSS (MB)':>13}")
+    for rule, r in rules.items():
+        print(f"{rule:<20} {r['jobs']:>5} {r['seconds']:>9.1f} {r['seconds'] / total:>6.1%} "
+              f"{r['cpu_seconds']:>8.1f} {r['max_rss_mb']:>13.0f}")
+    print(f"{'total':<20} {sum(r['jobs'] for r in rules.values()):>5} {total:>9.1f} {'':>6} {cpu:>8.1f}")
+    wall = None
+    if run is not None:
+        wall = (run[2] - run[1]).total_seconds()
+        print(f"wall time of the run ({run[0].name}): {wall:.0f} s ({run[1]} to {run[2]})")
+    if args.json:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=args.workdir, capture_output=True,
+                                text=True).stdout.strip() or None
+        data = {"budget": args.budget, "rules": rules, "summed_seconds": total, "summed_cpu_seconds": cpu,
+                "wall_seconds": wall,
+                "start": run and run[1].isoformat(), "end": run and run[2].isoformat(), "commit": commit,
+                "machine": {"system": platform.platform(), "processor": platform.processor() or platform.machine(),
+                            "cpus": os.cpu_count()}}
+        args.json.write_text(json.dumps(data, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
