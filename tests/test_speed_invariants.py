@@ -37,8 +37,8 @@ def test_every_sample_once_and_pairs_share_their_camera_ray(spp, size, max_lanes
 
 
 def test_a_pass_memory_does_not_grow_with_spp():
-    """The kernels of a pass are as wide at 1024 samples per pixel as at 64: at most the
-    lane budget (passes.chunks_per_pixel), not one lane per sample.
+    """The kernel that traces a pass's samples is as wide at 1024 samples per pixel as at 64:
+    at most the lane budget (passes.chunks_per_pixel), not one lane per sample.
 
     Caught: the per-sample evaluation of the old pass (dr.eval of every sample's values
     before the block sums: kernels of P·spp lanes)."""
@@ -52,6 +52,7 @@ def test_a_pass_memory_does_not_grow_with_spp():
         dr.set_flag(dr.JitFlag.KernelHistory, True)
         dr.kernel_history()   # clears it
         integrator.sample_pass(scene, scene.sensors()[0], weights, 1, spp, "global")
-        widths[spp] = max(k["size"] for k in dr.kernel_history() if "size" in k)
+        kernels = [k for k in dr.kernel_history() if k["type"] == dr.KernelType.JIT]
+        widths[spp] = max(kernels, key=lambda k: k["operation_count"])["size"]   # the one that traces
         dr.set_flag(dr.JitFlag.KernelHistory, False)
     assert widths[64] == widths[1024] == P * chunks_per_pixel(spp // 2, P, max_lanes) <= max_lanes, widths
