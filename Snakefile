@@ -13,11 +13,13 @@ include: "workflow/rules/renders.smk"
 include: "workflow/rules/metrics.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/claims.smk"
 include: "workflow/rules/report.smk"
 
 
 localrules:
     figures,
+    claims,
 
 
 # The default target (Snakemake takes it from the main Snakefile only).
@@ -26,3 +28,10 @@ rule figures:
     input:
         [figure_files(fig) for fig in CATALOGUE],
         table_files(),
+        CLAIM_FILES,
+
+
+# `snakemake claims`: the claims and what they need, no figure drawn
+rule claims:
+    input:
+        CLAIM_FILES,

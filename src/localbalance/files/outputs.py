@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..vocabulary import STRATEGIES
+from ..vocabulary import STRATEGIES, Stat
 from .exr import read_exr, read_rgb, write_exr, write_rgb
 
 IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",

@@ -1,0 +1,238 @@
+"""The record of a run and the results doc written from it.
+
+- The record (``figures/{budget}/run.json``, rule ``run_record``): the run's jobs, from the
+  start and end times Snakemake keeps for every output, the machine, the commit, the
+  software of the renders and the validation against the ground truths.
+- The doc (rule ``results_doc``): the run's claims, quantities, figure tables and record
+  are copied into ``docs/results/`` (committed), and ``docs/results.md`` (every claim, the
+  figures' numbers, the run) and ``docs/summary.md`` (what reproduces, a few lines for the
+  README) are written from those copies alone, so that a test can check that the committed
+  doc is what they give. ``python -m localbalance.pipeline.results_doc`` rewrites both from
+  the copies (after a change of this module).
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from ..files.atomic import write_text
+from .claims import CLAIM_COLUMNS, CLAIMS_STEM, QUANTITIES_STEM, VERDICTS
+from .tables import SUMMARY_COLUMNS, read_table
+
+DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
+RUN = "run.json"
+FIXED_INPUTS = (f"{CLAIMS_STEM}.csv", f"{QUANTITIES_STEM}.csv", RUN)
+# The columns of the figure tables that the doc shows, where the table has them
+SHOWN = ("name", "seeds", "epsilon_rel", "epsilon_rel_per_sample", "time_ratio", "V", "T")
+
+
+def input_names(stems: Sequence[str]) -> list[str]:
+    """The files of docs/results/: the claims', the quantities', the record, the figure tables."""
+    return [*FIXED_INPUTS, *(f"{stem}.csv" for stem in stems)]
+
+
+# ----------------------------------------------------------------------- the record of a run
+
+def jobs(metadata: Callable[[str], object], roots: Sequence[str], exclude: Sequence[str] = ()) -> list[dict]:
+    """The jobs that made the files and folders under ``roots``: ``metadata(path)`` is
+    Snakemake's record of an output (None for what no rule wrote); one entry per job
+    (rule, start, end), however many outputs it had."""
+    found = {}
+    for root in roots:
+        for folder, dirs, names in os.walk(root):
+            for name in dirs + names:
+                path = os.path.join(folder, name)
+                record = None if path in exclude else metadata(path)
+                if record is not None and record.starttime is not None and record.endtime is not None:
+                    found[(record.rule, record.starttime, record.endtime)] = None
+    return [{"rule": rule, "start": start, "end": end} for rule, start, end in sorted(found, key=lambda k: k[1])]
+
+
+def busy_seconds(entries: Sequence[dict]) -> float:
+    """The length of the union of the jobs' [start, end] intervals."""
+    total, reach = 0.0, -float("inf")
+    for e in sorted(entries, key=lambda e: e["start"]):
+        start = max(e["start"], reach)
+        if e["end"] > start:
+            total += e["end"] - start
+        reach = max(reach, e["end"])
+    return total
+
+
+def machine() -> dict:
+    """The machine, in words: system, processor, cores, memory (no host name)."""
+    model = ""
+    if os.path.exists("/proc/cpuinfo"):
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
+    memory = None
+    if os.path.exists("/proc/meminfo"):
+        with open("/proc/meminfo", encoding="utf-8") as f:
+            kib = next((int(line.split()[1]) for line in f if line.startswith("MemTotal:")), None)
+            memory = None if kib is None else round(kib / 2**20, 1)
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return {"system": f"{platform.system()} {platform.machine()}", "processor": model or platform.processor(),
+            "cores": usable, "memory_gib": memory, "python": platform.python_version()}
+
+
+def commit(folder: str | os.PathLike = ".") -> str:
+    """The checkout's commit, with "+ local changes" when tracked files differ from it."""
+    def git(*args):
+        return subprocess.run(["git", "-C", os.fspath(folder), *args], capture_output=True, text=True,
+                              check=True).stdout.strip()
+
+    try:
+        head = git("rev-parse", "--short=12", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (not a git checkout)"
+    return head + (" + local changes" if dirty else "")
+
+
+def _iso(t: float) -> str:
+    return datetime.datetime.fromtimestamp(t, datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")
+
+
+def run_record(config: dict, entries: Sequence[dict], software: dict, validation: Sequence[dict],
+               workdir: str | os.PathLike = ".") -> dict:
+    """The record of a run from its jobs (``jobs``), the software of a render's stats.json
+    and the rows of its validation table."""
+    if not entries:
+        raise ValueError("run_record: no job of this budget has Snakemake metadata; run `snakemake figures` first")
+    by_rule: dict[str, dict] = {}
+    for e in entries:
+        r = by_rule.setdefault(e["rule"], {"jobs": 0, "seconds": 0.0})
+        r["jobs"] += 1
+        r["seconds"] = round(r["seconds"] + e["end"] - e["start"], 3)
+    first, last = min(e["start"] for e in entries), max(e["end"] for e in entries)
+    return {
+        "budget": config["budget"],
+        "first_start": _iso(first), "last_end": _iso(last),
+        "span_s": round(last - first, 1), "busy_s": round(busy_seconds(entries), 1),
+        "jobs": len(entries), "by_rule": dict(sorted(by_rule.items(), key=lambda kv: -kv[1]["seconds"])),
+        "commit": commit(workdir), "machine": machine(),
+        "software": {k: software[k] for k in ("variant", "mitsuba", "drjit")},
+        "validation": {"renders": len(validation), "agree": sum(bool(r["valid"]) for r in validation),
+                       "largest_abs_z": max(abs(float(r["z"])) for r in validation)},
+    }
+
+
+def write_run_record(path: str, log: str, config: dict, metadata: Callable[[str], object],
+                     roots: Sequence[str], validation: str) -> None:
+    """Write the record of the run whose outputs lie under ``roots`` (rule run_record)."""
+    stats = next(Path(roots[0]).glob("groundtruth/*/*/stats.json"), None)
+    if stats is None:
+        raise ValueError(f"run_record: no ground truth under {roots[0]}")
+    entries = jobs(metadata, roots, exclude=[path, log])
+    record = run_record(config, entries, json.loads(stats.read_text()), read_table(validation))
+    write_text(path, json.dumps(record, indent=2) + "\n")
+    write_text(log, f"{record['jobs']} jobs, {record['span_s']} s from the first start to the last end\n")
+
+
+# ----------------------------------------------------------------------- the results doc
+
+def _duration(seconds: float) -> str:
+    minutes, s = divmod(round(seconds), 60)
+    hours, minutes = divmod(minutes, 60)
+    return (f"{hours} h " if hours else "") + f"{minutes} min {s} s"
+
+
+def _md_table(rows: Sequence[dict], columns) -> list[str]:
+    lines = ["| " + " | ".join(c.title for c in columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
+    return lines + ["| " + " | ".join(c.cell(r).replace("|", "\\|") for c in columns) + " |" for r in rows]
+
+
+def _counts(rows: Sequence[dict]) -> dict[str, int]:
+    return {v: sum(r["verdict"] == v for r in rows) for v in VERDICTS}
+
+
+def summary(claims: Sequence[dict], run: dict) -> str:
+    """What reproduces: the verdicts' counts, overall and per group of claims."""
+    c = _counts(claims)
+    lines = [f"On the `{run['budget']}` budget (run of {run['last_end'][:10]}, commit {run['commit']}), "
+             f"{c['reproduced']} of the supplemental's {len(claims)} claims reproduce, "
+             f"{c['not reproduced']} do not and {c['inconclusive']} are inconclusive "
+             f"(every claim: [results.md](results.md)).", ""]
+    for group in dict.fromkeys(r["group"] for r in claims):
+        g = [r for r in claims if r["group"] == group]
+        gc = _counts(g)
+        parts = [f"{gc['reproduced']} of {len(g)} reproduced"]
+        parts += [f"{gc[v]} {v}" for v in VERDICTS[1:] if gc[v]]
+        lines.append(f"- {group}: " + ", ".join(parts) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def render(folder: str | os.PathLike) -> tuple[str, str]:
+    """docs/results.md and docs/summary.md from the copies of a run's files in ``folder``."""
+    folder = Path(folder)
+    run = json.loads((folder / RUN).read_text(encoding="utf-8"))
+    claims = read_table(folder / FIXED_INPUTS[0])
+    tables = {p.stem: read_table(p) for p in sorted(folder.glob("fig*.csv"))}
+    brief = summary(claims, run)
+    m, s = run["machine"], run["software"]
+    v = run["validation"]
+    rules = ", ".join(f"{rule} {r['jobs']} ({_duration(r['seconds'])})" for rule, r in run["by_rule"].items())
+    lines = [
+        "# Results of one run", "",
+        "<!-- Written by `snakemake results_doc` (localbalance.pipeline.results_doc) from docs/results/; "
+        "do not edit. -->", "",
+        f"The supplemental's claims decided on one run of `snakemake figures --config budget={run['budget']}`, "
+        "from the run's own tables, copied into [results/](results/): no number on this page is "
+        "typed by hand.", "",
+        "## The run", "",
+        "| | |", "|---|---|",
+        f"| budget | `{run['budget']}` |",
+        f"| date | {run['last_end']} (the last job's end) |",
+        f"| commit | {run['commit']} |",
+        f"| wall time | {_duration(run['span_s'])} from the first job's start to the last job's end "
+        f"(the jobs were busy for {_duration(run['busy_s'])} of it) |",
+        f"| jobs | {run['jobs']}: {rules} |",
+        f"| machine | {m['system']}, {m['processor']}, {m['cores']} cores, {m['memory_gib']} GiB, "
+        f"Python {m['python']} |",
+        f"| renders | {s['variant']}, Mitsuba {s['mitsuba']}, Dr.Jit {s['drjit']} |",
+        f"| validation | {v['agree']} of {v['renders']} renders and seeds agree with their scene's ground truth "
+        f"(largest \\|z\\| {v['largest_abs_z']:.2f}) |", "",
+        "## What reproduces", "", brief.rstrip(), "",
+        "## Every claim", "",
+        "Rules and tolerances: `src/localbalance/data/claims.yaml`; the quantities that no figure "
+        f"table has: [results/{QUANTITIES_STEM}.csv](results/{QUANTITIES_STEM}.csv).", "",
+    ]
+    columns = [c for c in CLAIM_COLUMNS if c.key not in ("group", "figure")]
+    for group in dict.fromkeys(r["group"] for r in claims):
+        lines += [f"### {group}", ""]
+        lines += _md_table([r for r in claims if r["group"] == group], columns) + [""]
+    lines += ["## The figures' tables", "",
+              "Mean ± standard error over the seeds (ε_rel over the reference of the same seed).", ""]
+    for stem, rows in tables.items():
+        shown = [c for c in SUMMARY_COLUMNS if c.key in SHOWN and c.key in rows[0]]
+        lines += [f"### {stem}", ""] + _md_table(rows, shown) + [""]
+    return "\n".join(lines).rstrip() + "\n", brief
+
+
+def publish(inputs: Sequence[str | os.PathLike], folder: str | os.PathLike, doc: str | os.PathLike,
+            brief: str | os.PathLike) -> None:
+    """Copy a run's files into ``folder`` (docs/results/), then write the doc and the
+    summary from those copies (rule results_doc)."""
+    os.makedirs(folder, exist_ok=True)
+    for path in inputs:
+        shutil.copyfile(path, Path(folder) / Path(path).name)
+    write(folder, doc, brief)
+
+
+def write(folder: str | os.PathLike, doc: str | os.PathLike, brief: str | os.PathLike) -> None:
+    text, short = render(folder)
+    write_text(doc, text)
+    write_text(brief, short)
+
+
+if __name__ == "__main__":   # rewrite the committed doc from its committed inputs
+    root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
+    write(root / INPUTS, root / DOC, root / SUMMARY)

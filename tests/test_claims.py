@@ -1,0 +1,415 @@
+"""The supplemental's claims (localbalance.pipeline.claims, data/claims.yaml), their own
+quantities (measure/masks.py) and the results doc (pipeline/results_doc.py).
+
+The verdicts are tested on made-up tables written and read as the pipeline writes and
+reads them; the claims file against the supplemental's own numbers; the quantities on
+made-up render folders with known answers; and the whole of it on the smoke run of
+tests/test_pipeline.py (the session's `smoke` fixture, shared through conftest.py).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from localbalance.files import outputs
+from localbalance.measure import masks
+from localbalance.pipeline import catalogue, claims, results_doc
+from localbalance.pipeline.tables import SUMMARY_COLUMNS, read_table, write_table
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+SPEC = claims.load()
+
+
+def config_for(budget: str) -> dict:
+    return {**CONFIG, "budget": budget}
+
+
+# --- the verdict --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kind, x, se, low, high, expected", [
+    ("above", 1.4, 0.1, 1.0, 1.0, claims.REPRODUCED),         # 1.4 − 3·0.1 > 1
+    ("above", 1.2, 0.1, 1.0, 1.0, claims.INCONCLUSIVE),       # the interval straddles 1
+    ("above", 0.6, 0.1, 1.0, 1.0, claims.NOT_REPRODUCED),     # 0.6 + 3·0.1 ≤ 1
+    ("above", 1.0, 0.0, 1.0, 1.0, claims.NOT_REPRODUCED),     # equal is not above
+    ("below", 0.6, 0.1, 1.0, 1.0, claims.REPRODUCED),
+    ("below", 1.4, 0.1, 1.0, 1.0, claims.NOT_REPRODUCED),
+    ("band", 1.0, 0.05, 0.8, 1.25, claims.REPRODUCED),
+    ("band", 1.2, 0.05, 0.8, 1.25, claims.INCONCLUSIVE),
+    ("band", 2.0, 0.05, 0.8, 1.25, claims.NOT_REPRODUCED),
+    ("above", 5.0, math.nan, 1.0, 1.0, claims.INCONCLUSIVE),  # a single seed: no standard error
+    ("above", 5.0, None, 1.0, 1.0, claims.INCONCLUSIVE),
+    ("band", math.nan, 0.1, 0.8, 1.25, claims.INCONCLUSIVE),  # no value (an empty mask)
+    ("at_least", 0.1 - 1e-7, None, 0.1 - 1e-6, math.inf, claims.REPRODUCED),
+    ("at_least", 0.09, None, 0.1 - 1e-6, math.inf, claims.NOT_REPRODUCED),
+])
+def test_verdict_at_three_standard_errors(kind, x, se, low, high, expected):
+    """Caught: deciding on the value alone (x > low) instead of x − 3·se made the
+    straddling rows 'reproduced'; `a >= low` in place of `a > low` made 'equal' above."""
+    assert claims.verdict(kind, x, se, 3, low, high) == expected
+
+
+# --- the claims file ------------------------------------------------------------------------
+
+def test_the_claims_file_covers_the_supplemental():
+    """Every claim the issue lists is in the file, once per configured scene where it says
+    so; ε_rel claims come as a timed and a per-sample row. Caught: dropping the per-sample
+    split (47 rows instead of 82 on ε_rel)."""
+    rows = claims.resolve(config_for("default"), SPEC)
+    text = [c.claim for c in rows]
+    assert len(text) == len(set(text))
+    groups = {c.group for c in rows}
+    for group in ("Captions of Figs. 2–4", "The numbers of Figs. 6–10", "The α maps (Fig. 6, caption)",
+                  "Global learning above the reference and above direct learning",
+                  "The largest gain where indirect light dominates", "Three strategies on the bathroom",
+                  "Convergence from every α₀ and the clamp", "The scenes"):
+        assert group in groups, group
+    eps = [c for c in rows if c.quantity.key.startswith("epsilon_rel")]
+    assert {c.version for c in eps} == {"timed", "per sample"}
+    assert sum(c.version == "timed" for c in eps) == sum(c.version == "per sample" for c in eps)
+    for scene in CONFIG["scenes"]:
+        for learning in ("direct", "global"):
+            for K in (1, 8, 16):
+                assert f"{scene}: ε_rel of {learning} learning, K = {K}, timed" in text
+    captions = {c.claim for c in rows if c.group == "Captions of Figs. 2–4" and c.version == "timed"}
+    assert {"cornell-box: global learning can achieve about 130 %, timed",
+            "statue: global learning can achieve about 180 %, timed",
+            "cornell-indirect: direct learning (Lu et al., Sbert et al.) achieves only about 90 %, timed"} <= captions
+
+
+def test_the_supplementals_own_numbers_reproduce_its_claims():
+    """Each claim for which the supplemental prints numbers, decided on those numbers (with
+    no error), is reproduced: a rule whose direction contradicts the claim fails here.
+    Caught: `below` for "global learning above direct learning" (16 rows), and the
+    per-sample value taken as V / V_ref instead of V_ref / V."""
+    decided = 0
+    for claim in claims.resolve(config_for("default"), SPEC):
+        value = claims.supplemental_value(claim, SPEC["printed"])
+        if value is None:
+            continue
+        kind, low, high, _ = claims.bounds(claim, value, SPEC["decision"])
+        assert claims.verdict(kind, value, 0.0, 3, low, high) == claims.REPRODUCED, claim.claim
+        decided += 1
+    assert decided >= 80
+
+
+def test_a_rule_with_a_wrong_direction_fails_its_test():
+    """The check above, on a copy of the claims file whose ordering is turned round."""
+    spec = copy.deepcopy(SPEC)
+    entry = next(e for e in spec["claims"] if e["claim"].startswith("{scene}: global learning above direct"))
+    entry["rule"] = "below"
+    wrong = [c for c in claims.resolve(config_for("default"), spec) if "above direct" in c.claim]
+    for claim in wrong:
+        value = claims.supplemental_value(claim, spec["printed"])
+        kind, low, high, _ = claims.bounds(claim, value, spec["decision"])
+        assert claims.verdict(kind, value, 0.0, 3, low, high) == claims.NOT_REPRODUCED
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda e: e.update(rule="bigger"), "rule 'bigger'; allowed: size, near"),
+    (lambda e: e.update(colour="red"), "unknown keys ['colour']"),
+    (lambda e: e.pop("than"), "rule above takes ['than']"),
+    (lambda e: e["quantity"].update(table="fig06"), "table 'fig06'; allowed: curves"),
+    (lambda e: e["quantity"]["render"].update(seed=1), "render keys ['seed']"),
+])
+def test_a_bad_claims_file_names_the_claim_and_what_is_allowed(tmp_path, change, message):
+    """Caught: an unknown rule name fell through to 'below' (no check of RULES)."""
+    spec = copy.deepcopy(SPEC)
+    entry = next(e for e in spec["claims"] if e["rule"] == "above" and isinstance(e["than"], dict))
+    change(entry)
+    path = tmp_path / "claims.yaml"
+    path.write_text(yaml.safe_dump(spec, allow_unicode=True))
+    with pytest.raises(claims.ClaimError, match=r"claim '\{scene\}: global learning above direct") as e:
+        claims.load(path)
+    assert message in str(e.value) and "\n" not in str(e.value)
+
+
+# --- made-up tables ---------------------------------------------------------------------------
+
+def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
+    """Every table the claims read, with made-up numbers (ε_rel 1 ± 0.01, α 0.5 ± 0.01 ...),
+    written by the pipeline's own write_table; {stem: CSV path}."""
+    budget = config["budgets"][config["budget"]]
+    cat = catalogue.figures(config)
+    paths = {}
+    for stem in claims.figure_tables(config, claims.resolve(config, SPEC)):
+        fig = next(f for f in cat.values() if f.stem == stem)
+        rows = []
+        for scene, name in fig.rows():
+            r = catalogue.parse(name)
+            rows.append({"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
+                         "learn_spp": r.M, "iterations": r.K, "reference": r.learning == "none",
+                         "seeds": len(catalogue.seeds(budget, scene, name, fig.every_seed)),
+                         **{k: 1.0 for k in ("epsilon_rel", "epsilon_rel_per_sample", "V")},
+                         **{f"{k}_se": 0.01 for k in ("epsilon_rel", "epsilon_rel_per_sample", "V")}})
+        write_table(rows, SUMMARY_COLUMNS, folder / stem)
+        paths[stem] = folder / f"{stem}.csv"
+    plan = claims.quantity_plan(config, "R")
+    rows = [{"scene": s, "name": "groundtruth", "direct_share": 0.5, "direct_share_se": 0.01}
+            for s in config["scenes"]]
+    for entry in plan["renders"]:
+        rows.append({**{k: entry[k] for k in ("scene", "name", *masks.CONFIGURATION)},
+                     "seeds": len(entry["folders"]), "weight_min": 0.1,
+                     **{f"alpha_{m}": 0.5 for m in masks.MASKS}, **{f"alpha_{m}_se": 0.01 for m in masks.MASKS},
+                     "clamp_distance_direct": 0.0, "clamp_distance_direct_se": 0.01,
+                     "alpha0_spread": 0.0, "alpha0_spread_se": 0.01})
+    write_table(rows, claims.QUANTITY_COLUMNS, folder / claims.QUANTITIES_STEM)
+    paths[claims.QUANTITIES_STEM] = folder / f"{claims.QUANTITIES_STEM}.csv"
+    return paths
+
+
+def _set(path: Path, columns, match: dict, **values) -> None:
+    """Change the values of the rows of a written table that match ``match``."""
+    rows = read_table(path)
+    hits = [r for r in rows if all(r[k] == v for k, v in match.items())]
+    assert hits, match
+    for r in hits:
+        r.update(values)
+    write_table(rows, columns, path.with_suffix(""))
+
+
+def _verdicts(config, paths, folder) -> dict[str, dict]:
+    rows = claims.write_claims(config, paths, folder / "claims")
+    assert (folder / "claims.md").exists() and (folder / "claims.rst").exists()
+    assert read_table(folder / "claims.csv")[0]["claim"] == rows[0]["claim"]
+    return {r["claim"]: r for r in rows}
+
+
+GLOBAL_ABOVE_DIRECT = "cornell-box: global learning above direct learning, K = 16, per sample"
+SIZE = "cornell-box: ε_rel of global learning, K = 16, timed"
+
+
+@pytest.mark.parametrize("globals_, directs, expected", [
+    ((1.5, 0.01), (0.5, 0.01), claims.REPRODUCED),
+    ((0.5, 0.01), (1.5, 0.01), claims.NOT_REPRODUCED),
+    ((1.1, 0.1), (1.0, 0.1), claims.INCONCLUSIVE),
+])
+def test_made_up_tables_give_each_verdict_of_an_ordering(tmp_path, globals_, directs, expected):
+    """Caught: the difference's standard error taken as the larger of the two (not their
+    root sum of squares) made the inconclusive case reproduced."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    stem = "fig06_renders_cornell_box"
+    for learning, (x, se) in (("global", globals_), ("direct", directs)):
+        _set(paths[stem], SUMMARY_COLUMNS, {"learning": learning, "iterations": 16, "learn_spp": 128},
+             epsilon_rel_per_sample=x, epsilon_rel_per_sample_se=se)
+    row = _verdicts(config, paths, tmp_path)[GLOBAL_ABOVE_DIRECT]
+    assert row["verdict"] == expected
+    assert row["reproduced"] == pytest.approx(globals_[0] - directs[0])
+    assert row["se"] == pytest.approx(math.hypot(globals_[1], directs[1]))
+    assert row["supplemental"] == pytest.approx(0.19 / 0.15 - 0.19 / 0.63)   # V_ref / V of Fig. 6
+
+
+@pytest.mark.parametrize("x, se, seeds, expected", [
+    (1.27, 0.01, 3, claims.REPRODUCED),      # the supplemental's 127.34 %
+    (3.0, 0.01, 3, claims.NOT_REPRODUCED),
+    (1.27, 0.5, 3, claims.INCONCLUSIVE),
+    (1.27, math.nan, 1, claims.INCONCLUSIVE),
+])
+def test_made_up_tables_give_each_verdict_of_a_size(tmp_path, x, se, seeds, expected):
+    """Caught: the band taken as ± 25 % of the value read (not of the supplemental's)."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    _set(paths["fig06_renders_cornell_box"], SUMMARY_COLUMNS,
+         {"learning": "global", "iterations": 16, "learn_spp": 128}, epsilon_rel=x, epsilon_rel_se=se, seeds=seeds)
+    row = _verdicts(config, paths, tmp_path)[SIZE]
+    assert row["verdict"] == expected and row["supplemental"] == pytest.approx(1.2734)
+    assert ("no standard error" in row["note"]) == (seeds == 1)
+    assert "N = 8192 (supplemental: 32768)" in row["note"]
+
+
+def test_a_budget_that_lacks_a_K_reads_the_nearest_below_and_says_so(tmp_path):
+    """The smoke budget renders K = 1, 2: the supplemental's K = 8 and 16 read K = 2.
+    Caught: the row of the smallest K read for every K."""
+    config = config_for("smoke")
+    paths = fake_tables(config, tmp_path)
+    _set(paths["fig06_renders_cornell_box"], SUMMARY_COLUMNS, {"learning": "global", "iterations": 2},
+         epsilon_rel=1.7)
+    rows = _verdicts(config, paths, tmp_path)
+    for K in (8, 16):
+        row = rows[f"cornell-box: ε_rel of global learning, K = {K}, timed"]
+        assert row["reproduced"] == 1.7 and f"K = 2 (supplemental: {K})" in row["note"]
+    assert rows["cornell-box: ε_rel of global learning, K = 1, timed"]["reproduced"] == 1.0
+
+
+def test_a_best_takes_the_best_row_with_every_seed(tmp_path):
+    """The captions' "can achieve": the largest ε_rel of the curves, among the rows with the
+    most seeds (a one-seed row has no standard error). Caught: max over every row."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    stem = "fig02_efficiency_cornell_box"
+    _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M32-K4"}, epsilon_rel=9.0)   # one seed
+    _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M128-K8"}, epsilon_rel=1.31)  # three
+    row = _verdicts(config, paths, tmp_path)["cornell-box: global learning can achieve about 130 %, timed"]
+    assert row["reproduced"] == 1.31 and row["verdict"] == claims.REPRODUCED
+    assert "best: cornell-box M = 128, K = 8" in row["note"]
+
+
+def test_a_missing_quantity_is_an_error_naming_the_claim(tmp_path):
+    """Caught: a missing column read as NaN (an 'inconclusive' that hides a renamed key)."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    rows = read_table(paths[claims.QUANTITIES_STEM])
+    columns = [c for c in claims.QUANTITY_COLUMNS if c.key != "alpha_unlit"]
+    write_table(rows, columns, paths[claims.QUANTITIES_STEM].with_suffix(""))
+    with pytest.raises(claims.ClaimError, match="no column 'alpha_unlit'"):
+        claims.write_claims(config, paths, tmp_path / "claims")
+
+
+# --- the quantities on made-up render folders ----------------------------------------------
+
+def _folder(path: Path, image: np.ndarray, weights: np.ndarray | None = None, spp: int = 64) -> Path:
+    """A render folder: luminance ``image`` (grey RGB), unit variances, optional weights."""
+    H, W = image.shape
+    S = 0 if weights is None else weights.shape[-1]
+    result = outputs.Result(
+        image=np.repeat(image[..., None], 3, axis=-1).astype(np.float32),
+        variance=np.full((H, W), 1e-4), variance_image=np.full((H, W), 1e-4),
+        weights=np.zeros((H, W, 0)) if weights is None else weights,
+        history=np.zeros((0, H, W, 0)) if weights is None else np.stack([np.full_like(weights, 0.5), weights]),
+        strategies=("light", "brdf")[:S], stats={"spp": spp, "spp_image": spp})
+    outputs.write([result], [str(path)])
+    return path
+
+
+def test_masks_sort_pixels_by_how_light_reaches_them(tmp_path):
+    """One pixel each: unlit (D = 0), indirect (D ≤ G/2), direct (D > G/2), background (id
+    −1) and black (G = 0). Caught: D < G/2 as 'direct' (the comparison turned round)."""
+    D = np.array([[0.0, 0.2, 0.9, 0.9, 0.0]])
+    G = np.array([[0.5, 0.5, 1.0, 1.0, 0.0]])
+    ids = np.array([[0, 0, 0, -1, 0]])
+    m = masks.masks(outputs.Render(_folder(tmp_path / "d", D)), outputs.Render(_folder(tmp_path / "g", G)), ids)
+    assert m["lit"].tolist() == [[True, True, True, False, False]]
+    assert m["unlit"].tolist() == [[True, False, False, False, False]]
+    assert m["indirect"].tolist() == [[False, True, False, False, False]]
+    assert m["direct"].tolist() == [[False, False, True, False, False]]
+    share, se = masks.direct_share(outputs.Render(tmp_path / "d"), outputs.Render(tmp_path / "g"), m["lit"])
+    assert share == pytest.approx(1.1 / 2.0, rel=1e-6) and 0 < se < 0.01
+
+
+def test_alpha_statistics_and_spread_over_alpha0(tmp_path):
+    """α is the BRDF weight: a mask of pixels at BRDF weight 0.8 has mean 0.8; the spread
+    over α₀ is the range of the final α. Caught: the light weight read as α (0.2)."""
+    H, W = 2, 3
+    a = np.array([[0.8, 0.8, 0.1], [0.9, 0.5, 0.5]])
+    weights = np.stack([1 - a, a], axis=-1)
+    render = outputs.Render(_folder(tmp_path / "r", np.ones((H, W)), weights))
+    m = {"unlit": np.array([[True, True, False], [False, False, False]]),
+         "indirect": np.zeros((H, W), bool), "direct": np.array([[False, False, True], [True, False, False]])}
+    stats = masks.alpha_statistics([render], m)
+    assert stats["alpha_unlit"] == pytest.approx(0.8) and stats["alpha_unlit_se"] == pytest.approx(0.0, abs=1e-7)
+    assert math.isnan(stats["alpha_indirect"])
+    assert stats["clamp_distance_direct"] == pytest.approx(0.0, abs=1e-7)   # 0.1 and 0.9: at the clamp
+    other = outputs.Render(_folder(tmp_path / "o", np.ones((H, W)), np.stack([1 - a + 0.1, a - 0.1], axis=-1)))
+    spread, _ = masks.alpha0_spread({0.1: [other], 0.5: [render]}, np.ones((H, W), bool))
+    assert spread == pytest.approx(0.1)
+    assert masks.weight_min([render, other]) == pytest.approx(0.0, abs=1e-6)   # α − 0.1 reaches 0
+    assert masks.weight_min([render]) == pytest.approx(0.1)
+
+
+# --- the record of a run and the results doc -------------------------------------------------
+
+class _Record:
+    def __init__(self, rule, start, end):
+        self.rule, self.starttime, self.endtime = rule, start, end
+
+
+def test_the_jobs_of_a_run_and_the_time_they_were_busy(tmp_path):
+    """Two outputs of one job count once; the union of overlapping intervals is the busy
+    time, and the span runs from the first start to the last end. Caught: summing the
+    outputs' intervals (a three-file table counted three times)."""
+    for name in ("a.csv", "a.md", "b", "c"):
+        (tmp_path / name).write_text("x")
+    records = {"a.csv": _Record("t", 0.0, 10.0), "a.md": _Record("t", 0.0, 10.0),
+               "b": _Record("r", 5.0, 20.0), "c": _Record("r", 30.0, 40.0)}
+    found = results_doc.jobs(lambda p: records.get(Path(p).name), [str(tmp_path)])
+    assert [(j["rule"], j["start"]) for j in found] == [("t", 0.0), ("r", 5.0), ("r", 30.0)]
+    assert results_doc.busy_seconds(found) == 30.0
+
+
+def test_the_committed_results_doc_is_what_its_inputs_give():
+    """docs/results.md and docs/summary.md are exactly what results_doc writes from the
+    committed docs/results/ (a default run's claims, quantities, tables and record).
+    Rewrite them with `python -m localbalance.pipeline.results_doc` after a change of the
+    doc's code; `snakemake results_doc --config budget=default` after a new run."""
+    folder = ROOT / results_doc.INPUTS
+    if not (ROOT / results_doc.DOC).exists():
+        pytest.skip("no default run is recorded in docs/results/ yet (snakemake results_doc --config budget=default)")
+    doc, summary = results_doc.render(folder)
+    assert (ROOT / results_doc.DOC).read_text() == doc
+    assert (ROOT / results_doc.SUMMARY).read_text() == summary
+    assert (folder / results_doc.RUN).exists() and '"budget": "default"' in (folder / results_doc.RUN).read_text()
+
+
+# --- the smoke run ------------------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
+    """The smoke run wrote a row for every claim, each read from its tables. Caught: a key
+    of claims.yaml misspelt (alpha_unlt) stops the claims rule, and with it the run."""
+    config = config_for("smoke")
+    folder = smoke / "figures/smoke"
+    rows = read_table(folder / "claims.csv")
+    resolved = claims.resolve(config, SPEC)
+    assert [r["claim"] for r in rows] == [c.claim for c in resolved]
+    assert {r["verdict"] for r in rows} <= set(claims.VERDICTS)
+    tables = {p.stem: read_table(p) for p in folder.glob("*.csv")}
+    cat = catalogue.figures(config)
+    for claim in resolved:
+        for q in (claim.quantity, claim.than):
+            if isinstance(q, claims.Quantity):
+                claims.read(q, tables, config, claim.claim, cat)   # raises on a missing row or key
+    quantities = read_table(folder / f"{claims.QUANTITIES_STEM}.csv")
+    assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in quantities if r["name"] != "groundtruth")
+    shares = {r["scene"]: r["direct_share"] for r in quantities if r["name"] == "groundtruth"}
+    assert set(shares) == set(CONFIG["scenes"]) and all(0 < s <= 1 for s in shares.values())
+
+
+@pytest.mark.slow
+def test_the_report_opens_on_the_claims(smoke):
+    """The report's front page is the claims table, each row linking to its figure.
+    Caught: the front page's include of the table lost (the report opened on the text alone)."""
+    from test_pipeline import snakemake
+
+    snakemake(smoke, "--report", "claims-report.html", "--config", "budget=smoke")
+    html = (smoke / "claims-report.html").read_text()
+    first = read_table(smoke / "figures/smoke/claims.csv")[0]
+    assert "decided on this run" in html and first["claim"].split(":")[0] in html
+    assert "fig02_efficiency_cornell_box.png" in html and "showResultInfo" in html
+    assert "list-table" not in html   # the table was rendered, not shown as text
+
+
+@pytest.mark.slow
+def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path):
+    """`snakemake results_doc` (smoke) copies the run's files into docs/results/ and writes
+    docs/results.md from those copies alone; the record has every job of the run.
+    Caught: the doc read from figures/ instead of the copies (differs once they differ)."""
+    from test_pipeline import snakemake
+
+    wd = tmp_path / "wf"
+    shutil.copytree(smoke, wd, symlinks=True)
+    snakemake(wd, "results_doc", "--cores", "1", "--config", "budget=smoke")
+    folder = wd / results_doc.INPUTS
+    for name in ("claims.csv", f"{claims.QUANTITIES_STEM}.csv", "fig06_renders_cornell_box.csv"):
+        assert (folder / name).read_bytes() == (wd / "figures/smoke" / name).read_bytes()
+    doc, summary = results_doc.render(folder)
+    assert (wd / results_doc.DOC).read_text() == doc and (wd / results_doc.SUMMARY).read_text() == summary
+    record = yaml.safe_load((folder / results_doc.RUN).read_text())
+    config = config_for("smoke")
+    assert record["by_rule"]["render"]["jobs"] == len(catalogue.series(config))
+    assert record["by_rule"]["groundtruth"]["jobs"] == 2 * len(CONFIG["scenes"])
+    assert 0 < record["busy_s"] <= record["span_s"]
+    assert record["validation"]["agree"] == record["validation"]["renders"] > 40
+    for text in ("## The run", "wall time", "commit", "## What reproduces", "## Every claim"):
+        assert text in doc
+    rows = read_table(folder / "claims.csv")
+    rows[0]["verdict"] = "not reproduced" if rows[0]["verdict"] == "reproduced" else "reproduced"
+    write_table(rows, claims.CLAIM_COLUMNS, folder / "claims")
+    assert results_doc.render(folder)[0] != doc

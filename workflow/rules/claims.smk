@@ -1,0 +1,126 @@
+# The supplemental's claims, each decided on this run's tables (localbalance.pipeline.claims
+# reads the package's data/claims.yaml): the claims' own quantities (the scenes' masks from
+# their ground truths, the learned weights over them, their spread over α₀, the clamp;
+# localbalance.measure.masks), the claims table with the report's front-page table, and the
+# record of a run with the generated docs/results.md (`snakemake results_doc`, which
+# writes into docs/ and is therefore no part of `figures`).
+
+from localbalance.pipeline import claims as claimbook
+from localbalance.pipeline import results_doc
+
+
+localrules:
+    claim_quantities,
+    claim_table,
+    run_record,
+    results_doc,
+
+
+# claims.yaml, as MATERIALS: relative to the working directory where the package lies in it
+CLAIMS_YAML = str(claimbook.DEFAULT_PATH)
+if not os.path.relpath(CLAIMS_YAML).startswith(".."):
+    CLAIMS_YAML = os.path.relpath(CLAIMS_YAML)
+CLAIMS = claimbook.resolve(config, claimbook.load(CLAIMS_YAML))
+CLAIM_TABLES = claimbook.figure_tables(config, CLAIMS)
+QUANTITY_PLAN = claimbook.quantity_plan(config, RESULTS)
+CLAIM_FILES = [f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")]
+RESULTS_DOC = "docs/results.md"
+RESULTS_INPUTS = "docs/results"
+
+
+rule claim_quantities:
+    input:
+        folders=QUANTITY_PLAN["jobs"],
+        groundtruths=[p for s in SCENES for p in GROUNDTRUTHS[s].values()],
+        material_ids=list(MATERIAL_IDS.values()),
+        code=code("claim_quantities.py"),
+    output:
+        csv=report(
+            f"{FIGURES}/{claimbook.QUANTITIES_STEM}.csv",
+            category="Claims",
+            caption="../report/claim_quantities.rst",
+        ),
+        md=f"{FIGURES}/{claimbook.QUANTITIES_STEM}.md",
+        tex=f"{FIGURES}/{claimbook.QUANTITIES_STEM}.tex",
+    log:
+        f"{LOGS}/claims/{claimbook.QUANTITIES_STEM}.log",
+    conda:
+        CONDA
+    params:
+        plan=QUANTITY_PLAN,
+        scenes={
+            s: {**GROUNDTRUTHS[s], "material_ids": MATERIAL_IDS[s]} for s in SCENES
+        },
+    message:
+        "The claims' quantities: masks of the scenes, the weights over them, the clamp"
+    script:
+        "../scripts/claim_quantities.py"
+
+
+rule claim_table:
+    input:
+        tables=[f"{FIGURES}/{stem}.csv" for stem in CLAIM_TABLES],
+        quantities=rules.claim_quantities.output.csv,
+        claims=CLAIMS_YAML,
+        code=code("claims.py"),
+    output:
+        csv=report(
+            f"{FIGURES}/{claimbook.CLAIMS_STEM}.csv",
+            category="Claims",
+            caption="../report/claims.rst",
+        ),
+        md=f"{FIGURES}/{claimbook.CLAIMS_STEM}.md",
+        tex=f"{FIGURES}/{claimbook.CLAIMS_STEM}.tex",
+        rst=f"{FIGURES}/{claimbook.CLAIMS_STEM}.rst",
+    log:
+        f"{LOGS}/claims/{claimbook.CLAIMS_STEM}.log",
+    conda:
+        CONDA
+    message:
+        f"Decide the supplemental's {len(CLAIMS)} claims on the {BUDGET_NAME} budget's tables"
+    script:
+        "../scripts/claims.py"
+
+
+rule run_record:
+    input:
+        lambda wildcards: rules.figures.input,
+    output:
+        f"{FIGURES}/run.json",
+    log:
+        f"{LOGS}/claims/run.log",
+    message:
+        f"Record the {BUDGET_NAME} run: its jobs' times, the machine, the commit"
+    run:
+        results_doc.write_run_record(
+            output[0],
+            log[0],
+            config,
+            workflow.persistence,
+            [RESULTS, FIGURES],
+            f"{FIGURES}/validation.csv",
+        )
+
+
+rule results_doc:
+    input:
+        claims=rules.claim_table.output.csv,
+        quantities=rules.claim_quantities.output.csv,
+        run=rules.run_record.output[0],
+        tables=[f"{FIGURES}/{stem}.csv" for stem in CLAIM_TABLES],
+        code=code("results_doc.py"),
+    output:
+        doc=RESULTS_DOC,
+        summary=results_doc.SUMMARY,
+        copies=[
+            f"{RESULTS_INPUTS}/{name}"
+            for name in results_doc.input_names(CLAIM_TABLES)
+        ],
+    log:
+        f"{LOGS}/claims/results_doc.log",
+    conda:
+        CONDA
+    message:
+        f"Write {{output.doc}} and {{output.summary}} from the {BUDGET_NAME} run's claims and tables"
+    script:
+        "../scripts/results_doc.py"

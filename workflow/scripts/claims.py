@@ -1,0 +1,15 @@
+"""Decide the supplemental's claims on the run's tables (localbalance.pipeline.claims)."""
+
+import os
+import sys
+
+from localbalance.pipeline.claims import write_claims
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
+
+tables = {os.path.basename(p)[: -len(".csv")]: p
+          for p in [*snakemake.input.tables, snakemake.input.quantities]}
+rows = write_claims(snakemake.config, tables, snakemake.output.csv[: -len(".csv")],
+                    snakemake.input.claims)
+for row in rows:
+    print(f"{row['verdict']:>14}: {row['claim']}")
