@@ -1,5 +1,5 @@
 """Shared fixtures: the variant (``--variant``), the core tests' scenes (a Cornell box, an
-environment-lit scene)."""
+environment-lit scene), and the smoke run of the pipeline."""
 
 import os
 
@@ -107,3 +107,15 @@ def mitsuba_path(scenes):
         out[name] = {"mean_luminance": float(means.mean()),
                      "standard_error": float(means.std(ddof=1) / np.sqrt(len(means)))}
     return out
+
+
+@pytest.fixture(scope="session")
+def smoke(tmp_path_factory):
+    """A copy of the workflow in which `snakemake figures --cores 2` (smoke) has run, once
+    per session for tests/test_pipeline.py and tests/test_claims.py (a fixture of a test
+    module would run once per module that imports it)."""
+    from test_pipeline import _copy_workflow, snakemake
+
+    wd = _copy_workflow(tmp_path_factory.mktemp("smoke") / "wf", copy_src=True)
+    snakemake(wd, "figures", "--cores", "2", "--config", "budget=smoke")
+    return wd

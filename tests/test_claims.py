@@ -60,8 +60,8 @@ def test_verdict_at_three_standard_errors(kind, x, se, low, high, expected):
 
 def test_the_claims_file_covers_the_supplemental():
     """Every claim the issue lists is in the file, once per configured scene where it says
-    so; ε_rel claims come as a timed and a per-sample row. Caught: dropping the per-sample
-    split (47 rows instead of 82 on ε_rel)."""
+    so; ε_rel claims come as a timed and a per-sample row. Caught: only the timed row of each
+    ε_rel claim kept."""
     rows = claims.resolve(config_for("default"), SPEC)
     text = [c.claim for c in rows]
     assert len(text) == len(set(text))
@@ -120,7 +120,8 @@ def test_a_rule_with_a_wrong_direction_fails_its_test():
     (lambda e: e["quantity"]["render"].update(seed=1), "render keys ['seed']"),
 ])
 def test_a_bad_claims_file_names_the_claim_and_what_is_allowed(tmp_path, change, message):
-    """Caught: an unknown rule name fell through to 'below' (no check of RULES)."""
+    """Caught: without the check of the rule's name, an unknown rule raised a KeyError that
+    names neither the claim nor the rules allowed."""
     spec = copy.deepcopy(SPEC)
     entry = next(e for e in spec["claims"] if e["rule"] == "above" and isinstance(e["than"], dict))
     change(entry)
@@ -192,8 +193,8 @@ SIZE = "cornell-box: ε_rel of global learning, K = 16, timed"
     ((1.1, 0.1), (1.0, 0.1), claims.INCONCLUSIVE),
 ])
 def test_made_up_tables_give_each_verdict_of_an_ordering(tmp_path, globals_, directs, expected):
-    """Caught: the difference's standard error taken as the larger of the two (not their
-    root sum of squares) made the inconclusive case reproduced."""
+    """Caught: the difference's standard error taken as the larger of the two, not their
+    root sum of squares."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     stem = "fig06_renders_cornell_box"
@@ -214,7 +215,7 @@ def test_made_up_tables_give_each_verdict_of_an_ordering(tmp_path, globals_, dir
     (1.27, math.nan, 1, claims.INCONCLUSIVE),
 ])
 def test_made_up_tables_give_each_verdict_of_a_size(tmp_path, x, se, seeds, expected):
-    """Caught: the band taken as ± 25 % of the value read (not of the supplemental's)."""
+    """Caught: a band that does not depend on the supplemental's value (3.0 reproduced)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     _set(paths["fig06_renders_cornell_box"], SUMMARY_COLUMNS,

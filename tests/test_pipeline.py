@@ -4,7 +4,8 @@ tests of CI).
 
 The smoke DAG runs once per session in a copy of the workflow (Snakefile,
 environment.yml, workflow/, config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
-the tests of targets and reruns reuse it.
+the tests of targets and reruns reuse it (the `smoke` fixture of conftest.py, which
+tests/test_claims.py shares).
 """
 
 from __future__ import annotations
@@ -76,14 +77,6 @@ def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
 def workdir(tmp_path_factory) -> Path:
     """A copy of the workflow with no results."""
     return _copy_workflow(tmp_path_factory.mktemp("pipeline") / "wf")
-
-
-@pytest.fixture(scope="session")
-def smoke(tmp_path_factory) -> Path:
-    """A copy of the workflow in which `snakemake figures --cores 2` (smoke) has run."""
-    wd = _copy_workflow(tmp_path_factory.mktemp("smoke") / "wf", copy_src=True)
-    snakemake(wd, "figures", "--cores", "2", "--config", "budget=smoke")
-    return wd
 
 
 # --- dry runs, lint, format -------------------------------------------------------------
@@ -252,19 +245,21 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
     assert jobs == {"measure": 1, "plot_comparison": 1, "fig06": 1}
     snakemake(smoke, "fig06", "--cores", "2", "--config", "budget=smoke")
     assert (smoke / "figures/smoke/fig06_renders_cornell_box.pdf").exists()
+    snakemake(smoke, "claims", "--cores", "2", "--config", "budget=smoke")   # they read fig06's table
 
 
 PLOTS = {f"plot_{f.kind}" for f in catalogue.figures({**CONFIG, "budget": "smoke"}).values()}
+CLAIMS = {"claim_quantities", "claim_table"}   # the claims read the renders, ids and tables
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
     "figures/draw": PLOTS,
     "figures/colormap": PLOTS,
-    "measure/analysis": PLOTS | {"measure", "validate"},
-    "pipeline/tables": PLOTS | {"measure", "validate", "table01"},
-    "files/matid": PLOTS | {"material_ids"},   # figures/draw.py colours the material ids
+    "measure/analysis": PLOTS | {"measure", "validate", "claim_table"},
+    "pipeline/tables": PLOTS | {"measure", "validate", "table01"} | CLAIMS,
+    "files/matid": PLOTS | {"material_ids"} | CLAIMS,   # figures/draw.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
-    "method/integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/integrator": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"} | CLAIMS,
     # a package's __init__ runs before its modules
-    "method/__init__": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"},
+    "method/__init__": PLOTS - {"plot_colormap"} | {"render", "groundtruth", "measure", "validate"} | CLAIMS,
 }
 
 

@@ -23,9 +23,9 @@ if not os.path.relpath(CLAIMS_YAML).startswith(".."):
 CLAIMS = claimbook.resolve(config, claimbook.load(CLAIMS_YAML))
 CLAIM_TABLES = claimbook.figure_tables(config, CLAIMS)
 QUANTITY_PLAN = claimbook.quantity_plan(config, RESULTS)
-CLAIM_FILES = [f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")]
-RESULTS_DOC = "docs/results.md"
-RESULTS_INPUTS = "docs/results"
+CLAIM_FILES = [
+    f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")
+]
 
 
 rule claim_quantities:
@@ -48,9 +48,7 @@ rule claim_quantities:
         CONDA
     params:
         plan=QUANTITY_PLAN,
-        scenes={
-            s: {**GROUNDTRUTHS[s], "material_ids": MATERIAL_IDS[s]} for s in SCENES
-        },
+        scenes={s: {**GROUNDTRUTHS[s], "material_ids": MATERIAL_IDS[s]} for s in SCENES},
     message:
         "The claims' quantities: masks of the scenes, the weights over them, the clamp"
     script:
@@ -110,10 +108,10 @@ rule results_doc:
         tables=[f"{FIGURES}/{stem}.csv" for stem in CLAIM_TABLES],
         code=code("results_doc.py"),
     output:
-        doc=RESULTS_DOC,
+        doc=results_doc.DOC,
         summary=results_doc.SUMMARY,
         copies=[
-            f"{RESULTS_INPUTS}/{name}"
+            f"{results_doc.INPUTS}/{name}"
             for name in results_doc.input_names(CLAIM_TABLES)
         ],
     log:

@@ -252,13 +252,19 @@ def figure_tables(config: dict, claims: Sequence[Claim]) -> list[str]:
     return [f.stem for f in cat.values() if f.stem in stems]
 
 
+def _configuration(scene: str, name: str) -> dict:
+    r = catalogue.parse(name)
+    return {"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
+            "learn_spp": r.M, "iterations": r.K}
+
+
 def quantity_plan(config: dict, root: str) -> dict:
     """What the claims' own quantities table reads (render folders under ``root``):
 
     - ``renders``: per series of the figures the claims read (curves, renders, three
       strategies, convergence), its render at its largest K on every seed it has:
-      ``{scene, name, strategies, learning, learn_spp, iterations, folders, masks}``, ``masks`` for the scenes' shown M and α₀ = 0.5 with
-      two strategies (the α maps');
+      its configuration (scene, name, strategies, learning, learn_spp, iterations), ``folders``
+      and ``masks``: whether it is an α map's (two strategies, the shown M, α₀ = 0.5);
     - ``convergence``: the convergence figure's renders at its largest K, by α₀, on the
       seeds every α₀ has: its configuration (at α₀ = 0.5) and ``folders: {α₀: [...]}``;
     - ``jobs``: the series folders (job outputs) of all of them.
@@ -278,16 +284,11 @@ def quantity_plan(config: dict, root: str) -> dict:
             if key not in largest or catalogue.parse(largest[key]).K < r.K:
                 largest[key] = name
             seeds.setdefault(f"{scene}/{name}", set()).update(catalogue.seeds(budget, scene, name, fig.every_seed))
-    def configuration(scene, name):
-        r = catalogue.parse(name)
-        return {"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
-                "learn_spp": r.M, "iterations": r.K}
-
     renders = []
     for (scene, _), name in largest.items():
         r = catalogue.parse(name)
         renders.append({
-            **configuration(scene, name),
+            **_configuration(scene, name),
             "folders": [catalogue.render_folder(root, scene, s, name) for s in sorted(seeds[f"{scene}/{name}"])],
             "masks": (r.strategies == 2 and r.M == catalogue.shown_learn_spp(budget, scene)
                       and r.alpha0 == catalogue.ALPHA_REF),
@@ -298,7 +299,7 @@ def quantity_plan(config: dict, root: str) -> dict:
     K = max(catalogue.parse(n).K for n in names)
     at_K = {catalogue.parse(n).alpha0: n for n in names if catalogue.parse(n).K == K}
     common = sorted(set.intersection(*(set(catalogue.seeds(budget, scene, n)) for n in at_K.values())))
-    convergence = {**configuration(scene, at_K[catalogue.ALPHA_REF]),
+    convergence = {**_configuration(scene, at_K[catalogue.ALPHA_REF]),
                    "folders": {a0: [catalogue.render_folder(root, scene, s, n) for s in common]
                                for a0, n in sorted(at_K.items())}}
     jobs = {os.path.dirname(f) for r in renders for f in r["folders"]}
