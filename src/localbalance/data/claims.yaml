@@ -6,14 +6,17 @@
 #   claim:    its words, with {placeholders} filled in from `each`
 #   group:    the heading it is summed up under (docs/summary.md)
 #   source:   where the supplemental makes it
-#   each:     optional: the claim once per value (scene: "*" = every configured scene that
-#             has the table; K: the supplemental's iteration counts)
+#   each:     optional: the claim once per value of each placeholder (scene: "*" = every
+#             configured scene that has the table, "convergence" = the convergence figure's
+#             scene, or named scenes, those configured; K: the supplemental's iteration counts)
 #   quantity: what is read: a table (`curves`, `renders`, `three_strategies`: the scene's
 #             figure of that kind in config/config.yaml; `quantities`: the claims' own table of
 #             what no figure table has), its `scene`, the `render` (learning: none | direct |
-#             global, K: iterations, name), the `key` (a column of the table, `<key>_se` its
-#             standard error); `best: max | min` takes the best of the matching rows (of those
-#             with the most seeds) instead of one row; `exclude`: scenes left out of scene "*"
+#             global, K: iterations, name, strategies: 2 or 3 or a list; the supplemental's
+#             method: Newton on V from α₀ = 0.5 at the scene's shown M), the `key` (a column of
+#             the table, `<key>_se` its standard error); `best: max | min` takes the best of the
+#             matching rows (of those with the most seeds, at any M) instead of one row;
+#             `exclude`: scenes left out of scene "*"
 #   rule:     size (≈ the supplemental's value), near (within `alpha` of `value`), above /
 #             below (`than`: a number, or a quantity, then the difference is decided) or
 #             at_least (`value`, for a quantity without noise)

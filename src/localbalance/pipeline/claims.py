@@ -485,7 +485,7 @@ def _budget_note(claim: Claim, reading: Reading, config: dict) -> list[str]:
     budget, paper = config["budgets"][config["budget"]], config["budgets"]["paper"]
     row, q, notes = reading.row, claim.quantity, []
     on_renders = q.table != "quantities" or row.get("learning") not in (None, "")
-    pairs = [("film", budget["resolution"], paper["resolution"])]
+    pairs = [("film resolution", budget["resolution"], paper["resolution"])]
     if on_renders:
         pairs.insert(0, ("N", budget["spp"], paper["spp"]))
     pairs.append(("max_depth", budget.get("max_depth"), paper.get("max_depth")))
@@ -542,7 +542,10 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: d
     elif result == INCONCLUSIVE and (se is None or math.isnan(se)) and kind != "at_least":
         notes.append("no standard error (a single seed)")
     if claim.version == "per sample" and supplemental is not None:
-        notes.append("the supplemental's per-sample value: V_ref / V of the V it prints")
+        printed_in = (f" printed in {paper_figure(figure_name(cat, config, 'renders', claim.quantity.scenes[0]))}"
+                      if claim.quantity.table == "curves" else " of the V it prints")
+        notes.append(f"the supplemental's per-sample value: {'the best ' if claim.quantity.best else ''}"
+                     f"V_ref / V{printed_in}")
     return {"claim": claim.claim, "group": claim.group, "source": claim.source,
             "supplemental": supplemental, "reproduced": x, "se": se, "rule": rule, "verdict": result,
             "note": "; ".join(notes), "figure": cat[claim.figure].stem, "unit": unit}
@@ -571,10 +574,12 @@ class _Measured(Column):
         return ["reproduced", "se", "unit"]
 
     def cell(self, row: dict) -> str:
-        text = _format(row["reproduced"], row["unit"], sign=row["unit"] == "pp")
+        unit, text = row["unit"], _format(row["reproduced"], row["unit"], sign=row["unit"] == "pp")
         if _missing(row.get("se")) or text == "–":
             return text
-        return f"{text} ± {_format_se(row['se'], row['unit'])}"
+        if unit in ("%", "pp"):
+            return f"{text.removesuffix(' ' + unit)} ± {_format_se(row['se'], unit)} {unit}"
+        return f"{text} ± {_format_se(row['se'], unit)}"
 
 
 CLAIM_COLUMNS = (

@@ -125,13 +125,16 @@ def run_record(config: dict, entries: Sequence[dict], software: dict, validation
     }
 
 
-def write_run_record(path: str, log: str, config: dict, metadata: Callable[[str], object],
-                     roots: Sequence[str], validation: str) -> None:
-    """Write the record of the run whose outputs lie under ``roots`` (rule run_record)."""
+def write_run_record(path: str, log: str, config: dict, persistence, roots: Sequence[str],
+                     validation: str) -> None:
+    """Write the record of the run whose outputs lie under ``roots`` (rule run_record, in
+    Snakemake's process: ``persistence`` is its workflow's record of every output)."""
+    from snakemake.io import IOFile
+
     stats = next(Path(roots[0]).glob("groundtruth/*/*/stats.json"), None)
     if stats is None:
         raise ValueError(f"run_record: no ground truth under {roots[0]}")
-    entries = jobs(metadata, roots, exclude=[path, log])
+    entries = jobs(lambda p: persistence.metadata(IOFile(p)), roots, exclude=[path, log])
     record = run_record(config, entries, json.loads(stats.read_text()), read_table(validation))
     write_text(path, json.dumps(record, indent=2) + "\n")
     write_text(log, f"{record['jobs']} jobs, {record['span_s']} s from the first start to the last end\n")
