@@ -10,6 +10,7 @@ tests/test_pipeline.py (the session's `smoke` fixture, shared through conftest.p
 from __future__ import annotations
 
 import copy
+import csv
 import math
 import shutil
 from pathlib import Path
@@ -167,13 +168,16 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
 
 
 def _set(path: Path, columns, match: dict, **values) -> None:
-    """Change the values of the rows of a written table that match ``match``."""
+    """Change the values of the rows of a written table's CSV that match ``match``."""
     rows = read_table(path)
     hits = [r for r in rows if all(r[k] == v for k, v in match.items())]
     assert hits, match
     for r in hits:
         r.update(values)
-    write_table(rows, columns, path.with_suffix(""))
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows([{k: "" if v is None else v for k, v in r.items()} for r in rows])
 
 
 def _verdicts(config, paths, folder) -> dict[str, dict]:
@@ -414,3 +418,29 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     rows[0]["verdict"] = "not reproduced" if rows[0]["verdict"] == "reproduced" else "reproduced"
     write_table(rows, claims.CLAIM_COLUMNS, folder / "claims")
     assert results_doc.render(folder)[0] != doc
+
+
+@pytest.mark.slow
+def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
+    """`snakemake claims` plans the claims, the tables and renders they read, and no
+    drawing. Caught: the claims target left out of the Snakefile (no rule `claims`)."""
+    from test_pipeline import _copy_workflow, planned, snakemake
+
+    wd = _copy_workflow(tmp_path / "wf")
+    jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
+    assert {"claim_quantities", "claim_table", "measure", "render", "groundtruth", "material_ids"} <= set(jobs)
+    assert jobs["claim_table"] == jobs["claim_quantities"] == 1
+    assert jobs["measure"] == len(claims.figure_tables(config_for("smoke"), claims.resolve(config_for("smoke"))))
+    assert not any(rule.startswith("plot_") for rule in jobs) and "validate" not in jobs
+
+
+def test_a_render_the_timing_stage_did_not_time_is_inconclusive_and_says_so(tmp_path):
+    """A timed ε_rel that reads "not timed" (the tables' word for it) decides nothing.
+    Caught: float("not timed") stopped the claims rule."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    _set(paths["fig06_renders_cornell_box"], SUMMARY_COLUMNS,
+         {"learning": "global", "iterations": 16, "learn_spp": 128}, epsilon_rel="not timed")
+    row = _verdicts(config, paths, tmp_path)[SIZE]
+    assert row["verdict"] == claims.INCONCLUSIVE and "no value: not timed" in row["note"]
+    assert "not timed" not in _verdicts(config, paths, tmp_path)[SIZE.replace("timed", "per sample")]["note"]

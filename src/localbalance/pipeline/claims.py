@@ -321,7 +321,8 @@ class Reading:
 
 
 def _number(value) -> float:
-    return math.nan if value is None or value == "" else float(value)
+    """A table's value as a number; NaN for none, or for a word in its place ("not timed")."""
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
 
 
 def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, config: dict) -> list[dict]:
@@ -529,6 +530,7 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: d
     x, se, unit = reading.value, reading.se, _unit(claim.quantity.key)
     notes = _budget_note(claim, reading, config)
     supplemental = supplemental_value(claim, spec["printed"])
+    other = None
     if isinstance(claim.than, Quantity):
         other = read(claim.than, tables, config, claim.claim, cat)
         x -= other.value
@@ -537,7 +539,11 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: d
         notes += [n for n in _budget_note(claim, other, config) if n.startswith("best")]
     kind, low, high, rule = bounds(claim, supplemental, decision, unit)
     result = verdict(kind, x, se, z, low, high)
-    if math.isnan(x):
+    words = [r.row[q.key] for r, q in ((reading, claim.quantity), (other, claim.than))
+             if r is not None and isinstance(r.row.get(q.key), str)]
+    if words:
+        notes.append(f"no value: {', '.join(dict.fromkeys(words))}")
+    elif math.isnan(x):
         notes.append("no value (an empty mask, or not measured)")
     elif result == INCONCLUSIVE and (se is None or math.isnan(se)) and kind != "at_least":
         notes.append("no standard error (a single seed)")
@@ -560,14 +566,32 @@ def evaluate(config: dict, tables: Mapping[str, list[dict]], spec: dict | None =
 
 # ----------------------------------------------------------------------- the claims table
 
-class _Value(Column):
+class _Cell(Column):
+    """A column whose value a row may lack (a claim the supplemental gives no number for, a
+    quantity a row has not): an empty CSV cell, "–" in Markdown and LaTeX."""
+
+    def value(self, row: dict) -> object:
+        return row.get(self.key)
+
+    def values(self, row: dict) -> list[object]:
+        return [row.get(k) for k in self.keys()]
+
+    def cell(self, row: dict) -> str:
+        value = row.get(self.key)
+        if _missing(value):
+            return "–"
+        se = row.get(f"{self.key}_se") if self.se else None
+        return self.fmt(value) if _missing(se) else f"{self.fmt(value)} ± {self.fmt(se)}"
+
+
+class _Value(_Cell):
     """A number in the row's unit (CSV: exact)."""
 
     def cell(self, row: dict) -> str:
         return _format(row.get(self.key), row["unit"], sign=row["unit"] == "pp")
 
 
-class _Measured(Column):
+class _Measured(_Cell):
     """``reproduced`` ± ``se`` in the row's unit (CSV: the two and the unit)."""
 
     def keys(self) -> list[str]:
@@ -583,15 +607,15 @@ class _Measured(Column):
 
 
 CLAIM_COLUMNS = (
-    Column("claim", "claim"),
-    Column("group", "group"),
-    Column("source", "source"),
+    _Cell("claim", "claim"),
+    _Cell("group", "group"),
+    _Cell("source", "source"),
     _Value("supplemental", "supplemental"),
     _Measured("reproduced", "reproduced"),
-    Column("rule", "rule"),
-    Column("verdict", "verdict", lambda v: v if v == REPRODUCED else f"**{v}**"),
-    Column("note", "note"),
-    Column("figure", "figure"),
+    _Cell("rule", "rule"),
+    _Cell("verdict", "verdict", lambda v: v if v == REPRODUCED else f"**{v}**"),
+    _Cell("note", "note"),
+    _Cell("figure", "figure"),
 )
 
 
@@ -602,19 +626,19 @@ def _in(unit: str):
 # The claims' own quantities table (measure/masks.py): per scene its ground truths' row,
 # per render the weights over the masks
 QUANTITY_COLUMNS = (
-    Column("scene", "scene"),
-    Column("name", "render"),
-    Column("strategies", "strategies"),
-    Column("learning", "learning"),
-    Column("learn_spp", "M"),
-    Column("iterations", "K"),
-    Column("seeds", "seeds"),
-    Column("direct_share", "direct share of the light", _in("%"), se=True),
-    *(Column(f"pixels_{m}", f"pixels {m}") for m in ("lit", "unlit", "indirect", "direct")),
-    *(Column(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in ("unlit", "indirect", "direct")),
-    Column("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
-    Column("alpha0_spread", "spread of α over α₀", _in("α"), se=True),
-    Column("weight_min", "smallest weight", lambda v: "–" if _missing(v) else f"{v:.4f}"),
+    _Cell("scene", "scene"),
+    _Cell("name", "render"),
+    _Cell("strategies", "strategies"),
+    _Cell("learning", "learning"),
+    _Cell("learn_spp", "M"),
+    _Cell("iterations", "K"),
+    _Cell("seeds", "seeds"),
+    _Cell("direct_share", "direct share of the light", _in("%"), se=True),
+    *(_Cell(f"pixels_{m}", f"pixels {m}") for m in ("lit", "unlit", "indirect", "direct")),
+    *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in ("unlit", "indirect", "direct")),
+    _Cell("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
+    _Cell("alpha0_spread", "spread of α over α₀", _in("α"), se=True),
+    _Cell("weight_min", "smallest weight", lambda v: "–" if _missing(v) else f"{v:.4f}"),
 )
 
 QUANTITY_CAPTION = (
