@@ -14,8 +14,8 @@
 #             what no figure table has), its `scene`, the `render` (learning: none | direct |
 #             global, K: iterations, name, strategies: 2 or 3 or a list; the supplemental's
 #             method: Newton on V from α₀ = 0.5 at the scene's shown M), the `key` (a column of
-#             the table, `<key>_se` its standard error); `best: max | min` takes the best of the
-#             matching rows (of those with the most seeds, at any M) instead of one row;
+#             the table, `<key>_se` its standard error); `best: max | min` takes the best of
+#             every matching row (any M, α₀ or learner; of those with the most seeds) instead;
 #             `exclude`: scenes left out of scene "*"
 #   rule:     size (≈ the supplemental's value), near (within `alpha` of `value`), above /
 #             below (`than`: a number, or a quantity, then the difference is decided) or

@@ -361,7 +361,8 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, claim: str
     if q.name is not None:
         rows = [r for r in rows if r["name"] == q.name]
     else:
-        rows = [r for r in rows if r.get("strategies") in q.strategies and _papers(r["name"])]
+        rows = [r for r in rows if r.get("strategies") in q.strategies
+                and (q.best is not None or _papers(r["name"]))]   # a best is of every matching row
         if q.learning is not None:
             rows = [r for r in rows if r["learning"] == q.learning]
         if q.learning in ("direct", "global") and q.best is None:
