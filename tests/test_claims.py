@@ -154,7 +154,8 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
         write_table(rows, SUMMARY_COLUMNS, folder / stem)
         paths[stem] = folder / f"{stem}.csv"
     plan = claims.quantity_plan(config, "R")
-    rows = [{"scene": s, "name": "groundtruth", "direct_share": 0.5, "direct_share_se": 0.01}
+    rows = [{"scene": s, "name": "groundtruth", "direct_light_share": 0.5, "direct_light_share_se": 0.01,
+             "direct_pixel_share": 0.5, "direct_pixel_share_se": 0.01}
             for s in config["scenes"]]
     for entry in plan["renders"]:
         rows.append({**{k: entry[k] for k in ("scene", "name", *masks.CONFIGURATION)},
@@ -297,6 +298,7 @@ def test_masks_sort_pixels_by_how_light_reaches_them(tmp_path):
     assert m["direct"].tolist() == [[False, False, True, False, False]]
     share, se = masks.direct_share(outputs.Render(tmp_path / "d"), outputs.Render(tmp_path / "g"), m["lit"])
     assert share == pytest.approx(1.1 / 2.0, rel=1e-6) and 0 < se < 0.01
+    assert masks.pixel_share(m["direct"], m["lit"]) == pytest.approx((1 / 3, math.sqrt(2 / 27)))
 
 
 def test_alpha_statistics_and_spread_over_alpha0(tmp_path):
@@ -373,8 +375,9 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
                 claims.read(q, tables, config, claim.claim, cat)   # raises on a missing row or key
     quantities = read_table(folder / f"{claims.QUANTITIES_STEM}.csv")
     assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in quantities if r["name"] != "groundtruth")
-    shares = {r["scene"]: r["direct_share"] for r in quantities if r["name"] == "groundtruth"}
-    assert set(shares) == set(CONFIG["scenes"]) and all(0 < s <= 1 for s in shares.values())
+    for key in ("direct_light_share", "direct_pixel_share"):
+        shares = {r["scene"]: r[key] for r in quantities if r["name"] == "groundtruth"}
+        assert set(shares) == set(CONFIG["scenes"]) and all(0 < s <= 1 for s in shares.values())
 
 
 @pytest.mark.slow

@@ -160,28 +160,30 @@ claims:
     rule: above
     than: 1.0
 
-  # --- the scenes (Section 1): the share of direct light, from the ground truths -------------
-  - claim: "{scene}: direct illumination is predominant (its share of the image's light)"
+  # --- the scenes (Section 1), from the ground truths: two readings of "lit by", the share
+  # of the image's light that arrives directly, and the share of the surfaces' pixels that
+  # receive most of their light directly (the pixels are what the weights are learned for)
+  - claim: "{scene}: direct illumination is predominant ({share} share)"
     group: "The scenes"
     source: "Section 1, scene 1"
-    each: {scene: [cornell-box]}
-    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: direct_share}
+    each: {scene: [cornell-box], share: [light, pixel]}
+    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: "direct_{share}_share"}
     rule: above
     than: 0.5
     figure: scenes
-  - claim: "{scene}: mainly lit by direct illumination (its share of the image's light)"
+  - claim: "{scene}: mainly lit by direct illumination ({share} share)"
     group: "The scenes"
     source: "Section 1, scene 2; Fig. 7, caption"
-    each: {scene: [statue]}
-    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: direct_share}
+    each: {scene: [statue], share: [light, pixel]}
+    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: "direct_{share}_share"}
     rule: above
     than: 0.5
     figure: scenes
-  - claim: "{scene}: indirect illumination dominates (the direct share of the image's light)"
+  - claim: "{scene}: indirect illumination dominates ({share} share)"
     group: "The scenes"
     source: "Section 1, scene 3"
-    each: {scene: [cornell-indirect]}
-    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: direct_share}
+    each: {scene: [cornell-indirect], share: [light, pixel]}
+    quantity: {table: quantities, scene: "{scene}", render: {name: groundtruth}, key: "direct_{share}_share"}
     rule: below
     than: 0.5
     figure: scenes

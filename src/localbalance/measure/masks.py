@@ -11,6 +11,10 @@ that receive light at all (G > 0):
 - ``indirect``: 0 < D ≤ G/2, lit mainly by indirect paths;
 - ``direct``: D > G/2, lit mainly by direct paths.
 
+A scene is lit mainly directly by either of two readings: the share of its light that
+arrives directly (ΣD / ΣG over the lit pixels), or the share of its lit pixels in
+``direct`` (the pixels being what the weights are learned for).
+
 α is the BRDF sampling weight (vocabulary.STRATEGIES). A mean over a mask averages each
 pixel's α over the seeds first; its standard error is the spread of those pixels over
 √(pixels), which counts the real variation of α across the mask besides the learning's
@@ -60,6 +64,14 @@ def direct_share(direct: Render, global_: Render, lit: np.ndarray) -> tuple[floa
     g, g_se = _sum_and_error(global_, lit)
     share = d / g
     return share, share * math.hypot(d_se / d if d else 0.0, g_se / g)
+
+
+def pixel_share(mask: np.ndarray, lit: np.ndarray) -> tuple[float, float]:
+    """The share of the lit pixels in ``mask`` and its binomial standard error (the pixels
+    as a sample of the scene's surfaces)."""
+    n = int(lit.sum())
+    p = float((mask & lit).sum()) / n
+    return p, math.sqrt(p * (1 - p) / n)
 
 
 def mean_and_error(values: np.ndarray) -> tuple[float, float]:
@@ -122,16 +134,18 @@ def quantity_rows(plan: Mapping, scenes: Mapping[str, Mapping[str, str]]) -> lis
     """The rows of the claims' quantities table (pipeline.claims.quantity_plan says which
     renders; ``scenes``: per scene the folders of its ``direct`` and ``global`` ground truths
     and its ``material_ids`` map): per scene its direct share and mask sizes (row
-    ``groundtruth``), per render its smallest weight, and for the α maps' renders the
+    ``groundtruth``: the direct share of the light and of the pixels), per render its smallest weight, and for the α maps' renders the
     means over the masks; the convergence's render has the spread over α₀."""
     scene_masks, rows = {}, {}
     for scene, paths in scenes.items():
         direct, global_ = Render(paths["direct"]), Render(paths["global"])
         m = masks(direct, global_, np.load(paths["material_ids"]))
         scene_masks[scene] = m
-        share, share_se = direct_share(direct, global_, m["lit"])
-        rows[scene, "groundtruth"] = {"scene": scene, "name": "groundtruth", "direct_share": share,
-                                      "direct_share_se": share_se,
+        light, light_se = direct_share(direct, global_, m["lit"])
+        pixels, pixels_se = pixel_share(m["direct"], m["lit"])
+        rows[scene, "groundtruth"] = {"scene": scene, "name": "groundtruth",
+                                      "direct_light_share": light, "direct_light_share_se": light_se,
+                                      "direct_pixel_share": pixels, "direct_pixel_share_se": pixels_se,
                                       **{f"pixels_{k}": int(v.sum()) for k, v in m.items()}}
 
     def render_row(entry, folders):

@@ -34,7 +34,8 @@ LINKS = ("scenes", "convergence", "colormap")                # figure kinds a ro
 BEST = {"max": max, "min": min}
 # A claim on ε_rel is two rows: the timed ε (the supplemental's) and the per-sample one
 VERSIONS = {"epsilon_rel": (("timed", "epsilon_rel"), ("per sample", "epsilon_rel_per_sample"))}
-UNITS = {"epsilon_rel": "%", "epsilon_rel_per_sample": "%", "direct_share": "%", "V": "g"}
+UNITS = {"epsilon_rel": "%", "epsilon_rel_per_sample": "%", "direct_light_share": "%",
+         "direct_pixel_share": "%", "V": "g"}
 
 _CLAIM_KEYS = {"claim", "group", "source", "each", "quantity", "rule", "than", "value",
                "supplemental", "figure"}
@@ -634,7 +635,8 @@ QUANTITY_COLUMNS = (
     _Cell("learn_spp", "M"),
     _Cell("iterations", "K"),
     _Cell("seeds", "seeds"),
-    _Cell("direct_share", "direct share of the light", _in("%"), se=True),
+    _Cell("direct_light_share", "direct share of the light", _in("%"), se=True),
+    _Cell("direct_pixel_share", "share of the pixels lit mainly directly", _in("%"), se=True),
     *(_Cell(f"pixels_{m}", f"pixels {m}") for m in ("lit", "unlit", "indirect", "direct")),
     *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in ("unlit", "indirect", "direct")),
     _Cell("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
@@ -645,8 +647,9 @@ QUANTITY_COLUMNS = (
 QUANTITY_CAPTION = (
     "The claims' quantities that no figure table has. Per scene (render groundtruth): the "
     "direct ground truth's share of the global one's light over the lit pixels of a Table 1 "
-    "surface, and the pixels of each mask: unlit (no direct light, D = 0), indirect (0 < D ≤ G/2), "
-    "direct (D > G/2). Per render at its largest K: its smallest weight over every seed and "
+    "surface (± first-order error from both), the share of those pixels lit mainly directly "
+    "(± binomial error), and the pixels of each mask: unlit (no direct light, D = 0), indirect "
+    "(0 < D ≤ G/2), direct (D > G/2). Per render at its largest K: its smallest weight over every seed and "
     "iteration; for the α maps, the mean BRDF weight α over each mask (each pixel's mean over "
     "the seeds; ± the standard error over the mask's pixels) and its distance to the clamp "
     "over the directly lit pixels; for the convergence, the mean over the lit pixels of the "
