@@ -324,20 +324,23 @@ def test_alpha_statistics_and_spread_over_alpha0(tmp_path):
 # --- the record of a run and the results doc -------------------------------------------------
 
 class _Record:
-    def __init__(self, rule, start, end):
-        self.rule, self.starttime, self.endtime = rule, start, end
+    """What Snakemake's persistence records of an output (the fields the record reads)."""
+
+    def __init__(self, rule, job_hash, start, end):
+        self.rule, self.job_hash, self.starttime, self.endtime = rule, job_hash, start, end
 
 
 def test_the_jobs_of_a_run_and_the_time_they_were_busy(tmp_path):
-    """Two outputs of one job count once; the union of overlapping intervals is the busy
-    time, and the span runs from the first start to the last end. Caught: summing the
-    outputs' intervals (a three-file table counted three times)."""
+    """The outputs of one job (its rule and hash) count once, from its start to its last
+    output; the union of overlapping intervals is the busy time. Caught: a job taken as
+    (rule, start, end), which counted a table's three files, each with its own end, thrice."""
     for name in ("a.csv", "a.md", "b", "c"):
         (tmp_path / name).write_text("x")
-    records = {"a.csv": _Record("t", 0.0, 10.0), "a.md": _Record("t", 0.0, 10.0),
-               "b": _Record("r", 5.0, 20.0), "c": _Record("r", 30.0, 40.0)}
+    records = {"a.csv": _Record("t", 1, 0.0, 10.0), "a.md": _Record("t", 1, 0.0, 10.5),
+               "b": _Record("r", 2, 5.0, 20.0), "c": _Record("r", 3, 30.0, 40.0)}
     found = results_doc.jobs(lambda p: records.get(Path(p).name), [str(tmp_path)])
-    assert [(j["rule"], j["start"]) for j in found] == [("t", 0.0), ("r", 5.0), ("r", 30.0)]
+    assert [(j["rule"], j["start"], j["end"]) for j in found] == [("t", 0.0, 10.5), ("r", 5.0, 20.0),
+                                                                 ("r", 30.0, 40.0)]
     assert results_doc.busy_seconds(found) == 30.0
 
 
@@ -413,6 +416,9 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     config = config_for("smoke")
     assert record["by_rule"]["render"]["jobs"] == len(catalogue.series(config))
     assert record["by_rule"]["groundtruth"]["jobs"] == 2 * len(CONFIG["scenes"])
+    measured = [f for f in catalogue.figures(config).values() if f.renders]
+    assert record["by_rule"]["measure"]["jobs"] == len(measured)   # each writes 3 files
+    assert record["by_rule"]["claim_table"]["jobs"] == 1
     assert 0 < record["busy_s"] <= record["span_s"]
     assert record["validation"]["agree"] == record["validation"]["renders"] > 40
     for text in ("## The run", "wall time", "commit", "## What reproduces", "## Every claim"):

@@ -43,17 +43,21 @@ def input_names(stems: Sequence[str]) -> list[str]:
 
 def jobs(metadata: Callable[[str], object], roots: Sequence[str], exclude: Sequence[str] = ()) -> list[dict]:
     """The jobs that made the files and folders under ``roots``: ``metadata(path)`` is
-    Snakemake's record of an output (None for what no rule wrote); one entry per job
-    (rule, start, end), however many outputs it had."""
-    found = {}
+    Snakemake's record of an output (None for what no rule wrote), which names the job
+    (its rule and hash) and times the output (the job's start, the output's last change);
+    one entry per job, from its first start to its last output, however many it had."""
+    found: dict[tuple, dict] = {}
     for root in roots:
         for folder, dirs, names in os.walk(root):
             for name in dirs + names:
                 path = os.path.join(folder, name)
                 record = None if path in exclude else metadata(path)
-                if record is not None and record.starttime is not None and record.endtime is not None:
-                    found[(record.rule, record.starttime, record.endtime)] = None
-    return [{"rule": rule, "start": start, "end": end} for rule, start, end in sorted(found, key=lambda k: k[1])]
+                if record is None or record.starttime is None or record.endtime is None:
+                    continue
+                job = found.setdefault((record.rule, record.job_hash), {
+                    "rule": record.rule, "start": record.starttime, "end": record.endtime})
+                job["start"], job["end"] = min(job["start"], record.starttime), max(job["end"], record.endtime)
+    return sorted(found.values(), key=lambda j: j["start"])
 
 
 def busy_seconds(entries: Sequence[dict]) -> float:
