@@ -105,13 +105,13 @@ claims:
     supplemental: {cornell-box: 0.80}
 
   # --- the numbers of Figs. 6–10 ------------------------------------------------------------
-  - claim: "{scene}: V of the reference (α = 0.5)"
+  - claim: "{scene}: V of the reference (α = 0.5), which scales with the rebuilt scene's brightness"
     group: "The numbers of Figs. 6–10"
     source: "{figure}, reference"
     each: {scene: "*"}
     quantity: {table: renders, scene: "{scene}", render: {learning: none}, key: V}
     rule: size
-  - claim: "{scene}, three strategies: V of the reference (1/3 each)"
+  - claim: "{scene}, three strategies: V of the reference (1/3 each), which scales with the scene's brightness"
     group: "The numbers of Figs. 6–10"
     source: "{figure}, reference"
     each: {scene: "*"}
