@@ -138,8 +138,8 @@ def test_a_bad_claims_file_names_the_claim_and_what_is_allowed(tmp_path, change,
 def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
     """Every table the claims read, with made-up numbers (ε_rel 1 ± 0.01, α 0.5 ± 0.01 ...),
     written by the pipeline's own write_table; {stem: CSV path}."""
-    budget = config["budgets"][config["budget"]]
-    cat = catalogue.figures(config)
+    plan = catalogue.plan(config)
+    cat = plan.figures
     paths = {}
     for stem in claims.figure_tables(config, claims.resolve(config, SPEC)):
         fig = next(f for f in cat.values() if f.stem == stem)
@@ -147,11 +147,11 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
         for scene, name in fig.rows():
             r = catalogue.parse(name)
             rows.append({"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
-                         "learn_spp": r.M, "iterations": r.K, "reference": r.learning == "none",
-                         "seeds": len(catalogue.seeds(budget, scene, name, fig.every_seed)),
+                         "learn_spp": r.M or 0, "iterations": r.K or 0, "reference": r.learning == "none",
+                         "seeds": len(plan.seeds(scene, name)),
                          **{k: 1.0 for k in ("epsilon_rel", "epsilon_rel_per_sample", "V")},
                          **{f"{k}_se": 0.01 for k in ("epsilon_rel", "epsilon_rel_per_sample", "V")}})
-        write_table(rows, SUMMARY_COLUMNS, folder / stem)
+        write_table(rows, [c for c in SUMMARY_COLUMNS if c.key in rows[0]], folder / stem)
         paths[stem] = folder / f"{stem}.csv"
     plan = claims.quantity_plan(config, "R")
     rows = [{"scene": s, "name": "groundtruth", "direct_light_share": 0.5, "direct_light_share_se": 0.01,
@@ -414,10 +414,12 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     assert (wd / results_doc.DOC).read_text() == doc and (wd / results_doc.SUMMARY).read_text() == summary
     record = yaml.safe_load((folder / results_doc.RUN).read_text())
     config = config_for("smoke")
-    assert record["by_rule"]["render"]["jobs"] == len(catalogue.series(config))
+    plan = catalogue.plan(config)
+    assert record["by_rule"]["render"]["jobs"] == len(plan.jobs)
+    assert record["by_rule"]["render_batch"]["jobs"] == len(plan.batches)
     assert record["by_rule"]["groundtruth"]["jobs"] == 2 * len(CONFIG["scenes"])
-    measured = [f for f in catalogue.figures(config).values() if f.renders]
-    assert record["by_rule"]["measure"]["jobs"] == len(measured)   # each writes 3 files
+    measured = [f for f in plan.figures.values() if f.renders]
+    assert record["by_rule"]["figure_table"]["jobs"] == len(measured)   # each writes 3 files
     assert record["by_rule"]["claim_table"]["jobs"] == 1
     assert 0 < record["busy_s"] <= record["span_s"]
     assert record["validation"]["agree"] == record["validation"]["renders"] > 40
@@ -437,9 +439,9 @@ def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
 
     wd = _copy_workflow(tmp_path / "wf")
     jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
-    assert {"claim_quantities", "claim_table", "measure", "render", "groundtruth", "material_ids"} <= set(jobs)
+    assert {"claim_quantities", "claim_table", "figure_table", "groundtruth", "material_ids"} <= set(jobs)
     assert jobs["claim_table"] == jobs["claim_quantities"] == 1
-    assert jobs["measure"] == len(claims.figure_tables(config_for("smoke"), claims.resolve(config_for("smoke"))))
+    assert jobs["figure_table"] == len(claims.figure_tables(config_for("smoke"), claims.resolve(config_for("smoke"))))
     assert not any(rule.startswith("plot_") for rule in jobs) and "validate" not in jobs
 
 

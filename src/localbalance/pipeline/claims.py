@@ -271,11 +271,10 @@ def quantity_plan(config: dict, root: str) -> dict:
     - ``jobs``: the series folders (job outputs) of all of them.
     """
     budget = config["budgets"][config["budget"]]
-    cat = catalogue.figures(config)
+    plan = catalogue.plan(config)
     tables = {config["scene_settings"][s].get(k) for s in config["scenes"] for k in FIGURE_TABLES}
-    figs = [f for name, f in cat.items() if name in tables or f.kind == "convergence"]
+    figs = [f for name, f in plan.figures.items() if name in tables or f.kind == "convergence"]
     largest: dict[tuple[str, str], str] = {}
-    seeds: dict[str, set] = {}
     for fig in figs:
         for scene, name in fig.rows():
             r = catalogue.parse(name)
@@ -284,27 +283,27 @@ def quantity_plan(config: dict, root: str) -> dict:
             key = (scene, r.series)
             if key not in largest or catalogue.parse(largest[key]).K < r.K:
                 largest[key] = name
-            seeds.setdefault(f"{scene}/{name}", set()).update(catalogue.seeds(budget, scene, name, fig.every_seed))
-    renders = []
+    renders, jobs = [], set()
     for (scene, _), name in largest.items():
         r = catalogue.parse(name)
+        seeds = plan.seeds(scene, name)
         renders.append({
             **_configuration(scene, name),
-            "folders": [catalogue.render_folder(root, scene, s, name) for s in sorted(seeds[f"{scene}/{name}"])],
+            "folders": [plan.render_folder(root, scene, s, name) for s in seeds],
             "masks": (r.strategies == 2 and r.M == catalogue.shown_learn_spp(budget, scene)
-                      and r.alpha0 == catalogue.ALPHA_REF),
+                      and r.alpha0 == catalogue.ALPHA_REF and r.spp is None and r.film is None),
         })
+        jobs |= {plan.job_folder(root, scene, s, name) for s in seeds}
     conv = next(f for f in figs if f.kind == "convergence")
     scene = conv.scenes[0]
     names = [n for s, n in conv.rows() if catalogue.parse(n).learning != "none"]
     K = max(catalogue.parse(n).K for n in names)
     at_K = {catalogue.parse(n).alpha0: n for n in names if catalogue.parse(n).K == K}
-    common = sorted(set.intersection(*(set(catalogue.seeds(budget, scene, n)) for n in at_K.values())))
+    common = sorted(set.intersection(*(set(plan.seeds(scene, n)) for n in at_K.values())))
     convergence = {**_configuration(scene, at_K[catalogue.ALPHA_REF]),
-                   "folders": {a0: [catalogue.render_folder(root, scene, s, n) for s in common]
+                   "folders": {a0: [plan.render_folder(root, scene, s, n) for s in common]
                                for a0, n in sorted(at_K.items())}}
-    jobs = {os.path.dirname(f) for r in renders for f in r["folders"]}
-    jobs |= {os.path.dirname(f) for fs in convergence["folders"].values() for f in fs}
+    jobs |= {plan.job_folder(root, scene, s, n) for n in at_K.values() for s in common}
     return {"renders": renders, "convergence": convergence, "jobs": sorted(jobs)}
 
 

@@ -31,7 +31,7 @@ DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
 RUN = "run.json"
 FIXED_INPUTS = (f"{CLAIMS_STEM}.csv", f"{QUANTITIES_STEM}.csv", RUN)
 # The columns of the figure tables that the doc shows, where the table has them
-SHOWN = ("name", "seeds", "epsilon_rel", "epsilon_rel_per_sample", "time_ratio", "V", "T")
+SHOWN = ("name", "seeds", "epsilon_rel", "epsilon_rel_per_sample", "time_ratio", "rays_per_sample", "V")
 
 
 def input_names(stems: Sequence[str]) -> list[str]:
