@@ -7,48 +7,35 @@ and global learning (M, K), both with the same seed; ε_rel per sample, 1/(V·N)
 takes three-strategy Newton steps by method.md's Euclidean projection instead of the
 minimum of the step's model over the region. Prints a JSON report.
 
-    python benchmarks/gain.py scenes/statue/scene.xml --resolution 32 64 --spp 2048 8192 \\
+    python benchmarks/gain.py --scene scenes/statue/scene.xml --resolution 32 64 --spp 2048 8192 \\
         [--learn-spp 128] [--iterations 8] [--strategies 2] [--seeds 1 2] [--region model]
 """
 
-import argparse
 import functools
 import json
-import statistics
 import sys
 
-import localbalance  # noqa: F401  (sets up the CPU backend)
-from localbalance.backend import set_variant
-
-
-def mean_se(values):
-    se = statistics.stdev(values) / len(values) ** 0.5 if len(values) > 1 else float("nan")
-    return statistics.mean(values), se
+import common
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("scene")
-    p.add_argument("--resolution", type=int, nargs="+", default=[32])
+    p = common.parser(__doc__.splitlines()[0], resolution=32, resolutions=True)
     p.add_argument("--spp", type=int, nargs="+", default=[8192])
     p.add_argument("--learn-spp", type=int, default=128)
     p.add_argument("--iterations", type=int, default=8)
     p.add_argument("--strategies", type=int, default=2, choices=(2, 3))
-    p.add_argument("--max-depth", type=int, default=6)
     p.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
     p.add_argument("--region", choices=("model", "project"), default="model")
-    p.add_argument("--variant", default="auto")
     args = p.parse_args()
-    set_variant(args.variant)
+    common.start(args)
     from localbalance.learning import newton
     from localbalance.method import run as render
-    from localbalance.files.scenes import load_scene
 
     if args.region != "model":   # the step of method.md as written, for this measurement only
         newton.newton_three = functools.partial(newton.newton_three, region=args.region)
     report = {**vars(args), "cases": []}
     for resolution in args.resolution:
-        scene = load_scene(args.scene, (resolution, resolution))
+        scene = common.load(args.scene, resolution, args)
         for N in args.spp:
             gains = {"eq2": [], "image": []}
             for seed in args.seeds:
@@ -60,7 +47,7 @@ def main():
                 for name, key in (("eq2", "efficiency_per_sample"), ("image", "efficiency_image_per_sample")):
                     gains[name].append(stats["global"][key] / stats["none"][key])
             case = {"resolution": resolution, "spp": N,
-                    **{f"epsilon_rel_per_sample_{k}": mean_se(v) for k, v in gains.items()}}
+                    **{f"epsilon_rel_per_sample_{k}": tuple(map(float, common.mean_se(v))) for k, v in gains.items()}}
             report["cases"].append(case)
             print(f"{resolution}², N = {N}: eq. 2 {case['epsilon_rel_per_sample_eq2'][0]:.3f} "
                   f"± {case['epsilon_rel_per_sample_eq2'][1]:.3f}, image "

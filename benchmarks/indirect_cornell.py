@@ -9,19 +9,15 @@ area scaled (its radiance scaled inversely, so that its power stays). Prints a J
         [--iterations 8] [--seeds 1 2] [--max-depth 6]
 """
 
-import argparse
 import json
 import os
 import re
-import statistics
 import sys
 import tempfile
 
-import localbalance  # noqa: F401  (sets up the CPU backend)
-from localbalance.backend import set_variant
+import common
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENE = os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml")
+SCENE = common.scene_path("cornell-indirect")
 
 
 def scaled_light(text: str, area: float) -> str:
@@ -42,34 +38,28 @@ def scaled_light(text: str, area: float) -> str:
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--resolution", type=int, default=64)
+    p = common.parser(__doc__.splitlines()[0], scene=None)
     p.add_argument("--spp", type=int, default=2048)
     p.add_argument("--learn-spp", type=int, default=128)
     p.add_argument("--iterations", type=int, default=8)
-    p.add_argument("--max-depth", type=int, default=6)
     p.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
-    p.add_argument("--variant", default="auto")
     args = p.parse_args()
-    set_variant(args.variant)
-    import mitsuba as mi
+    variant = common.start(args)
 
     from localbalance.method import run as render
-    from localbalance.files.scenes import load_scene
 
     text = open(SCENE, encoding="utf-8").read()
     cases = {"as built": (text, True), "deeper vertices: BSDF sampling only": (text, False)}
     for area in (0.25, 4.0):
         cases[f"light area x{area:g}"] = (scaled_light(text, area), True)
-    size = (args.resolution, args.resolution)
     report = {"resolution": args.resolution, "spp": args.spp, "learn_spp": args.learn_spp,
               "iterations": args.iterations, "max_depth": args.max_depth, "seeds": args.seeds,
-              "variant": mi.variant(), "cases": {}}
+              "variant": variant, "cases": {}}
     for name, (xml, next_event) in cases.items():
         with tempfile.NamedTemporaryFile("w", suffix=".xml", delete=False) as f:  # no assets
             f.write(xml)
         try:
-            scene = load_scene(f.name, size)
+            scene = common.load(f.name, args.resolution, args)
         finally:
             os.remove(f.name)
         gains, V_ref = [], []
@@ -83,10 +73,10 @@ def main():
                 stats[learning] = render.run(scene, config, progress=False, integrator=integrator).stats
             gains.append(stats["global"]["efficiency_per_sample"] / stats["none"]["efficiency_per_sample"])
             V_ref.append(stats["none"]["variance"])
-        se = statistics.stdev(gains) / len(gains) ** 0.5 if len(gains) > 1 else float("nan")
-        report["cases"][name] = {"epsilon_rel_per_sample": statistics.mean(gains), "se": se,
-                                 "V_reference": statistics.mean(V_ref)}
-        print(f"{name}: {statistics.mean(gains):.3f} ± {se:.3f}", file=sys.stderr)
+        gain, se = map(float, common.mean_se(gains))
+        report["cases"][name] = {"epsilon_rel_per_sample": gain, "se": se,
+                                 "V_reference": float(common.mean_se(V_ref)[0])}
+        print(f"{name}: {gain:.3f} ± {se:.3f}", file=sys.stderr)
     json.dump(report, sys.stdout, indent=2)
     print()
 

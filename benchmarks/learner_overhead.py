@@ -10,36 +10,28 @@ falls on all of them alike; the medians are reported.
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 
 import numpy as np
 
-import localbalance  # noqa: F401  (points Dr.Jit at a working libLLVM: before drjit loads)
-import drjit as dr
-import mitsuba as mi
-
-mi.set_variant("llvm_ad_rgb")
-
-from localbalance.learning import learners
-from localbalance.method import run as render  # noqa: E402
-from localbalance.method.passes import accumulate  # noqa: E402
-from localbalance.files.scenes import load_scene  # noqa: E402
+import common
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scene", default="scenes/cornell-box/scene.xml")
-    ap.add_argument("--resolution", type=int, default=64)
+    ap = common.parser(__doc__.splitlines()[0])
     ap.add_argument("--learn-spp", type=int, default=128)
     ap.add_argument("--strategies", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=7)
     args = ap.parse_args()
+    common.start(args)
+    from localbalance.learning import learners
+    from localbalance.method import run as render
+    from localbalance.method.passes import accumulate
 
-    scene = load_scene(args.scene, (args.resolution,) * 2)
+    scene = common.load(args.scene, args.resolution, args)
     config = render.Configuration(strategies=args.strategies, learning="global", iterations=1,
-                                  learn_spp=args.learn_spp, spp=args.learn_spp)
+                                  learn_spp=args.learn_spp, spp=args.learn_spp, max_depth=args.max_depth)
     integrator = render.make_integrator(config)
     sensor = scene.sensors()[0]
     size = render.film_size(scene)
@@ -49,23 +41,16 @@ def main() -> None:
     def iteration(name, seed):
         """Seconds of the whole iteration, and of the learner's step alone."""
         learner = learners.Learner(name, args.strategies, size)
+        t_pass, sums = common.seconds(lambda: accumulate(
+            lambda s, n: integrator.sample_pass(scene, sensor, weights, s, n, "global", sums=learner.groups),
+            args.learn_spp, P, config.max_wavefront, seed, phase=1))
         t0 = time.perf_counter()
-        sums = accumulate(lambda s, n: integrator.sample_pass(scene, sensor, weights, s, n, "global",
-                                                              sums=learner.groups),
-                          args.learn_spp, P, config.max_wavefront, seed, phase=1)
-        dr.sync_thread()
-        t1 = time.perf_counter()
         learner.step(weights, sums, args.learn_spp)
-        t2 = time.perf_counter()
-        return t2 - t0, t2 - t1
+        t_step = time.perf_counter() - t0
+        return t_pass + t_step, t_step
 
     names = list(learners.LEARNERS)
-    for name in names:   # compile every kernel
-        iteration(name, 0)
-    times = {name: [] for name in names}
-    for r in range(args.repeats):
-        for name in names:
-            times[name].append(iteration(name, 1 + r))
+    times = common.interleaved({name: (lambda r, name=name: iteration(name, r)) for name in names}, args.repeats)
     base = statistics.median(t for t, _ in times["newton"])
     print(f"{args.scene} {size[0]}x{size[1]}, M = {args.learn_spp}, {args.strategies} strategies, "
           f"{args.repeats} interleaved repeats; Newton's iteration {1e3 * base:.1f} ms (median). "

@@ -12,22 +12,10 @@ file as they finish (a rerun skips those already there); the table is printed at
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 
-import numpy as np
-
-import localbalance  # noqa: F401  (points Dr.Jit at a working libLLVM: before drjit loads)
-import mitsuba as mi
-
-mi.set_variant("llvm_ad_rgb")
-
-from localbalance.learning import learners  # noqa: E402
-from localbalance.method.run import Configuration, run_series  # noqa: E402
-from localbalance.files.scenes import load_scene  # noqa: E402
-
-SCENES = {"cornell-box": 2, "statue": 2, "cornell-indirect": 2, "bathroom": 3}
+import common
 
 
 def rows(args):
@@ -42,14 +30,16 @@ def rows(args):
 
 
 def run_one(scene_name, seed, name, M, args):
-    S = SCENES[scene_name]
-    scene = load_scene(f"scenes/{scene_name}/scene.xml", (args.resolution,) * 2)
+    from localbalance.method.run import Configuration, run_series
+
+    S = common.configured_scenes()[scene_name]
+    scene = common.load(common.scene_path(scene_name), args.resolution, args)
     if name == "none":
-        config, ks = Configuration(strategies=S, spp=args.image_spp, seed=seed), [0]
+        config, ks = Configuration(strategies=S, spp=args.image_spp, seed=seed, max_depth=args.max_depth), [0]
     else:
         ks = [args.ceiling_iterations] if name == "ceiling" else list(map(int, args.iterations.split(",")))
         config = Configuration(strategies=S, learning="global", iterations=max(ks), learn_spp=M,
-                               spp=max(ks) * M + args.image_spp, seed=seed,
+                               spp=max(ks) * M + args.image_spp, seed=seed, max_depth=args.max_depth,
                                learner="newton" if name == "ceiling" else name)
     results = run_series(scene, config, ks, progress=False)
     return [{"scene": scene_name, "seed": seed, "learner": name, "M": M, "K": r.stats["iterations"],
@@ -68,25 +58,31 @@ def table(records):
             groups.setdefault(key, []).append((base / r["variance_render"], base / r["variance"]))
     print(f"{'scene':<17} {'learner':<18} {'M':>5} {'K':>3}  {'weights':>14}  {'learning in image':>17}")
     for (scene, name, M, K), values in sorted(groups.items()):
-        v = np.array(values)
-        se = v.std(axis=0, ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.zeros(2)
-        print(f"{scene:<17} {name:<18} {M:>5} {K:>3}  {v[:, 0].mean():6.3f} ± {se[0]:.3f}  "
-              f"{v[:, 1].mean():9.3f} ± {se[1]:.3f}")
+        mean, se = common.mean_se(values)
+        print(f"{scene:<17} {name:<18} {M:>5} {K:>3}  {mean[0]:6.3f} ± {se[0]:.3f}  "
+              f"{mean[1]:9.3f} ± {se[1]:.3f}")
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from localbalance.learning import learners
+
+    ap = common.parser(__doc__.splitlines()[0], scene=None)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--scenes", default=",".join(SCENES))
+    ap.add_argument("--scenes", default=",".join(common.configured_scenes()),
+                    help="scenes of config/config.yaml, comma-separated (default: all of them)")
     ap.add_argument("--seeds", default="1,2")
     ap.add_argument("--learners", default=",".join(learners.LEARNERS))
     ap.add_argument("--learn-spp", default="32,128")
     ap.add_argument("--iterations", default="1,8,16")
-    ap.add_argument("--resolution", type=int, default=64)
     ap.add_argument("--image-spp", type=int, default=2048)
     ap.add_argument("--ceiling-spp", type=int, default=1024)
     ap.add_argument("--ceiling-iterations", type=int, default=6)
     args = ap.parse_args()
+    unknown = sorted(set(args.scenes.split(",")) - set(common.configured_scenes()))
+    if unknown:
+        ap.error(f"--scenes: {', '.join(unknown)} not in config/config.yaml; allowed: "
+                 f"{', '.join(common.configured_scenes())}")
+    common.start(args)
 
     records = []
     if os.path.exists(args.out):

@@ -15,18 +15,10 @@ Both relative to the reference of the same seed; mean ± standard error over the
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
 
-import localbalance  # noqa: F401  (points Dr.Jit at a working libLLVM: before drjit loads)
-import mitsuba as mi
-
-mi.set_variant("llvm_ad_rgb")
-
-from localbalance.vocabulary import OBJECTIVES  # noqa: E402
-from localbalance.method.run import Configuration, run  # noqa: E402
-from localbalance.files.scenes import load_scene  # noqa: E402
+import common
+from localbalance.vocabulary import OBJECTIVES
 
 
 def efficiencies(stats: dict) -> tuple[float, float]:
@@ -38,9 +30,7 @@ def efficiencies(stats: dict) -> tuple[float, float]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scene", default="scenes/cornell-indirect/scene.xml")
-    ap.add_argument("--resolution", type=int, default=64)
+    ap = common.parser(__doc__.splitlines()[0], scene=common.scene_path("cornell-indirect"))
     ap.add_argument("--strategies", type=int, default=2)
     ap.add_argument("--learner", default="grid-reuse-pooled")
     ap.add_argument("--learn-spp", type=int, default=128)
@@ -48,35 +38,38 @@ def main() -> None:
     ap.add_argument("--image-spp", type=int, default=2048)
     ap.add_argument("--repeats", type=int, default=4)
     args = ap.parse_args()
+    common.start(args)
+    from localbalance.method.run import Configuration, run
 
-    scene = load_scene(args.scene, (args.resolution,) * 2)
+    scene = common.load(args.scene, args.resolution, args)
     N = args.iterations * args.learn_spp + args.image_spp
-    ratios = {objective: [] for objective in OBJECTIVES}
-    alpha = {}
-    for seed in range(1, args.repeats + 1):
-        reference = efficiencies(run(scene, Configuration(strategies=args.strategies, spp=args.image_spp,
-                                                          seed=seed), progress=False).stats)
-        for objective in OBJECTIVES:
-            config = Configuration(strategies=args.strategies, learning="global", iterations=args.iterations,
-                                   learn_spp=args.learn_spp, spp=N, seed=seed, learner=args.learner,
-                                   objective=objective)
-            result = run(scene, config, progress=False)
-            ratios[objective].append(np.array(efficiencies(result.stats)) / np.array(reference))
-            alpha.setdefault(objective, []).append(float(result.weights[..., 1].mean()))
-        print(f"seed {seed}:", {k: np.round(v[-1], 3).tolist() for k, v in ratios.items()}, flush=True)
+
+    def learned(objective):
+        return lambda seed: run(scene, Configuration(
+            strategies=args.strategies, learning="global", iterations=args.iterations, learn_spp=args.learn_spp,
+            spp=N, seed=seed, learner=args.learner, objective=objective, max_depth=args.max_depth), progress=False)
+
+    def reference(seed):
+        return run(scene, Configuration(strategies=args.strategies, spp=args.image_spp, seed=seed,
+                                        max_depth=args.max_depth), progress=False)
+
+    # a run's T leaves the kernels' compilation out: no warm-up round
+    runs = common.interleaved({"reference": reference, **{o: learned(o) for o in OBJECTIVES}}, args.repeats,
+                              warm_up=False)
+    ratios = {o: [np.array(efficiencies(r.stats)) / np.array(efficiencies(ref.stats))
+                  for r, ref in zip(runs[o], runs["reference"])] for o in OBJECTIVES}
+    alpha = {o: [float(r.weights[..., 1].mean()) for r in runs[o]] for o in OBJECTIVES}
 
     print(f"{args.scene} {args.resolution}², {args.learner}, M = {args.learn_spp}, K = {args.iterations}, "
           f"{args.image_spp} image samples, {args.repeats} repeats; timed ε_rel, mean ± standard error")
     print(f"{'objective':<12} {'weights alone':>16} {'whole run':>16} {'mean α':>8}")
     for objective, values in ratios.items():
-        v = np.array(values)
-        se = v.std(axis=0, ddof=1) / np.sqrt(len(v))
-        print(f"{objective:<12} {v[:, 0].mean():8.3f} ± {se[0]:.3f} {v[:, 1].mean():8.3f} ± {se[1]:.3f} "
+        mean, se = common.mean_se(values)
+        print(f"{objective:<12} {mean[0]:8.3f} ± {se[0]:.3f} {mean[1]:8.3f} ± {se[1]:.3f} "
               f"{np.mean(alpha[objective]):8.3f}")
-    gain = np.array(ratios["efficiency"]) / np.array(ratios["variance"])
-    se = gain.std(axis=0, ddof=1) / np.sqrt(len(gain))
-    print(f"efficiency / variance: weights alone {gain[:, 0].mean():.3f} ± {se[0]:.3f}, "
-          f"whole run {gain[:, 1].mean():.3f} ± {se[1]:.3f} (paired by seed)")
+    mean, se = common.mean_se(np.array(ratios["efficiency"]) / np.array(ratios["variance"]))
+    print(f"efficiency / variance: weights alone {mean[0]:.3f} ± {se[0]:.3f}, "
+          f"whole run {mean[1]:.3f} ± {se[1]:.3f} (paired by seed)")
 
 
 if __name__ == "__main__":

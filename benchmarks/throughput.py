@@ -7,45 +7,33 @@ learning off ≥ 0.8 × path's samples/s; a learning sample ≤ 1.3 × a render 
     python benchmarks/throughput.py [--scene tests/data/cornell.xml] [--resolution 256] [--spp 64]
 """
 
-import argparse
 import json
 import os
 import platform
 import statistics
 import sys
-import time
 
-from localbalance.backend import set_variant
+import common
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scene", default=os.path.join(here, "..", "tests", "data", "cornell.xml"))
-    p.add_argument("--resolution", type=int, default=256)
+    p = common.parser(__doc__.splitlines()[0], scene=str(common.ROOT / "tests" / "data" / "cornell.xml"),
+                      resolution=256)
     p.add_argument("--spp", type=int, default=64)
-    p.add_argument("--max-depth", type=int, default=6)
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--variant", default="auto")
-    p.add_argument("--threads", type=int)
     args = p.parse_args()
-
-    variant = set_variant(args.variant, args.threads)
-    import drjit as dr
+    variant = common.start(args)
     import mitsuba as mi
 
     from localbalance.method import run as render
 
-    scene = mi.load_file(args.scene, resx=args.resolution, resy=args.resolution)
+    scene = common.load(args.scene, args.resolution, args)
     samples = args.resolution**2 * args.spp
     path = mi.load_dict({"type": "path", "max_depth": args.max_depth})
     K, M = 4, args.spp // 8   # learning: half the budget, so both phases are timed on many samples
 
     def time_path(seed):
-        t0 = time.perf_counter()
-        mi.render(scene, integrator=path, spp=args.spp, seed=seed)
-        dr.sync_thread()
-        return samples / (time.perf_counter() - t0)
+        return samples / common.seconds(lambda: mi.render(scene, integrator=path, spp=args.spp, seed=seed))[0]
 
     def run(seed, learning):
         config = render.Configuration(spp=args.spp, max_depth=args.max_depth, seed=seed, learning=learning,
@@ -53,24 +41,19 @@ def main():
                                       learn_spp=M if learning != "none" else 0)
         return render.run(scene, config, progress=False).stats
 
-    time_path(0), run(0, "none"), run(0, "global")   # warm-up: compile every kernel
-    throughput, learn_cost, rows = [], [], []
-    for r in range(1, args.repeats + 1):
-        sps_path = time_path(r)
-        sps_ours = run(r, "none")["samples_per_second"]
-        learned = run(r, "global")
-        per_learn = learned["time_learn_s"] / (K * M)
-        per_render = learned["time_render_s"] / (args.spp - K * M)
-        throughput.append(sps_ours / sps_path)
-        learn_cost.append(per_learn / per_render)
-        rows.append({"path_samples_per_s": sps_path, "localbalance_samples_per_s": sps_ours,
-                     "learning_sample_over_render_sample": per_learn / per_render})
+    runs = common.interleaved({"path": time_path, "none": lambda r: run(r, "none"),
+                               "global": lambda r: run(r, "global")}, args.repeats)
+    rows = [{"path_samples_per_s": sps_path, "localbalance_samples_per_s": ours["samples_per_second"],
+             "learning_sample_over_render_sample": (learned["time_learn_s"] / (K * M))
+             / (learned["time_render_s"] / (args.spp - K * M))}
+            for sps_path, ours, learned in zip(runs["path"], runs["none"], runs["global"])]
     report = {
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.processor() or platform.platform()}",
         "variant": variant, "threads": args.threads or os.cpu_count(), "scene": os.path.basename(args.scene),
         "resolution": args.resolution, "spp": args.spp, "max_depth": args.max_depth,
-        "throughput_vs_path_median": statistics.median(throughput),
-        "learning_sample_cost_median": statistics.median(learn_cost),
+        "throughput_vs_path_median": statistics.median(r["localbalance_samples_per_s"] / r["path_samples_per_s"]
+                                                       for r in rows),
+        "learning_sample_cost_median": statistics.median(r["learning_sample_over_render_sample"] for r in rows),
         "runs": rows,
     }
     json.dump(report, sys.stdout, indent=2)

@@ -1,5 +1,5 @@
 """Shared fixtures: the variant (``--variant``), the core tests' scenes (a Cornell box, an
-environment-lit scene)."""
+environment-lit scene) and their reference, Mitsuba's path run by Mitsuba (tests/reference.py)."""
 
 import os
 
@@ -72,11 +72,6 @@ def envmap_path(tmp_path_factory):
 UNBIASED_SIZE = 16   # the image size of the scenes of the unbiasedness tests
 
 
-def z_score(a, b):
-    """(mean a − mean b) over the combined standard error of two renders' stats."""
-    return (a["mean_luminance"] - b["mean_luminance"]) / np.hypot(a["standard_error"], b["standard_error"])
-
-
 @pytest.fixture(scope="session")
 def scenes(envmap_path):
     """The unbiasedness tests' scenes: the Cornell box and the environment-lit one, 16²."""
@@ -84,26 +79,11 @@ def scenes(envmap_path):
 
 
 @pytest.fixture(scope="session")
-def truth(scenes):
-    """Mitsuba's own path integrator on each of them, by (scene, max_depth 2 or 6)."""
-    from localbalance.method import run as render
-
-    return {(name, depth): render.groundtruth(scene, spp=8192, max_depth=depth, seed=1, progress=False).stats
-            for name, scene in scenes.items() for depth in (2, 6)}
-
-
-@pytest.fixture(scope="session")
 def mitsuba_path(scenes):
-    """Mitsuba's own path integrator run by Mitsuba (mi.render, max_depth 6) on each of them:
+    """Mitsuba's own path integrator run by Mitsuba (mi.render), by (scene, max_depth 2 or 6):
     the image-mean luminance of 64 renders of 128 spp and its standard error from their
-    spread (63 degrees of freedom), as the keys of a render's stats."""
-    from localbalance.measure import metrics
+    spread (63 degrees of freedom), as the keys of a render's stats (reference.z_score)."""
+    from reference import path_replicates
 
-    path = mi.load_dict({"type": "path", "max_depth": 6})
-    out = {}
-    for name, scene in scenes.items():
-        means = np.array([metrics.luminance(mi.render(scene, integrator=path, spp=128, seed=5000 + r).numpy()
-                                            .astype(np.float64)).mean() for r in range(64)])
-        out[name] = {"mean_luminance": float(means.mean()),
-                     "standard_error": float(means.std(ddof=1) / np.sqrt(len(means)))}
-    return out
+    return {(name, depth): path_replicates(scene, depth, 64, 128, seed=5000).stats
+            for name, scene in scenes.items() for depth in (2, 6)}

@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -173,6 +174,72 @@ def test_interrupted_write_leaves_nothing(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         outputs.write([result], [str(tmp_path / "run")])
     assert os.listdir(tmp_path) == []
+
+
+def small_result(value: float, strategies=("light", "brdf")) -> outputs.Result:
+    """A 2×3 render folder's worth of arrays, every value ``value``."""
+    S = len(strategies)
+    return outputs.Result(np.full((2, 3, 3), value), np.full((2, 3), value), np.full((2, 3), value),
+                          np.full((2, 3, S), 1 / S), np.full((1, 2, 3, S), 1 / S), strategies,
+                          {"spp": 4, "spp_image": 4, "value": value})
+
+
+def test_write_places_all_folders_or_none(tmp_path, monkeypatch):
+    """Two folders, the second one's rename into place failing: neither appears, the earlier
+    render that the first replaced is back as it was, the parent folders the call created
+    are gone, and nothing temporary is left; without the failure both appear, the earlier
+    render replaced.
+
+    Caught: the former per-file moves (the first folder appeared, holding the new render,
+    when the second failed), and a rollback that did not put the earlier render back."""
+    earlier, series = tmp_path / "earlier", tmp_path / "new" / "series"
+    outputs.write([small_result(1.0)], [str(earlier)])
+    before = {p.name: p.read_bytes() for p in earlier.iterdir()}
+    targets = [str(earlier), str(series / "K2")]
+    rename = os.rename
+
+    def failing(src, dst):
+        if os.path.basename(dst) == "K2":
+            raise OSError("disk full")
+        rename(src, dst)
+
+    monkeypatch.setattr(outputs.os, "rename", failing)
+    with pytest.raises(OSError, match="disk full"):
+        outputs.write([small_result(2.0), small_result(3.0)], targets)
+    assert sorted(os.listdir(tmp_path)) == ["earlier"], os.listdir(tmp_path)
+    assert {p.name: p.read_bytes() for p in earlier.iterdir()} == before
+    monkeypatch.setattr(outputs.os, "rename", rename)
+    outputs.write([small_result(2.0), small_result(3.0)], targets)
+    assert [outputs.Render(Path(t)).stats["value"] for t in targets] == [2.0, 3.0]
+    assert sorted(os.listdir(tmp_path)) == ["earlier", "new"] and os.listdir(series) == ["K2"]
+
+
+def test_write_refuses_a_folder_holding_other_files(tmp_path, capsys):
+    """A folder that holds anything but a render is never replaced: write raises naming it,
+    and the CLI stops with status 2 and one line before it renders.
+
+    Caught: replacing whatever --out named (``--out .`` would have removed the user's files)."""
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "notes.txt").write_text("keep")
+    with pytest.raises(ValueError, match="notes.txt"):
+        outputs.write([small_result(1.0)], [str(folder)])
+    assert cli.main(["render", CORNELL, "--out", str(folder), "--spp", "4"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--out" in err and "notes.txt" in err, err
+    assert os.listdir(folder) == ["notes.txt"] and sorted(os.listdir(tmp_path)) == ["mine"]
+
+
+def test_weights_with_unknown_channels_are_an_error(tmp_path):
+    """weights.exr must hold the channels of 2 or 3 strategies exactly.
+
+    Caught: the former reader, which dropped a channel it did not know ("guided" vanished
+    and two weights summing to 2/3 were returned)."""
+    outputs.write([small_result(1.0, ("light", "brdf", "uniform"))], [str(tmp_path / "run")])
+    assert outputs.Render(tmp_path / "run").weights.shape == (2, 3, 3)
+    exr.write_exr(tmp_path / "run" / outputs.WEIGHTS, {c: np.full((2, 3), 1 / 3) for c in ("light", "brdf", "guided")})
+    with pytest.raises(ValueError, match="guided.*allowed: light, brdf or light, brdf, uniform"):
+        outputs.Render(tmp_path / "run").weights
 
 
 def test_backend_respects_user_llvm_path_and_names_the_fix(monkeypatch):

@@ -1,21 +1,12 @@
 """Review tests of the core (method.md §1–2): each catches a deliberate bug that the rest
 of the suite let through (named in its docstring).
 
-Statistics. Seeds are fixed; every tolerance comes from standard errors that the test
-measures itself, and every test for the absence of a bias asserts its power (the bias it
-resolves). Per-pixel comparisons with Mitsuba's own ``path`` integrator (run by
-``mi.render``; the test scenes use a box filter, so a pixel is the plain mean of its
-samples) take the variance of each side's pixel means from the spread of R independent
-renders with different seeds, so they hold whatever a render does inside (pairs of
-samples sharing a camera ray, passes). The difference of the two pixel means over its
-Welch standard error is held against the Student-t bound of a two-sided test whose
-false-alarm rate FALSE_ALARM is shared by all the pixel comparisons of a test (Bonferroni).
+Statistics (tests/reference.py): seeds are fixed; every tolerance comes from standard
+errors that the test measures itself, and every test for the absence of a bias asserts its
+power (the bias it resolves). Per-pixel comparisons are with Mitsuba's own ``path``
+integrator run by ``mi.render``, each side's variance from the spread of R independent
+renders, Bonferroni over a test's pixels.
 """
-
-import functools
-import importlib
-import math
-from dataclasses import dataclass
 
 import drjit as dr
 import mitsuba as mi
@@ -23,35 +14,19 @@ import numpy as np
 import pytest
 
 from conftest import load_cornell
-from localbalance.method import integrator as integ
 from localbalance.learning import newton
-from localbalance.measure import metrics
+from localbalance.learning.sums import DERIVATIVE_SUMS
+from localbalance.method import integrator as integ
 from localbalance.method import run as render
+from localbalance.method.passes import accumulate
+from reference import (FALSE_ALARM, Z, assert_agrees, compare, from_replicates, path_replicates,
+                       run_replicates, t_bound)
 
-# ------------------------------------------------ names of the per-pass sums (update here)
-# Learning sums by strategy count, in the order two: (Σ F² r, Σ F² r²); three: (Σ F² d1,
-# Σ F² d2, Σ F² d1², Σ F² d1 d2, Σ F² d2²) — method.md §2. Taken from the project's own
-# declaration where it has one, else these names.
-_DECLARED = getattr(learning, "DERIVATIVE_SUMS", None) or getattr(integ, "DERIVATIVE_SUMS", None) or {}
-SUMS_TWO = tuple(_DECLARED.get(2, ("F2r", "F2rr")))
-SUMS_THREE = tuple(_DECLARED.get(3, ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "F2d2d2")))
-Y_SUM, YY_SUM = "y", "yy"          # Σ luminance, Σ luminance² of a pass
+# Learning sums by strategy count (method.md §2): two, (Σ F² r, Σ F² r²); three, (Σ F² d1,
+# Σ F² d2, Σ F² d1², Σ F² d1 d2, Σ F² d2²).
+SUMS_TWO, SUMS_THREE = DERIVATIVE_SUMS[2], DERIVATIVE_SUMS[3]
+Y_SUM, YY_SUM = "y", "yy"          # Σ luminance, Σ luminance² of a pass (passes.sample_pixels)
 
-
-def _public(name):
-    """integrator.<name>, or wherever the integrator's pass machinery now lives."""
-    for module in ("localbalance.method.integrator", "localbalance.method.passes"):
-        try:
-            found = getattr(importlib.import_module(module), name, None)
-        except ImportError:
-            found = None
-        if found is not None:
-            return found
-    raise AttributeError(name)
-
-
-Z = 4.0                  # two-sided, for single comparisons of means (false alarm 6.3e-5)
-FALSE_ALARM = 6.3e-5     # of a whole test's pixel comparisons together
 SIZE = 16
 P = SIZE * SIZE
 DEPTH = 6
@@ -60,154 +35,13 @@ R_OURS, SPP_OURS = 64, 64       # render.run replicates: 4096 samples per pixel
 R_PATH, SPP_PATH = 32, 2048     # mi.render(path) replicates: 65536 samples per pixel
 
 
-# ------------------------------------------------------------ Student's t (no scipy here)
-
-def _betacf(a, b, x):
-    """Continued fraction of the incomplete beta function (modified Lentz)."""
-    tiny = 1e-300
-    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 1000):
-        for aa in (m * (b - m) * x / ((a - 1.0 + 2 * m) * (a + 2 * m)),
-                   -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 1.0 + 2 * m))):
-            d = 1.0 + aa * d
-            d = 1.0 / (d if abs(d) > tiny else tiny)
-            c = 1.0 + aa / c
-            c = c if abs(c) > tiny else tiny
-            h *= d * c
-        if abs(d * c - 1.0) < 1e-15:
-            break
-    return h
-
-
-def _betainc(a, b, x):
-    """Regularised incomplete beta function I_x(a, b)."""
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
-                     + a * math.log(x) + b * math.log1p(-x))
-    if x < (a + 1.0) / (a + b + 2.0):
-        return front * _betacf(a, b, x) / a
-    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
-
-
-def t_tail(t, dof):
-    """P(|T| > t) for Student's t with ``dof`` degrees of freedom."""
-    return _betainc(dof / 2.0, 0.5, dof / (dof + t * t))
-
-
-@functools.lru_cache(maxsize=None)
-def t_bound(rate, dof):
-    """|t| bound of a two-sided test with false-alarm rate ``rate``."""
-    lo, hi = 0.0, 1e4
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if t_tail(mid, dof) > rate else (lo, mid)
-    return 0.5 * (lo + hi)
-
+# ------------------------------------------------------------ the statistics
 
 def test_student_t_helpers():
     """Table values: t_{10, 0.975} = 2.228, t_{30, 0.9995} = 3.646; the normal limit."""
     assert t_bound(0.05, 10) == pytest.approx(2.2281, abs=1e-4)
     assert t_bound(0.001, 30) == pytest.approx(3.6460, abs=1e-4)
     assert t_bound(FALSE_ALARM, 1e9) == pytest.approx(Z, abs=2e-3)
-
-
-# ---------------------------------------------------------------- per-pixel comparisons
-
-@dataclass(frozen=True)
-class PixelMeans:
-    """Per-pixel mean luminance of R independent renders, the variance of that mean
-    (from their spread) and its degrees of freedom."""
-
-    mean: np.ndarray
-    var: np.ndarray
-    dof: int
-
-
-def from_replicates(images) -> PixelMeans:
-    Y = np.stack([metrics.luminance(np.asarray(im, np.float64)).ravel() for im in images])
-    return PixelMeans(Y.mean(axis=0), Y.var(axis=0, ddof=1) / len(Y), len(Y) - 1)
-
-
-def run_replicates(scene, R, seed, **config) -> PixelMeans:
-    """R render.run images of one configuration, seeds seed … seed + R − 1."""
-    return from_replicates([render.run(scene, render.Configuration(seed=seed + r, **config),
-                                       progress=False).image for r in range(R)])
-
-
-def path_replicates(scene, depth, R, spp, seed) -> PixelMeans:
-    """R images of Mitsuba's own path integrator, run by mi.render."""
-    path = mi.load_dict({"type": "path", "max_depth": depth})
-    return from_replicates([mi.render(scene, integrator=path, spp=spp, seed=seed + r).numpy()
-                            for r in range(R)])
-
-
-@dataclass
-class Comparison:
-    t: np.ndarray          # per pixel, difference / Welch standard error
-    tail: np.ndarray       # two-sided p-value of each pixel
-    bound: np.ndarray      # per-pixel |t| bound (Bonferroni over ``tests``)
-    se: np.ndarray         # standard error of the difference
-    rate: float
-    ours: PixelMeans
-    ref: PixelMeans
-
-    def resolvable(self) -> np.ndarray:
-        """Per pixel, the bias that this test resolves, relative to the pixel's value."""
-        return self.bound * self.se / np.maximum(np.abs(self.ref.mean), 1e-12)
-
-    def image_z(self) -> tuple[float, float]:
-        """(z, standard error) of the image-mean difference (pixels are independent)."""
-        se = float(np.sqrt(np.sum(self.se ** 2)) / P)
-        return float((self.ours.mean - self.ref.mean).mean() / se), se
-
-    def worst(self) -> str:
-        i = int(np.argmin(self.tail))
-        return (f"pixel {divmod(i, SIZE)}: {self.ours.mean[i]:.5f} vs path {self.ref.mean[i]:.5f} "
-                f"(t = {self.t[i]:.2f}, bound {self.bound[i]:.2f}, p = {self.tail[i]:.2g} "
-                f"< {self.rate:.2g})")
-
-    def passes(self) -> bool:
-        return bool(np.all(self.tail > self.rate))
-
-    def summary(self) -> str:
-        i = int(np.argmin(self.tail))
-        z, se = self.image_z()
-        return (f"max |t|/bound {abs(self.t[i]) / self.bound[i]:.2f} at {divmod(i, SIZE)}, "
-                f"median resolvable {np.median(self.resolvable()):.3f}, image z {z:.2f} (SE {se:.2g})")
-
-
-def compare(ours: PixelMeans, ref: PixelMeans, tests: int) -> Comparison:
-    """Welch t per pixel; ``tests``: how many pixel comparisons share FALSE_ALARM."""
-    d = ours.mean - ref.mean
-    v = ours.var + ref.var
-    rate = FALSE_ALARM / tests
-    spread = v > 0                      # a pixel without spread (constant on both sides) must agree exactly
-    safe = np.where(spread, v, 1.0)
-    dof = (ours.var ** 2 / ours.dof + ref.var ** 2 / ref.dof)
-    dof = np.where(spread, safe ** 2 / np.where(spread, dof, 1.0), 1e9)     # Welch–Satterthwaite
-    t = np.where(spread, d / np.sqrt(safe), np.where(d == 0, 0.0, np.inf))
-    tail = np.array([t_tail(abs(ti), ni) if np.isfinite(ti) else 0.0 for ti, ni in zip(t, dof)])
-    bound = np.array([t_bound(rate, float(ni)) for ni in np.floor(np.minimum(dof, 1e9))])
-    return Comparison(t, tail, bound, np.sqrt(v), rate, ours, ref)
-
-
-def assert_agrees(ours: PixelMeans, ref: PixelMeans, tests: int, median: float, image: float,
-                  label: str = "") -> None:
-    """Every pixel and the image mean agree (Bonferroni over ``tests`` comparisons), and the
-    comparison resolves a bias of ``median`` of the value at its median pixel and of
-    ``image`` of the image mean (its power)."""
-    c = compare(ours, ref, tests)
-    z, se = c.image_z()
-    print(label, c.summary())
-    assert c.passes(), f"{label} {c.worst()}"
-    assert abs(z) < Z, f"{label} image mean {ours.mean.mean():.5f} vs path {ref.mean.mean():.5f} (z = {z:.2f})"
-    assert np.median(c.resolvable()) < median, f"{label} resolves {np.median(c.resolvable()):.3f} at the median pixel"
-    assert image * ref.mean.mean() > Z * se, f"{label} image-mean standard error {se:.2g}"
 
 
 @pytest.fixture(scope="module")
@@ -503,7 +337,7 @@ def test_passes_have_their_own_seeds(cornell):
                     for k, wavefront in ((0, 4 * P), (1, 1 << 21)))
 
     def image_variance(results):
-        return np.mean([getattr(x, "variance_image", x.variance) for x in results], axis=0).ravel()
+        return np.mean([x.variance_image for x in results], axis=0).ravel()
 
     for name, a, b in (("spread of the pixel means", from_replicates([x.image for x in split]).var,
                         from_replicates([x.image for x in whole]).var),
@@ -515,7 +349,6 @@ def test_passes_have_their_own_seeds(cornell):
             f"{name}: split / unsplit = {np.exp(log_ratio.mean()):.3f} (log-ratio {log_ratio.mean():.3f} ± {se:.3f})"
         assert ok.sum() > P // 2 and Z * se < np.log(1.3), f"{name}: SE of the log-ratio {se:.3f}"
 
-    accumulate = _public("accumulate")
     seen = []
     for phase in (0, 1):
         accumulate(lambda s, n: seen.append(s) or {Y_SUM: np.zeros(1)}, 64, P, 2 * P, 5, phase)
@@ -537,9 +370,8 @@ def test_same_seed_same_bits_across_runs_and_thread_counts():
         c = render.run(scene, config, progress=False)
     finally:
         dr.set_thread_count(threads)
-    fields = [f for f in ("image", "variance", "variance_image", "weights", "history") if hasattr(a, f)]
     for other, label in ((b, "same seed, second run"), (c, "one thread vs %d" % threads)):
-        for f in fields:
+        for f in ("image", "variance", "variance_image", "weights", "history"):
             x, y = getattr(a, f), getattr(other, f)
             assert np.array_equal(x, y), f"{label}: {f} differs, max |Δ| = {np.max(np.abs(x - y)):.3g}"
 

@@ -1,7 +1,9 @@
-"""Every configuration's image mean matches Mitsuba's own ``path`` integrator (method.md §1).
+"""Every configuration's image mean matches Mitsuba's own ``path`` integrator run by Mitsuba
+itself (``mi.render``, box filter; method.md §1).
 
-Tolerance: 4 combined standard errors, both measured by the renders themselves
-(false-alarm rate about 6e-5 per comparison).
+Tolerance: 4 combined standard errors (false-alarm rate about 6e-5 per comparison), ours
+from the render's own variances, path's from the spread of its replicates
+(tests/reference.py).
 """
 
 import os
@@ -12,14 +14,13 @@ import pytest
 import yaml
 
 from conftest import UNBIASED_SIZE as SIZE
-from conftest import z_score
-from localbalance.method import integrator as integ
+from localbalance.files.scenes import load_scene
 from localbalance.measure import metrics
+from localbalance.method import integrator as integ
 from localbalance.method import run as render
-from localbalance.measure.analysis import z_threshold
+from reference import Z as Z_MAX
+from reference import compare, of_render, path_replicates, z_score
 
-Z_MAX = 4.0
-FALSE_ALARM = 6.3e-5     # two-sided, of |z| > 4
 
 def weights_for(strategies, α):
     """Two strategies: (1 − α, α); three: BRDF weight α, the rest split between light and uniform
@@ -31,35 +32,35 @@ def weights_for(strategies, α):
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("depth", [2, 6])
 @pytest.mark.parametrize("strategies", [2, 3])
-def test_fixed_weights_match_path(scenes, truth, scene_name, depth, strategies):
+def test_fixed_weights_match_path(scenes, mitsuba_path, scene_name, depth, strategies):
     for α in (0.1, 0.5, 0.9):
         config = render.Configuration(strategies=strategies, weights0=weights_for(strategies, α),
                                       spp=2048, max_depth=depth, seed=7)
         stats = render.run(scenes[scene_name], config, progress=False).stats
-        z = z_score(stats, truth[scene_name, depth])
+        z = z_score(stats, mitsuba_path[scene_name, depth])
         assert abs(z) < Z_MAX, f"α={α}: mean {stats['mean_luminance']:.5f} vs path " \
-                               f"{truth[scene_name, depth]['mean_luminance']:.5f} (z={z:.2f})"
+                               f"{mitsuba_path[scene_name, depth]['mean_luminance']:.5f} (z={z:.2f})"
         assert stats["invalid_samples"] == 0
 
 
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
-def test_bsdf_sampling_only_at_deeper_vertices_matches_path(scenes, truth, scene_name):
+def test_bsdf_sampling_only_at_deeper_vertices_matches_path(scenes, mitsuba_path, scene_name):
     """``next_event`` off (the indirect Cornell box's experiment): deeper vertices by BSDF
     sampling alone, still unbiased."""
     config = render.Configuration(weights0=(0.3, 0.7), spp=4096, max_depth=6, seed=13)
     integrator = render.make_integrator(config, next_event=False)
     stats = render.run(scenes[scene_name], config, progress=False, integrator=integrator).stats
-    assert abs(z_score(stats, truth[scene_name, 6])) < Z_MAX
+    assert abs(z_score(stats, mitsuba_path[scene_name, 6])) < Z_MAX
     with_nee = render.run(scenes[scene_name], config, progress=False).stats
     assert stats["variance"] != with_nee["variance"], "the flag changes the estimator"
 
 
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("mode", ["direct", "global"])
-def test_learned_weights_match_path(scenes, truth, scene_name, mode):
+def test_learned_weights_match_path(scenes, mitsuba_path, scene_name, mode):
     config = render.Configuration(learning=mode, iterations=3, learn_spp=64, spp=2048, max_depth=6, seed=11)
     stats = render.run(scenes[scene_name], config, progress=False).stats
-    assert abs(z_score(stats, truth[scene_name, 6])) < Z_MAX
+    assert abs(z_score(stats, mitsuba_path[scene_name, 6])) < Z_MAX
 
 
 def test_back_facing_light_samples_fail(scenes):
@@ -101,14 +102,15 @@ class VisibleLightDensity(MixedDensities):
     _light_density = integ.LocalBalanceIntegrator._light_density
 
 
-def test_one_function_per_density(scenes, truth):
+def test_one_function_per_density(scenes, mitsuba_path):
     """Blocked directions have f ≠ 0 under global illumination: mixing two functions for p_L is
     biased far beyond the standard error; either function alone, used everywhere, is not."""
     config = render.Configuration(weights0=(0.85, 0.15), spp=4096, max_depth=6, seed=3)
     for integrator, biased in ((integ.LocalBalanceIntegrator, False), (VisibleLightDensity, False),
                                (MixedDensities, True)):
         z = z_score(render.run(scenes["cornell"], config, progress=False,
-                               integrator=render.make_integrator(config, integrator)).stats, truth["cornell", 6])
+                               integrator=render.make_integrator(config, integrator)).stats,
+                    mitsuba_path["cornell", 6])
         assert (z > Z_MAX) if biased else (abs(z) < Z_MAX), f"{integrator.__name__}: z = {z:.1f}"
 
 
@@ -118,13 +120,13 @@ def test_consistent_densities_unbiased_at_alpha_015(scenes):
     that share a camera ray count the footprint's variance twice in the mean: hence 65536 spp)."""
     config = render.Configuration(weights0=(0.85, 0.15), spp=65536, max_depth=6, seed=3)
     stats = render.run(scenes["cornell"], config, progress=False).stats
-    path = render.groundtruth(scenes["cornell"], spp=65536, max_depth=6, seed=4, progress=False).stats
+    path = path_replicates(scenes["cornell"], 6, 64, 1024, seed=4000).stats
     se = np.hypot(stats["standard_error"], path["standard_error"])
     assert 0.012 * stats["mean_luminance"] > Z_MAX * se
     assert abs(z_score(stats, path)) < Z_MAX
 
 
-def test_scene_files_can_name_the_integrator(scenes, truth):
+def test_scene_files_can_name_the_integrator(scenes, mitsuba_path):
     """``<integrator type="localbalance">``: Mitsuba's own mi.render goes through render()."""
     scene = scenes["cornell"]
     integrator = mi.load_dict({"type": "localbalance", "max_depth": 6, "alpha": 0.3})
@@ -133,7 +135,7 @@ def test_scene_files_can_name_the_integrator(scenes, truth):
     se = render.run(scene, render.Configuration(weights0=(0.7, 0.3), spp=2048, seed=10),
                     progress=False).stats["standard_error"]
     mean = float(metrics.luminance(image).mean())
-    z = (mean - truth["cornell", 6]["mean_luminance"]) / np.hypot(se, truth["cornell", 6]["standard_error"])
+    z = (mean - mitsuba_path["cornell", 6]["mean_luminance"]) / np.hypot(se, mitsuba_path["cornell", 6]["standard_error"])
     assert image.shape == (SIZE, SIZE, 3) and abs(z) < Z_MAX
 
 
@@ -142,26 +144,27 @@ SCENES = os.path.join(ROOT, "scenes")
 CONFIGURED = yaml.safe_load(open(os.path.join(ROOT, "config", "config.yaml"), encoding="utf-8"))["scenes"]
 # (resolution, spp) of the scenes that need more than (24, 8192) to resolve what they test
 COUNTS = {"statue": (24, 16384), "bathroom": (32, 16384)}
+R_PATH = 32   # mi.render(path) replicates, spp / R_PATH samples each
 
 
 @pytest.mark.parametrize("name", CONFIGURED)
 def test_project_scenes_match_path(name):
-    """The four scenes, light-heavy weights (where failed light samples matter most), both strategy
-    counts, image mean and every pixel (Bonferroni over the pixels), and no NaN sample (a
-    zero-throughput light sample's continuation from a back face of the statue was NaN, and
-    dropped). The bathroom's small sphere lamp caught light samples at grazing directions
-    that missed it; its counts resolve that. The statue's sun makes some pixels' variance
-    heavy-tailed (estimates from 7 to 183 across seeds at 8192 spp), hence its counts."""
+    """The configured scenes, light-heavy weights (where failed light samples matter most),
+    both strategy counts, image mean and every pixel (Welch t, Bonferroni over both
+    configurations' pixels) against mi.render(path), and no NaN sample (a zero-throughput
+    light sample's continuation from a back face of the statue was NaN, and dropped). The
+    bathroom's small sphere lamp caught light samples at grazing directions that missed it;
+    its counts resolve that. The statue's sun makes some pixels' variance heavy-tailed
+    (estimates from 7 to 183 across seeds at 8192 spp), hence its counts."""
     size, spp = COUNTS.get(name, (24, 8192))
-    scene = mi.load_file(os.path.join(SCENES, name, "scene.xml"), resx=size, resy=size)
-    path = render.groundtruth(scene, spp=spp, max_depth=6, seed=21, progress=False)
-    z_pixel_max = z_threshold(FALSE_ALARM / (size * size))
+    scene = load_scene(os.path.join(SCENES, name, "scene.xml"), (size, size))
+    path = path_replicates(scene, 6, R_PATH, spp // R_PATH, seed=21000)
+    tests = 2 * size * size
     for strategies, weights in ((2, (0.9, 0.1)), (3, (0.45, 0.1, 0.45))):
         config = render.Configuration(strategies=strategies, weights0=weights, spp=spp, max_depth=6, seed=22)
         result = render.run(scene, config, progress=False)
-        assert result.stats["invalid_samples"] == 0 and path.stats["invalid_samples"] == 0
-        assert abs(z_score(result.stats, path.stats)) < Z_MAX, f"{name}, {weights}: z = {z_score(result.stats, path.stats):.2f}"
-        z = (metrics.luminance(result.image) - metrics.luminance(path.image)) / np.sqrt(
-            (metrics.variance_of_mean(result.variance, result.variance_image)
-             + metrics.variance_of_mean(path.variance, path.variance_image)) / spp + 1e-30)
-        assert np.abs(z).max() < z_pixel_max, f"{name}, {weights}: pixel {np.unravel_index(np.abs(z).argmax(), z.shape)} z = {np.abs(z).max():.1f}"
+        assert result.stats["invalid_samples"] == 0
+        z = z_score(result.stats, path.stats)
+        assert abs(z) < Z_MAX, f"{name}, {weights}: image mean z = {z:.2f}"
+        c = compare(of_render(result), path, tests)
+        assert c.passes(), f"{name}, {weights}: {c.worst()}"

@@ -82,13 +82,23 @@ def test_image_variance_is_that_of_independent_jittered_samples():
 
 
 def test_variances_of_known_pairs():
-    """The estimators on hand-made sums: W from the pairs, W + B from the rest."""
+    """The estimators on simulated samples whose variances are known: pairs sharing a
+    footprint value I (Var_x I = B = 0.25) plus their own noise (W = 0.09). W from the pairs
+    and W + B from the rest match the values drawn; N times the variance of the pixel mean,
+    from both (variance_of_mean), matches the spread of the pixel means themselves over
+    the pixels (each pixel an independent replicate), within 4 standard errors of each.
+
+    Caught: variance_of_mean as the independent samples' W + B (0.34, where the pairs' shared
+    footprint makes it 2B + W = 0.59)."""
     rng = np.random.default_rng(0)
-    n_pixels, n = 4000, 8
-    I = rng.normal(1.0, 0.5, size=(n_pixels, n // 2))            # B = 0.25
-    F = np.repeat(I, 2, axis=1) + rng.normal(0, 0.3, size=(n_pixels, n))   # W = 0.09
+    n_pixels, n = 40000, 8
+    I = rng.normal(1.0, 0.5, size=(n_pixels, n // 2))
+    F = np.repeat(I, 2, axis=1) + rng.normal(0, 0.3, size=(n_pixels, n))
     sums = {"y": F.sum(1), "yy": (F ** 2).sum(1), "pairs": 0.5 * ((F[:, ::2] - F[:, 1::2]) ** 2).sum(1)}
     W, total = metrics.variances([sums], [n])
-    assert abs(W.mean() - 0.09) < 4 * W.std() / np.sqrt(n_pixels)
-    assert abs(total.mean() - 0.34) < 4 * total.std() / np.sqrt(n_pixels)
-    np.testing.assert_allclose(metrics.variance_of_mean(W, total), 2 * total - W)
+    assert abs(W.mean() - 0.09) < Z * W.std() / np.sqrt(n_pixels)
+    assert abs(total.mean() - 0.34) < Z * total.std() / np.sqrt(n_pixels)
+    estimate = metrics.variance_of_mean(W, total)
+    spread = n * F.mean(axis=1).var(ddof=1)          # relative standard error sqrt(2 / (n_pixels − 1))
+    se = np.hypot(estimate.std() / np.sqrt(n_pixels), spread * np.sqrt(2 / (n_pixels - 1)))
+    assert abs(estimate.mean() - spread) < Z * se, f"{estimate.mean():.4f} vs spread {spread:.4f} ± {se:.4f}"

@@ -4,7 +4,7 @@ synthetic sums whose answer is known.
 
 Statistics. Seeds are fixed; image means are compared within Z = 4 combined standard errors:
 each learned render's own (``stats["standard_error"]``) and that of 64 ``mi.render(path)``
-replicates (conftest's ``mitsuba_path``; false-alarm rate about 1e-4 per comparison),
+replicates run by Mitsuba (conftest's ``mitsuba_path``; false-alarm rate about 1e-4 per comparison),
 and every test that looks for the absence of a bias asserts the bias it resolves. Each test's
 docstring names the deliberate bug it was seen to catch.
 """
@@ -17,14 +17,15 @@ import mitsuba as mi
 import numpy as np
 import pytest
 
-from conftest import CORNELL, load_cornell, z_score
+from conftest import CORNELL, load_cornell
 from localbalance.method import integrator as integ
-from localbalance.learning import learners
+from localbalance.learning import learners, newton
 from localbalance import defaults
 from localbalance.learning import sums as learning_sums
 from localbalance import vocabulary
 from localbalance.learning import pooling
 from localbalance.method import run as render
+from reference import z_score
 
 Z = 4.0
 
@@ -71,7 +72,7 @@ def test_every_learner_matches_path(scenes, mitsuba_path, name, strategies, mode
                                   learn_spp=LEARN_SPP, spp=SPP, max_depth=6, seed=11, learner=name)
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["learner"] == name and result.stats["objective"] == "variance"
-    assert_unbiased(result, mitsuba_path[scene_name], config.initial_weights)
+    assert_unbiased(result, mitsuba_path[scene_name, 6], config.initial_weights)
 
 
 @pytest.mark.parametrize("scene_name,strategies", [("cornell", 2), ("envmap", 3)])
@@ -88,7 +89,7 @@ def test_every_learner_matches_path_with_the_efficiency_objective(scenes, mitsub
                                   objective="efficiency")
     result = render.run(scenes[scene_name], config, progress=False)
     assert result.stats["objective"] == "efficiency"
-    assert_unbiased(result, mitsuba_path[scene_name], config.initial_weights)
+    assert_unbiased(result, mitsuba_path[scene_name, 6], config.initial_weights)
 
 
 # ------------------------------------------------------------ 2. the grid on known functions
@@ -430,3 +431,21 @@ def test_unknown_learner_or_objective_is_refused(field, tmp_path):
     assert proc.returncode == 2 and len(lines) == 1, proc.stderr
     assert f"--{field}" in lines[0] and "nope" in lines[0] and "Traceback" not in proc.stderr
     assert not out.exists() and os.listdir(tmp_path) == []
+
+
+def test_an_unknown_estimate_is_refused_not_run_as_another():
+    """A learner's estimate must be one of ESTIMATES, each with its own step: an unknown one
+    is a ValueError naming the allowed ones when the learner is declared, and every learner
+    takes the step of its own estimate (the Newton step of newton.newton_step for newton).
+
+    Caught: the old dispatch, which ran Adam for any estimate it did not know (a learner
+    declared with the misspelt estimate "Newton" learned by Adam, and nothing failed)."""
+    with pytest.raises(ValueError, match="newton, grid, adam.*'Newton'"):
+        learners.Spec("Newton")
+    assert {spec.estimate for spec in learners.LEARNERS.values()} == set(learners.ESTIMATES)
+    M = 64
+    weights = np.full((3, 2), 0.5)
+    sums = {"F2r": np.array([8.0, -8.0, 0.0]), "F2rr": np.full(3, 16.0), "F2": np.full(3, float(M)),
+            "Y": np.zeros(3)}
+    np.testing.assert_allclose(learners.Learner("newton", 2, (3, 1)).step(weights, sums, M),
+                               newton.newton_step(weights, sums, M), rtol=1e-6)

@@ -6,6 +6,7 @@ import json
 import os
 import re
 import select
+import string
 import struct
 import subprocess
 import sys
@@ -60,36 +61,121 @@ def python(code_or_args, env_drop=("DRJIT_LIBLLVM_PATH",)):
 # --- import localbalance --------------------------------------------------------------------------
 
 NOTEBOOK = """
-import json, os
+import json, os, sys
 import localbalance
+loaded = sorted({"mitsuba", "drjit"} & set(sys.modules))
 import mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
 scene = mi.cornell_box()
 scene["sensor"]["film"].update(width=8, height=6)
 integrator = mi.load_dict({"type": "localbalance"})
 image = mi.render(mi.load_dict(scene), integrator=integrator, spp=4)
-print(json.dumps({"llvm": os.environ.get("DRJIT_LIBLLVM_PATH"), "integrator": type(integrator).__name__,
+print(json.dumps({"loaded": loaded, "llvm": os.environ.get("DRJIT_LIBLLVM_PATH"),
+                  "integrator": type(integrator).__name__,
                   "shape": list(image.shape), "mean": float(mi.Float(image.array).numpy().mean())}))
 """
 
 
-def test_import_sets_up_the_cpu_backend_and_registers_the_integrator():
-    # Without DRJIT_LIBLLVM_PATH, Debian 12's libLLVM 15 aborts drjit on the first kernel.
+def test_import_loads_neither_mitsuba_nor_drjit_then_a_variant_renders_with_the_integrator():
+    """``import localbalance`` loads neither Mitsuba nor Dr.Jit (the DAG build and the plot
+    jobs stay light) but sets up the CPU backend, and once a JIT variant is set the
+    integrator is registered and renders. Without DRJIT_LIBLLVM_PATH, Debian 12's libLLVM 15
+    aborts drjit on the first kernel.
+
+    Caught: ``from .method import integrator`` in the package's __init__ (mitsuba and drjit
+    loaded by the import)."""
     proc = python(NOTEBOOK)
     assert proc.returncode == 0, proc.stderr[-2000:]
     out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert out["loaded"] == [], f"import localbalance loaded {out['loaded']}"
     assert out["llvm"] and os.path.isfile(out["llvm"])
     assert out["integrator"] == "LocalBalanceIntegrator" and out["shape"] == [6, 8, 3]
     assert np.isfinite(out["mean"]) and out["mean"] > 0.01
 
 
-def test_import_after_drjit_warns_with_the_fix():
-    proc = python("import drjit\nimport localbalance\nimport mitsuba as mi\nmi.set_variant('llvm_ad_rgb')\n"
-                  "print(mi.load_dict({'type': 'localbalance'}))")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert "RuntimeWarning" in proc.stderr and "Traceback" not in proc.stderr
-    assert "import localbalance before drjit" in proc.stderr and "DRJIT_LIBLLVM_PATH=/" in proc.stderr
-    assert proc.stdout.startswith("LocalBalanceIntegrator")
+def test_import_after_drjit_is_an_error_naming_the_fix():
+    """drjit imported before localbalance could point it at a usable libLLVM: the import
+    raises BackendError, whose message names the fix (the import order, or the variable).
+
+    Caught: the former RuntimeWarning, after which the integrator rendered on whatever
+    libLLVM drjit had found (Debian 12's 15 aborts on the first kernel)."""
+    proc = python("import drjit\nimport localbalance\nprint('imported')")
+    assert proc.returncode == 1 and "imported" not in proc.stdout, proc.stdout + proc.stderr[-2000:]
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("localbalance.backend.BackendError: "), proc.stderr[-2000:]
+    assert "import localbalance before drjit" in last and "DRJIT_LIBLLVM_PATH=/" in last
+
+
+REBIND = string.Template("""
+import inspect, json, sys
+import localbalance
+from localbalance import backend
+import mitsuba as mi
+from localbalance.method import run
+# llvm_ad_mono stands for a second JIT variant: the integrator's classes can be defined under
+# it (the rebinding), though they render RGB only.
+backend.JIT_VARIANTS = backend.JIT_VARIANTS + ("llvm_ad_mono",)
+out = []
+for variant in $variants:
+    mi.set_variant(variant)
+    classes = [cls for name in localbalance.MITSUBA_MODULES
+               for cls in vars(sys.modules["localbalance." + name]).values()
+               if inspect.isclass(cls) and cls.__module__ == "localbalance." + name]
+    made = run.make_integrator(run.Configuration())
+    loaded = mi.load_dict({"type": "localbalance"})
+    step = {"variant": variant, "classes": len(classes),
+            "derive": all(issubclass(cls, mi.Integrator) for cls in classes),
+            "made": isinstance(made, mi.Integrator) and type(made) in classes,
+            "loaded": type(loaded) in classes}
+    if variant.endswith("_rgb"):
+        scene = mi.load_dict({"type": "scene", "ball": {"type": "sphere", "center": [0, 0, 3]},
+                              "sky": {"type": "constant"}, "sensor": {"type": "perspective",
+                              "film": {"type": "hdrfilm", "width": $size, "height": $size}}})
+        stats = run.run(scene, run.Configuration(spp=$spp, seed=len(out)), progress=False).stats
+        step |= {"mean": stats["mean_luminance"], "se": stats["standard_error"]}
+    out.append(step)
+print(json.dumps(out))
+""")
+
+
+def rebind(variants, size=4, spp=4) -> list[dict]:
+    """Run REBIND over ``variants`` in a fresh interpreter: what each switch left."""
+    proc = python(REBIND.substitute(variants=repr(tuple(variants)), size=size, spp=spp), env_drop=())
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    steps = json.loads(proc.stdout.strip().splitlines()[-1])
+    for step in steps:
+        assert step["classes"] >= 1 and step["derive"] and step["made"] and step["loaded"], step
+    return steps
+
+
+def test_a_variant_switch_rebinds_every_class_deriving_from_a_mitsuba_type():
+    """After each switch (llvm_ad_rgb, a second JIT variant, back), every class of
+    localbalance.MITSUBA_MODULES derives from the new variant's mi.Integrator, and
+    run.make_integrator and mi.load_dict build the current class; back on llvm_ad_rgb it
+    renders. (No second RGB JIT variant runs here without a GPU: llvm_ad_mono stands for one;
+    test_cuda_variant_renders_after_a_switch switches to cuda_ad_rgb where one is usable.)
+
+    Caught: the variant callback without its reload (the classes of the first variant kept:
+    "derive" false under llvm_ad_mono), and run.py holding the class it imported
+    (``from .integrator import LocalBalanceIntegrator``: "made" false)."""
+    steps = rebind(("llvm_ad_rgb", "llvm_ad_mono", "llvm_ad_rgb"))
+    assert steps[-1]["mean"] > 0.1
+
+
+def _cuda_usable() -> bool:
+    import drjit as dr
+
+    return dr.has_backend(dr.JitBackend.CUDA)
+
+
+@pytest.mark.skipif(not _cuda_usable(), reason="no usable CUDA device: cuda_ad_rgb cannot run here")
+def test_cuda_variant_renders_after_a_switch():
+    """llvm_ad_rgb → cuda_ad_rgb → llvm_ad_rgb: the classes are rebound at each switch, and
+    the two backends render the same image mean (within 4 combined standard errors)."""
+    steps = rebind(("llvm_ad_rgb", "cuda_ad_rgb", "llvm_ad_rgb"), size=16, spp=1024)
+    for other in steps[1:]:
+        z = (other["mean"] - steps[0]["mean"]) / np.hypot(steps[0]["se"], other["se"])
+        assert abs(z) < 4, f"{other['variant']} {other['mean']:.5f} vs llvm_ad_rgb {steps[0]['mean']:.5f} (z = {z:.2f})"
 
 
 # --- scene loading ----------------------------------------------------------------------------------

@@ -1,8 +1,10 @@
 """Table 1 of the supplemental (src/localbalance/data/materials.yaml, package data); bsdf_dict maps it to Mitsuba."""
 
+import numpy as np
 import pytest
 
 from localbalance.files.materials import MATERIAL_IDS, bsdf_dict, load_materials
+from localbalance.files.matid import TABLE_COLOURS, colour_id_map
 
 AL = ((1.5580, 1.0152, 0.63324), (7.7124, 6.6273, 5.4544))
 # Table 1, typed from the supplemental (the test's independent copy of the numbers).
@@ -54,3 +56,17 @@ def test_malformed_table_is_rejected(tmp_path):
     bad.write_text('materials:\n  - {id: "1", type: lambert, albedo: [1, 1, 1]}\n')
     with pytest.raises(ValueError, match="differ from Table 1"):
         load_materials(bad)
+
+
+def test_any_number_of_materials_has_distinct_colours():
+    """The id image's colours: Table 1's chosen ones, then generated ones for further ids
+    (a 14th material and beyond), all distinct, the background black.
+
+    Caught: the former 13-row table (a 14th material's id raised IndexError)."""
+    ids = np.arange(-1, 40).reshape(1, -1)
+    image = colour_id_map(ids)
+    assert image.shape == (1, 41, 3) and np.all(image[0, 0] == 0)
+    np.testing.assert_array_equal(image[0, 1:1 + len(MATERIAL_IDS)], TABLE_COLOURS)
+    colours = image[0, 1:]
+    distance = np.linalg.norm(colours[:, None] - colours[None, :], axis=-1) + np.eye(len(colours))
+    assert distance.min() > 0.02 and np.all((colours >= 0) & (colours <= 1))

@@ -16,6 +16,7 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from packaging.requirements import Requirement
 from packaging.specifiers import SpecifierSet
@@ -122,13 +123,42 @@ print(json.dumps({"file": localbalance.__file__, "materials": list(load_material
 """
 
 
+def registry_unreachable(env=None) -> str | None:
+    """Why pip cannot install the core dependencies from its package index here, or None
+    where it can: pip itself (its configured index, proxies and certificates) is asked for
+    mitsuba's versions, once, without retries."""
+    proc = subprocess.run([sys.executable, "-m", "pip", "index", "versions", "mitsuba", "--retries", "0",
+                           "--timeout", "15", "--disable-pip-version-check"],
+                          capture_output=True, text=True, timeout=120, env=env)
+    if proc.returncode == 0 and "3.9.1" in proc.stdout:
+        return None
+    lines = [line for line in (proc.stderr + proc.stdout).splitlines() if line.strip()]
+    return lines[-1].strip() if lines else f"pip index exited with status {proc.returncode}"
+
+
+def test_an_unreachable_registry_is_detected():
+    """An index that does not answer (a closed local port) gives a reason, so that the wheel
+    test skips rather than fails there.
+
+    Caught: a detection that guessed (a registry taken to be there without asking pip)."""
+    env = {**os.environ, "PIP_INDEX_URL": "http://127.0.0.1:9/simple", "PIP_EXTRA_INDEX_URL": ""}
+    assert registry_unreachable(env)
+
+
 def run(args, **kwargs):
     proc = subprocess.run(args, capture_output=True, text=True, timeout=600, **kwargs)
     assert proc.returncode == 0, f"{' '.join(map(str, args))}:\n{proc.stdout[-2000:]}\n{proc.stderr[-3000:]}"
     return proc
 
 
+@pytest.mark.slow
 def test_the_installed_wheel_renders_and_has_table_1(tmp_path):
+    """A fresh venv installs the built wheel and its core dependencies from the package
+    registry (skipped, with pip's reason, where none answers), renders through the library
+    and the command line, and has Table 1."""
+    reason = registry_unreachable()
+    if reason:
+        pytest.skip(f"no package registry reachable: {reason}")
     # Build from a copy: pip builds in the tree, which would leave build/ in the checkout.
     source = tmp_path / "source"
     shutil.copytree(PACKAGE, source / "src" / "localbalance", ignore=shutil.ignore_patterns("__pycache__"))

@@ -10,7 +10,7 @@ from localbalance.measure.analysis import (Render, efficiency_map, mean_weights,
                                    relative_efficiency, z_score, z_threshold)
 from localbalance.files.outputs import Result, write
 from localbalance.vocabulary import Stat
-from localbalance.measure.metrics import LUMINANCE
+from localbalance.measure.metrics import luminance_weights
 from localbalance.pipeline.tables import MEASURE_COLUMNS, material_rows, read_table, write_table
 
 
@@ -25,7 +25,7 @@ def make_render(path, luminance, variance, spp, time_s, learning="none"):
              Stat.EFFICIENCY_IMAGE: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
              Stat.LEARNING: learning, Stat.M: 0, Stat.K: 0, Stat.STRATEGIES: ["light", "brdf"],
              Stat.ALPHA0: 0.5, Stat.SEED: 1}
-    rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()
+    rgb = np.repeat(lum[..., None], 3, axis=-1) / luminance_weights().sum()
     write([Result(rgb, var, var, np.zeros((4, 4, 0)), np.zeros((0, 4, 4, 0)), (), stats)], [str(path)])
     return Render(path)
 

@@ -1,5 +1,10 @@
-"""The four test scenes: loading, Table 1 materials, renders, the sky's sampling density,
-byte-reproducible generation and the validation errors."""
+"""The scenes: every configured one (config/config.yaml) loads, validates, has Table 1
+materials and a consistent material-id image, and renders; the generated ones (those
+scenes/generate.py builds) are reproduced byte for byte, show every Table 1 material
+between them, and keep the properties their figures rely on; the validation errors.
+
+Nothing here names a configured scene: a scene folder plus a config entry is tested as it
+is (tests/test_extending.py)."""
 
 import shutil
 import subprocess
@@ -14,9 +19,10 @@ import pytest
 import yaml
 
 from localbalance.files.exr import read_rgb
-from localbalance.files.materials import EMITTER_ID, MATERIAL_IDS, load_materials
+from localbalance.files.materials import EMITTER_ID, MATERIAL_IDS, PREFIX, load_materials
 from localbalance.files.matid import SceneError, material_id_map, shape_index_map, validate_scene
-from localbalance.measure.metrics import LUMINANCE
+from localbalance.files.scenes import load_scene
+from localbalance.measure.metrics import luminance
 
 ROOT = Path(__file__).parents[1]
 SCENES_DIR = ROOT / "scenes"
@@ -32,24 +38,29 @@ def render(scene, max_depth: int, spp: int = 16) -> np.ndarray:
     return np.asarray(mi.render(scene, integrator=integrator, spp=spp, seed=7))
 
 
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory) -> Path:
+    """A fresh run of scenes/generate.py (every scene it builds) in a temporary folder."""
+    out = tmp_path_factory.mktemp("generated")
+    subprocess.run([sys.executable, str(SCENES_DIR / "generate.py"), "--out", str(out)], check=True)
+    return out
+
+
 @pytest.fixture(scope="module", params=NAMES)
 def small(request):
-    """(name, scene at 32 x 24 pixels)."""
-    return request.param, mi.load_file(str(scene_file(request.param)), resx=32, resy=24, spp=4)
+    """(name, scene at 32 x 24 pixels), loaded as the renders load it (any scene file)."""
+    return request.param, load_scene(str(scene_file(request.param)), (32, 24))
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_scene_validates_with_defaults(name):
+def test_scene_validates(name):
     scene = validate_scene(scene_file(name))
     assert len(scene.sensors()) == 1 and len(scene.emitters()) >= 1
-    assert tuple(scene.sensors()[0].film().size()) == (256, 256)
 
 
-def test_overrides_and_contents(small):
-    name, scene = small
-    sensor = scene.sensors()[0]
-    assert tuple(sensor.film().size()) == (32, 24) and sensor.sampler().sample_count() == 4
-    assert len(scene.emitters()) >= (2 if name == "bathroom" else 1)
+def test_resolution_override(small):
+    _, scene = small
+    assert tuple(scene.sensors()[0].film().size()) == (32, 24)
 
 
 def test_every_bsdf_is_its_table_entry(small):
@@ -72,19 +83,55 @@ def test_every_bsdf_is_its_table_entry(small):
             np.testing.assert_allclose(np.ravel(params["k.value"]), entry["k"], rtol=1e-6)
 
 
-EXPECTED_IDS = {  # materials that must be visible in each scene's material-id image
-    "cornell-box": {"1", "2", "3", "4.a", "5"}, "cornell-indirect": {"1", "2", "3", "4.a", "5"},
-    "statue": {"6", "7", "8"}, "bathroom": {"1", "4.b", "4.c", "5", "6", "9", "10", "11"},
-}
+def xml_materials(path: Path) -> dict[str, str]:
+    """{shape id: Table 1 id, or EMITTER_ID} of the shapes of a scene file that have an id,
+    read from the XML itself (a <ref> to a BSDF or an inline <bsdf>)."""
+    out = {}
+    for shape in ET.parse(path).getroot().iter("shape"):
+        bsdf = shape.find("ref") if shape.find("ref") is not None else shape.find("bsdf")
+        if shape.get("id") and bsdf is not None and bsdf.get("id"):
+            ident = bsdf.get("id")
+            out[shape.get("id")] = ident if ident == EMITTER_ID else ident.removeprefix(PREFIX)
+    return out
 
 
-def test_material_id_map(small):
-    name, scene = small
-    ids = material_id_map(scene)
-    assert ids.shape == (24, 32) and ids.min() >= -1 and ids.max() < len(MATERIAL_IDS)
-    assert {MATERIAL_IDS[i] for i in np.unique(ids) if i >= 0} >= EXPECTED_IDS[name]
-    if name.startswith("cornell"):  # red wall on the left, green on the right: not mirrored
-        assert MATERIAL_IDS[ids[12, 2]] == "2" and MATERIAL_IDS[ids[12, -3]] == "3"
+@pytest.mark.parametrize("name", NAMES)
+def test_material_id_map_follows_the_scene_file(name):
+    """Every pixel's material id is that of the shape seen there as the scene file assigns it
+    (the XML read apart from Mitsuba), and the image shows at least one material.
+
+    Caught: material_id_map indexing MATERIAL_IDS off by one (every pixel one id over)."""
+    path = scene_file(name)
+    scene = validate_scene(path)           # optimize=False: every shape keeps its id
+    ids, shapes = material_id_map(scene), shape_index_map(scene)
+    assert ids.shape == shapes.shape and ids.min() >= -1 and ids.max() < len(MATERIAL_IDS)
+    assigned = xml_materials(path)
+    names = [s.id() for s in scene.shapes()]
+    checked = 0
+    for index in np.unique(shapes[shapes >= 0]):
+        material = assigned.get(names[index])
+        if material is None:
+            continue
+        expected = -1 if material == EMITTER_ID else MATERIAL_IDS.index(material)
+        assert np.all(ids[shapes == index] == expected), f"{name}: shape {names[index]!r}"
+        checked += 1
+    assert checked >= 1 and (ids >= 0).any(), f"{name}: no material seen"
+
+
+def test_generated_scenes_show_every_table_1_material(generated):
+    """Between them, the generated scenes show each of Table 1's materials (Fig. 1's point)."""
+    seen = set()
+    for folder in sorted(p for p in generated.iterdir() if p.is_dir()):
+        ids = material_id_map(load_scene(str(scene_file(folder.name)), (64, 48)))
+        seen |= {MATERIAL_IDS[i] for i in np.unique(ids) if i >= 0}
+    assert seen == set(MATERIAL_IDS), f"not seen: {sorted(set(MATERIAL_IDS) - seen)}"
+
+
+@pytest.mark.parametrize("name", ["cornell-box", "cornell-indirect"])
+def test_cornell_walls_are_not_mirrored(name):
+    """The red wall on the left, the green one on the right, as in the supplemental."""
+    ids = material_id_map(load_scene(str(scene_file(name)), (32, 24)))
+    assert MATERIAL_IDS[ids[12, 2]] == "2" and MATERIAL_IDS[ids[12, -3]] == "3"
 
 
 def test_renders_are_finite_and_lit(small):
@@ -92,7 +139,7 @@ def test_renders_are_finite_and_lit(small):
     for depth in (2, -1):
         image = render(scene, depth)
         assert image.shape == (24, 32, 3) and np.all(np.isfinite(image))
-        assert (image @ LUMINANCE).mean() > 1e-3
+        assert luminance(image).mean() > 1e-3
 
 
 def test_indirect_cornell_floor_has_no_direct_light():
@@ -101,18 +148,18 @@ def test_indirect_cornell_floor_has_no_direct_light():
     names = [s.id() for s in scene.shapes()]
     floor = shape_index_map(scene) == names.index("floor")
     assert floor.sum() > 50
-    direct, full = (render(scene, depth, spp=64) @ LUMINANCE for depth in (2, -1))
+    direct, full = (luminance(render(scene, depth, spp=64)) for depth in (2, -1))
     assert full[floor].mean() > 0.01
     assert direct[floor].mean() < 1e-4 * full[floor].mean()
     lit = mi.load_file(str(scene_file("cornell-box")), resx=32, resy=32)  # the light faces down
-    assert (render(lit, 2, spp=64) @ LUMINANCE)[floor].mean() > 0.3 * full[floor].mean()
+    assert luminance(render(lit, 2, spp=64))[floor].mean() > 0.3 * full[floor].mean()
 
 
 def test_statue_assets():
     scene = mi.load_file(str(scene_file("statue")), resx=8, resy=8)
     statue = next(s for s in scene.shapes() if s.id() == "statue")
     assert statue.face_count() >= 100_000 and statue.has_vertex_normals()
-    sky = read_rgb(SCENES_DIR / "statue" / "sky.exr") @ LUMINANCE
+    sky = luminance(read_rgb(SCENES_DIR / "statue" / "sky.exr"))
     assert sky.shape[0] >= 512 and sky.shape[1] >= 1024 and sky.shape[1] == 2 * sky.shape[0]
     assert sky.min() > 0 and sky.max() / sky.min() >= 1e4
     assert np.mean(sky > 100) < 1e-3  # the bright sources are small
@@ -141,15 +188,18 @@ def test_envmap_density_integrates_to_one():
     assert np.mean(np.asarray(ds.pdf) > 100) > 0.5
 
 
-def test_generators_reproduce_committed_assets(tmp_path):
-    subprocess.run([sys.executable, str(SCENES_DIR / "generate.py"), "--out", str(tmp_path)], check=True)
-    made = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
-    assert {p.parts[0] for p in made} == set(NAMES)
-    committed = sorted(p.relative_to(SCENES_DIR) for p in SCENES_DIR.glob("*/*")
-                       if p.suffix not in (".md", ".png"))
-    assert made == committed
-    for rel in made:
-        assert (tmp_path / rel).read_bytes() == (SCENES_DIR / rel).read_bytes(), rel
+def test_generators_reproduce_committed_assets(generated):
+    """Each scene the generator builds is its committed folder, byte for byte (READMEs and
+    previews apart); scene folders it does not build (added by hand) are not its concern."""
+    folders = sorted(p.name for p in generated.iterdir() if p.is_dir())
+    assert folders, "the generator builds no scene"
+    for name in folders:
+        made = sorted(p.relative_to(generated / name) for p in (generated / name).rglob("*") if p.is_file())
+        committed = sorted(p.relative_to(SCENES_DIR / name) for p in (SCENES_DIR / name).rglob("*")
+                           if p.is_file() and p.suffix not in (".md", ".png"))
+        assert made == committed, name
+        for rel in made:
+            assert (generated / name / rel).read_bytes() == (SCENES_DIR / name / rel).read_bytes(), f"{name}/{rel}"
 
 
 def test_missing_asset_names_file_and_shape(tmp_path):

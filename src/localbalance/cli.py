@@ -15,7 +15,7 @@ from . import defaults
 from .defaults import W_MIN
 from .files.scenes import SceneLoadError, load_scene, parse_resolution
 from .learning.learners import LEARNERS
-from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, reference_weights
+from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, VARIANTS, reference_weights
 
 EXIT_USAGE = 2
 
@@ -91,11 +91,13 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", help="Mitsuba scene file (XML)")
     p.add_argument("--out", required=True, help="output folder (created; files appear whole or not at all)")
     p.add_argument("--resolution", type=resolution, help="R or WxH: overrides the film size ($resx, $resy)")
-    p.add_argument("--max-depth", type=int, default=6,
-                   help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite (default 6)")
-    p.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default 0)")
-    p.add_argument("--variant", default="auto", choices=backend.VARIANTS,
-                   help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb")
+    p.add_argument("--max-depth", type=int, default=defaults.MAX_DEPTH,
+                   help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite "
+                        "(default %(default)s)")
+    p.add_argument("--seed", type=non_negative_int, default=defaults.SEED, help="random seed (default %(default)s)")
+    p.add_argument("--variant", default=VARIANTS[0], choices=VARIANTS,
+                   help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb "
+                        "(default %(default)s)")
     p.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
 
 
@@ -108,22 +110,24 @@ def build_parser() -> argparse.ArgumentParser:
                                    "image.exr, variance.exr, weights.exr, weights_history.npz, stats.json. "
                                    + VARIANCES)
     _common(r)
-    r.add_argument("--strategies", type=int, choices=(2, 3), default=2,
-                   help="2: light + BRDF; 3: light + BRDF + uniform hemisphere (default 2)")
-    r.add_argument("--learning", choices=("none", "direct", "global"), default="none",
+    r.add_argument("--strategies", type=int, choices=tuple(STRATEGIES), default=defaults.STRATEGY_COUNT,
+                   help="2: light + BRDF; 3: light + BRDF + uniform hemisphere (default %(default)s)")
+    r.add_argument("--learning", choices=MODES, default=MODES[0],
                    help="none: fixed weights; direct: learn on direct lighting (Lu et al., Sbert et al.); "
-                        "global: learn on the full integrand (the paper's method)")
-    r.add_argument("--iterations", type=iteration_list, default=(0,),
+                        "global: learn on the full integrand (the paper's method) (default %(default)s)")
+    r.add_argument("--iterations", type=iteration_list, default="0",   # a string: argparse parses it
                    help="K, learning iterations; a list K1,K2,... renders each from one learning run, "
-                        "into --out with {K} replaced by K")
-    r.add_argument("--learn-spp", type=non_negative_int, default=0, help="M, learning samples per pixel per iteration")
+                        "into --out with {K} replaced by K (default %(default)s)")
+    r.add_argument("--learn-spp", type=non_negative_int, default=0,
+                   help="M, learning samples per pixel per iteration (default %(default)s)")
     start = r.add_mutually_exclusive_group()
     start.add_argument("--alpha0", type=float, help=f"starting BRDF weight, two strategies, in [{W_MIN:g}, "
                                                     f"{1 - W_MIN:g}] (default {reference_weights(2)[1]:g})")
     start.add_argument("--weights0", type=weight_list,
                        help=f"starting weights light,brdf[,uniform], each >= {W_MIN:g}, summing to 1 (default: equal)")
-    r.add_argument("--spp", type=positive_int, default=64,
-                   help="N, total samples per pixel, learning included; even (pairs share a camera ray)")
+    r.add_argument("--spp", type=positive_int, default=defaults.SPP,
+                   help=f"N, total samples per pixel, learning included; even and >= {defaults.MIN_SPP} (pairs "
+                        "share a camera ray) (default %(default)s)")
     r.add_argument("--pixel-centres", action="store_true",
                    help="trace every camera sample through its pixel's centre (and the lens centre): an "
                         "aliased image whose variance is eq. 2's at one primary hit per pixel")
@@ -141,7 +145,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Render with Mitsuba's own path integrator; write image.exr, variance.exr, "
                                    "stats.json. " + VARIANCES)
     _common(g)
-    g.add_argument("--spp", type=positive_int, default=1024, help="samples per pixel (default 1024)")
+    g.add_argument("--spp", type=positive_int, default=defaults.GROUNDTRUTH_SPP,
+                   help=f"samples per pixel, even and >= {defaults.MIN_SPP} (default %(default)s)")
     return parser
 
 
@@ -172,7 +177,14 @@ def _out_dirs(args) -> list[str]:
     if len(ks) > 1 and "{K}" not in args.out:
         raise UsageError(f"--out: with several --iterations ({','.join(map(str, ks))}) it must contain {{K}}, "
                          f"got {args.out!r}")
-    return [args.out.replace("{K}", str(k)) for k in ks]
+    dirs = [args.out.replace("{K}", str(k)) for k in ks]
+    from .files.outputs import check_targets
+
+    try:
+        check_targets(dirs)
+    except ValueError as e:
+        raise UsageError(f"--out: {e}") from None
+    return dirs
 
 
 def _main(argv) -> None:

@@ -6,6 +6,10 @@ Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
 from __future__ import annotations
 
 MAX_DEPTH = 6            # Mitsuba's meaning: 1 emitters seen directly, 2 direct lighting, -1 infinite
+STRATEGY_COUNT = 2       # strategies at the primary hit: light and BRDF (vocabulary.STRATEGIES)
+SPP = 64                 # a render's total samples per pixel N, learning included
+GROUNDTRUTH_SPP = 1024   # a ground truth's samples per pixel
+SEED = 0
 RR_DEPTH = 5             # depth from which Russian roulette may end paths
 MAX_WAVEFRONT = 1 << 21  # most samples in one pass, so that memory does not grow with spp
 PAIR = 2                 # primary-hit samples per camera ray (eq. 2's V from their spread)

@@ -21,6 +21,10 @@ $defs:
   figure:
     type: string
     pattern: "^fig[0-9]{2}$"
+  learner:
+    description: a learner of `localbalance render --learner` (localbalance.learning.learners.LEARNERS)
+    type: string
+    enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam]
   budget:
     type: object
     additionalProperties: false
@@ -40,7 +44,7 @@ $defs:
         description: Mitsuba's max_depth of the global-illumination renders (2 = direct lighting)
         type: integer
         minimum: 3
-        default: 8
+        default: 6
       groundtruth_spp:
         description: samples per pixel of the ground truth, Mitsuba's path integrator (even, >= 4)
         $ref: "#/$defs/even"
@@ -154,13 +158,13 @@ properties:
       learners:
         description: the learners it compares, newton among them
         type: array
-        items: {type: string}
+        items: {$ref: "#/$defs/learner"}
         minItems: 1
         uniqueItems: true
         contains: {const: newton}
       objective_learner:
         description: the learner whose two objectives (variance, efficiency) its second panel compares, timed
-        type: string
+        $ref: "#/$defs/learner"
   variant:
     description: Mitsuba variant of every render job
     type: string

@@ -20,13 +20,24 @@ import numpy as np
 
 from .materials import EMITTER_ID, MATERIAL_IDS, PREFIX
 
-#: One sRGB colour per Table 1 id (in MATERIAL_IDS order), for colouring id maps.
-ID_COLOURS = np.array([
+#: One sRGB colour per Table 1 id (in MATERIAL_IDS order), for colouring id maps; further
+#: ids take the hues of id_colours.
+TABLE_COLOURS = np.array([
     [0.85, 0.85, 0.85], [0.80, 0.15, 0.12], [0.20, 0.65, 0.20], [0.55, 0.60, 0.70],
     [0.85, 0.95, 1.00], [0.35, 0.40, 0.55], [0.85, 0.45, 0.25], [0.55, 0.50, 0.45],
     [1.00, 0.80, 0.10], [0.45, 0.30, 0.55], [0.40, 0.45, 0.90], [0.10, 0.55, 0.55],
     [0.75, 0.35, 0.60]])
 BACKGROUND = np.zeros(3)
+GOLDEN = (np.sqrt(5) - 1) / 2   # hue step of the further ids: each new hue far from the last ones
+
+
+def id_colours(count: int) -> np.ndarray:
+    """(count, 3) sRGB colours of ids 0 … count − 1: TABLE_COLOURS, then hues stepped by
+    the golden ratio (saturation 0.6, value 0.85), so that any number of materials has one."""
+    hue = (np.arange(max(count - len(TABLE_COLOURS), 0)) * GOLDEN) % 1.0
+    k = (np.array([5.0, 3.0, 1.0]) + 6.0 * hue[:, None]) % 6.0          # HSV to RGB, per channel
+    further = 0.85 * (1.0 - 0.6 * np.clip(np.minimum(k, 4.0 - k), 0.0, 1.0))
+    return np.vstack([TABLE_COLOURS[:count], further])
 
 
 class SceneError(ValueError):
@@ -76,8 +87,9 @@ def material_id_map(scene) -> np.ndarray:
 
 
 def colour_id_map(ids: np.ndarray) -> np.ndarray:
-    """(H, W, 3) sRGB image of an id map, coloured by ID_COLOURS (background black)."""
-    return np.vstack([ID_COLOURS, BACKGROUND])[ids]
+    """(H, W, 3) sRGB image of an id map (-1: background, black), coloured by id_colours."""
+    ids = np.asarray(ids)
+    return np.vstack([id_colours(max(len(MATERIAL_IDS), int(ids.max(initial=-1)) + 1)), BACKGROUND])[ids]
 
 
 def _asset_files(root: ET.Element):

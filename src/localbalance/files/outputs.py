@@ -6,7 +6,7 @@ A folder of `localbalance render` or `groundtruth` holds:
 - ``variance.exr``: per-pixel per-sample variances of the luminance, channel ``Y`` for
   eq. 2's (at a fixed primary hit, what the weights change) and ``image`` for the
   jittered image's (metrics.py says how both are measured);
-- ``weights.exr``: the final weights, one channel per strategy (learning.STRATEGIES);
+- ``weights.exr``: the final weights, one channel per strategy (vocabulary.STRATEGIES);
 - ``weights_history.npz``: ``weights`` (K+1, H, W, S), before and after every iteration;
 - ``stats.json``: V, T, ε and the rest of ``method.run``'s measurements; written last.
 
@@ -15,6 +15,7 @@ Folders appear whole or not at all.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -26,13 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..vocabulary import STRATEGIES
+from ..vocabulary import STRATEGIES, Stat
 from .exr import read_exr, read_rgb, write_exr, write_rgb
 
-IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",
-                                           "weights_history.npz", "stats.json")
+FILES = IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",
+                                                   "weights_history.npz", "stats.json")
 V_EQ2, V_IMAGE = "Y", "image"          # the channels of variance.exr
-STRATEGY_CHANNELS = STRATEGIES[3]      # weights.exr's channels, a prefix of these
 
 
 @dataclass
@@ -48,27 +48,83 @@ class Result:
     stats: dict = field(default_factory=dict)
 
 
+def check_targets(out_dirs: Sequence[str]) -> None:
+    """ValueError naming the first folder that ``write`` may not fill: one named twice, or
+    one that exists and holds anything but a render's files (an earlier render is replaced)."""
+    seen = set()
+    for out_dir in out_dirs:
+        target = os.path.abspath(out_dir)
+        if target in seen:
+            raise ValueError(f"{out_dir!r} is named twice; allowed: one folder per render")
+        seen.add(target)
+        if not os.path.lexists(target):
+            continue
+        if os.path.islink(target) or not os.path.isdir(target):
+            raise ValueError(f"{out_dir!r} exists and is not a folder; allowed: a new folder, an empty "
+                             "one or an earlier render's")
+        other = sorted(set(os.listdir(target)) - set(FILES))
+        if other:
+            raise ValueError(f"{out_dir!r} holds files other than a render's ({', '.join(other[:3])}"
+                             f"{', ...' if len(other) > 3 else ''}); allowed: a new folder, an empty one "
+                             "or an earlier render's")
+
+
 def write(results: Sequence[Result], out_dirs: Sequence[str], extra_stats: dict | None = None) -> None:
     """Write each result into its folder; all folders appear, or none does.
 
-    Every folder is written in a temporary sibling first; stats.json comes last.
+    Every folder is written whole in a temporary sibling (stats.json last), then each is
+    renamed into place, an earlier render there moved aside first. If anything fails, the
+    folders placed are removed, the earlier renders put back, and the parent folders this
+    call created removed: the disk is as before. (A process killed between two renames
+    can still leave some of the folders.)
     """
-    temps = []
+    check_targets(out_dirs)
+    staged, placed, created = [], [], []   # (temporary, target); [target, aside, renamed]; new parents
     try:
         for result, out_dir in zip(results, out_dirs, strict=True):
-            parent = os.path.dirname(os.path.abspath(out_dir))
-            os.makedirs(parent, exist_ok=True)
-            tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out_dir))}.partial-",
-                                   dir=parent)
-            temps.append(tmp)
-            _write_folder(result, tmp, extra_stats)
-        for tmp, out_dir in zip(temps, out_dirs):
-            os.makedirs(out_dir, exist_ok=True)
-            for name in sorted(os.listdir(tmp), key=lambda n: n == STATS):
-                os.replace(os.path.join(tmp, name), os.path.join(out_dir, name))
-    finally:
-        for tmp in temps:
+            target = os.path.abspath(out_dir)
+            created += _make_parents(os.path.dirname(target))
+            staged.append((_sibling(target, "partial"), target))
+            _write_folder(result, staged[-1][0], extra_stats)
+        for tmp, target in staged:
+            aside = None
+            if os.path.isdir(target):
+                aside = _sibling(target, "previous")
+                os.rename(target, aside)       # onto an empty folder: allowed
+            placed.append([target, aside, False])
+            os.rename(tmp, target)
+            placed[-1][2] = True
+    except BaseException:
+        for target, aside, renamed in reversed(placed):
+            if renamed:
+                shutil.rmtree(target)
+            if aside is not None:
+                os.rename(aside, target)
+        for tmp, _ in staged:
             shutil.rmtree(tmp, ignore_errors=True)
+        for folder in reversed(created):
+            with contextlib.suppress(OSError):
+                os.rmdir(folder)               # only where empty
+        raise
+    for _, aside, _ in placed:
+        if aside is not None:
+            shutil.rmtree(aside)
+
+
+def _sibling(target: str, what: str) -> str:
+    """A new empty folder beside ``target``, hidden, named after it and ``what`` it holds."""
+    return tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.{what}-", dir=os.path.dirname(target))
+
+
+def _make_parents(folder: str) -> list[str]:
+    """Create ``folder`` and the missing folders above it; those created, outermost first."""
+    missing = []
+    while not os.path.isdir(folder):
+        missing.append(folder)
+        folder = os.path.dirname(folder)
+    for path in reversed(missing):
+        os.mkdir(path)
+    return missing[::-1]
 
 
 def _write_folder(result: Result, folder: str, extra_stats: dict | None) -> None:
@@ -121,7 +177,11 @@ class Render:
         if not self._file(WEIGHTS).exists():
             return None
         channels = read_exr(self._file(WEIGHTS))
-        return np.stack([channels[c] for c in STRATEGY_CHANNELS if c in channels], axis=-1)
+        names = STRATEGIES.get(len(channels))
+        if names is None or set(channels) != set(names):
+            raise ValueError(f"{self._file(WEIGHTS)}: channels {', '.join(sorted(channels))}; allowed: "
+                             + " or ".join(", ".join(v) for v in STRATEGIES.values()))
+        return np.stack([channels[c] for c in names], axis=-1)
 
     @cached_property
     def history(self) -> np.ndarray | None:

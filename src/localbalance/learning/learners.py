@@ -35,15 +35,23 @@ from . import newton, pooling, sums
 ADAM_RATE, ADAM_BETAS, ADAM_EPSILON = 0.15, (0.9, 0.999), 1e-8
 
 
+# What a learner estimates from the sums, each taking its step by a method of Learner.
+ESTIMATES = ("newton", "grid", "adam")
+
+
 @dataclass(frozen=True)
 class Spec:
-    """One learner: its estimate (newton, grid or adam), whether it reuses earlier
-    iterations and pools neighbours, and a line for --help."""
+    """One learner: its estimate (one of ESTIMATES), whether it reuses earlier iterations
+    and pools neighbours, and a line for --help."""
 
     estimate: str
     reuse: bool = False
     pooled: bool = False
     summary: str = ""
+
+    def __post_init__(self):
+        if self.estimate not in ESTIMATES:
+            raise ValueError(f"learner estimate: must be one of {', '.join(ESTIMATES)}, got {self.estimate!r}")
 
 
 LEARNERS = {
@@ -110,13 +118,12 @@ class Learner:
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
         efficiency = (newton.Efficiency.of(weights, sums, M, sums.cost_per_strategy(data))
                       if self.objective == "efficiency" else None)
-        if self.spec.estimate == "newton":
-            out = newton.newton_step(weights, data, data["count"], efficiency)
-        elif self.spec.estimate == "grid":
-            out = self._grid_step(weights, data, efficiency)
-        else:
-            out = self._adam_step(weights, data, efficiency)
-        return out.astype(np.float32)
+        step = {"newton": self._newton_step, "grid": self._grid_step, "adam": self._adam_step}[self.spec.estimate]
+        return step(weights, data, efficiency).astype(np.float32)
+
+    def _newton_step(self, weights, data, efficiency):
+        """The paper's Newton step (newton.newton_step), on the iteration's (or pooled) sums."""
+        return newton.newton_step(weights, data, data["count"], efficiency)
 
     # ------------------------------------------------------------------ grid
 

@@ -11,17 +11,26 @@ per-pixel variances of one sample's luminance F:
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
 
-# Rec. 709 luminance, as mi.luminance
-LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
+
+@functools.cache
+def luminance_weights() -> np.ndarray:
+    """Mitsuba's luminance weights, mi.luminance of the unit colours (in its scalar RGB
+    variant, whatever variant is set): the luminance the passes sum, so that an image's
+    mean and the variances of its samples take the same weights."""
+    import mitsuba   # loaded once, where a luminance is first asked for
+
+    scalar = mitsuba.scalar_rgb
+    return np.array([scalar.luminance(scalar.Color3f(*unit)) for unit in np.eye(3)])
 
 
 def luminance(rgb: np.ndarray) -> np.ndarray:
-    """Luminance of RGB values (last axis), the scalar ``f`` of method.md §2."""
-    return np.asarray(rgb) @ LUMINANCE
+    """Luminance of RGB values (last axis), the scalar ``f`` of method.md §2: mi.luminance."""
+    return np.asarray(rgb) @ luminance_weights()
 
 
 def variances(phases: Sequence[dict[str, np.ndarray]], counts: Sequence[int]

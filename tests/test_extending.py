@@ -1,0 +1,133 @@
+"""docs/extending.md's checklist for a scene, followed for a scene made up here: a folder
+scenes/<name>/ and an entry in config/config.yaml, in a copy of the workflow, and no other
+edit. The smoke DAG plans its jobs and figures, and the smoke pipeline of that scene alone
+runs to its figures, every render of it agreeing with its ground truth."""
+
+from __future__ import annotations
+
+import csv
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
+
+ROOT = Path(__file__).resolve().parents[1]
+NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
+SETTINGS = {"exposure": 0.5, "curves": "fig16", "renders": "fig17"}
+SLUG = NAME.replace("-", "_")
+
+
+def scene_xml() -> str:
+    """A sphere on a floor under a square light, the BSDFs Table 1's (ids 1 and 6), no
+    $resx/$resy: the pipeline sets the film size."""
+    table = load_materials()
+
+    def diffuse(material):
+        return (f'<bsdf type="diffuse" id="{bsdf_id(material)}"><rgb name="reflectance" '
+                f'value="{", ".join(map(str, table[material]["albedo"]))}"/></bsdf>')
+
+    return f"""<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="fov" value="45"/>
+        <transform name="to_world"><lookat origin="0, 1, 3.5" target="0, 0.4, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/>
+            <rfilter type="box"/></film>
+    </sensor>
+    {diffuse("1")}
+    {diffuse("6")}
+    <bsdf type="diffuse" id="{EMITTER_ID}"><rgb name="reflectance" value="0, 0, 0"/></bsdf>
+    <shape type="rectangle" id="floor">
+        <transform name="to_world"><rotate x="1" angle="-90"/><scale value="3"/></transform>
+        <ref id="{bsdf_id("1")}"/>
+    </shape>
+    <shape type="sphere" id="ball">
+        <point name="center" value="0, 0.5, 0"/><float name="radius" value="0.5"/>
+        <ref id="{bsdf_id("6")}"/>
+    </shape>
+    <shape type="rectangle" id="light">
+        <transform name="to_world"><rotate x="1" angle="90"/><scale value="0.5"/><translate y="2.5"/></transform>
+        <ref id="{EMITTER_ID}"/>
+        <emitter type="area"><rgb name="radiance" value="12, 11, 10"/></emitter>
+    </shape>
+</scene>
+"""
+
+
+def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
+    """Snakemake in ``workdir`` with this checkout's package (src/ is linked there)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(workdir / "src"), os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
+                          capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, f"snakemake {' '.join(args)}:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}"
+    return proc
+
+
+@pytest.fixture(scope="module")
+def workflow(tmp_path_factory) -> Path:
+    """A copy of the workflow, the checklist followed: the scene's folder beside the others,
+    its name and settings in config/config.yaml."""
+    wd = tmp_path_factory.mktemp("extending") / "wf"
+    wd.mkdir()
+    for name in ("Snakefile", "environment.yml"):
+        shutil.copy(ROOT / name, wd)
+    for folder in ("workflow", "config"):
+        shutil.copytree(ROOT / folder, wd / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    (wd / "src").symlink_to(ROOT / "src")
+    (wd / "scenes").mkdir()
+    for folder in (ROOT / "scenes").iterdir():
+        if folder.is_dir():
+            (wd / "scenes" / folder.name).symlink_to(folder)
+    # --- the checklist: a folder ...
+    (wd / "scenes" / NAME).mkdir()
+    (wd / "scenes" / NAME / "scene.xml").write_text(scene_xml())
+    # --- ... and a config entry
+    config_path = wd / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    config["scenes"].append(NAME)
+    config["scene_settings"][NAME] = SETTINGS
+    config_path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return wd
+
+
+def test_the_smoke_dag_plans_a_made_up_scene(workflow):
+    """A dry run of every figure plans the scene's ground truths, material ids, figures
+    (its curves and renders as named in its entry) and its places in Figs. 1, 12, 14 and 15.
+
+    Caught: a scene list of the benchmarks' or tests' own (the scene missing from them)
+    would not show here; what does: the figure names taken from another key of its entry
+    (``renders: fig17`` planned no fig17)."""
+    proc = snakemake(workflow, "-n", "figures", "--cores", "2", "--config", "budget=smoke")
+    text = proc.stdout + proc.stderr
+    for path in (f"results/smoke/groundtruth/{NAME}/direct", f"results/smoke/groundtruth/{NAME}/global",
+                 f"results/smoke/scenes/{NAME}/material_ids.npy", f"results/smoke/renders/{NAME}/seed1/s2-none",
+                 f"figures/smoke/{SETTINGS['curves']}_efficiency_{SLUG}.pdf",
+                 f"figures/smoke/{SETTINGS['renders']}_renders_{SLUG}.pdf"):
+        assert path in text, f"not planned: {path}"
+
+
+@pytest.mark.slow
+def test_the_smoke_pipeline_of_a_made_up_scene_runs_to_its_figures(workflow, tmp_path):
+    """`snakemake figures` on the smoke budget with that scene alone: every figure of it is
+    drawn, and every render of it agrees with its ground truth (the validation table).
+
+    Caught: test_scenes' hand-typed material ids (EXPECTED_IDS) and the generator's scene
+    list, which a scene added by hand failed, stand for what such a run finds; here, a
+    scene without $resx/$resy loaded with mi.load_file(resx=...) by the material-id job."""
+    only = tmp_path / "only.yaml"
+    only.write_text(yaml.safe_dump({"scenes": [NAME], "convergence_scene": NAME}))
+    snakemake(workflow, "figures", "--cores", "2", "--config", "budget=smoke", "--configfile", str(only))
+    figures = workflow / "figures" / "smoke"
+    for stem in (f"{SETTINGS['curves']}_efficiency_{SLUG}", f"{SETTINGS['renders']}_renders_{SLUG}",
+                 "fig01_scenes", "fig11_convergence"):
+        assert (figures / f"{stem}.pdf").stat().st_size > 0, stem
+    with open(figures / "validation.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows and {r["scene"] for r in rows} == {NAME}
+    bad = [(r["name"], r["seed"], r["z"]) for r in rows if r["valid"] != "True"]
+    assert not bad, f"renders that disagree with the ground truth: {bad}"
