@@ -190,25 +190,29 @@ def test_write_places_all_folders_or_none(tmp_path, monkeypatch):
     are gone, and nothing temporary is left; without the failure both appear, the earlier
     render replaced.
 
-    Caught: the former per-file moves (the first folder appeared, holding the new render,
-    when the second failed), and a rollback that did not put the earlier render back."""
+    Caught: the former per-file moves (when the second folder failed, the first held the new
+    render and the second's parent folder stayed), and a rollback that did not put the
+    earlier render back."""
     earlier, series = tmp_path / "earlier", tmp_path / "new" / "series"
     outputs.write([small_result(1.0)], [str(earlier)])
     before = {p.name: p.read_bytes() for p in earlier.iterdir()}
     targets = [str(earlier), str(series / "K2")]
-    rename = os.rename
+    moves = {name: getattr(os, name) for name in ("rename", "replace")}
 
-    def failing(src, dst):
-        if os.path.basename(dst) == "K2":
-            raise OSError("disk full")
-        rename(src, dst)
+    def failing(move):
+        def fail_into_k2(src, dst):
+            if "K2" in Path(dst).parts:
+                raise OSError("disk full")
+            move(src, dst)
+        return fail_into_k2
 
-    monkeypatch.setattr(outputs.os, "rename", failing)
+    for name, move in moves.items():   # any move into the second folder fails
+        monkeypatch.setattr(outputs.os, name, failing(move))
     with pytest.raises(OSError, match="disk full"):
         outputs.write([small_result(2.0), small_result(3.0)], targets)
     assert sorted(os.listdir(tmp_path)) == ["earlier"], os.listdir(tmp_path)
     assert {p.name: p.read_bytes() for p in earlier.iterdir()} == before
-    monkeypatch.setattr(outputs.os, "rename", rename)
+    monkeypatch.undo()
     outputs.write([small_result(2.0), small_result(3.0)], targets)
     assert [outputs.Render(Path(t)).stats["value"] for t in targets] == [2.0, 3.0]
     assert sorted(os.listdir(tmp_path)) == ["earlier", "new"] and os.listdir(series) == ["K2"]

@@ -19,7 +19,7 @@ from localbalance.learning.sums import DERIVATIVE_SUMS
 from localbalance.method import integrator as integ
 from localbalance.method import run as render
 from localbalance.method.passes import accumulate
-from reference import (FALSE_ALARM, Z, assert_agrees, compare, from_replicates, path_replicates,
+from reference import (FALSE_ALARM, Z, assert_agrees, compare, from_replicates, of_render, path_replicates,
                        run_replicates, t_bound)
 
 # Learning sums by strategy count (method.md §2): two, (Σ F² r, Σ F² r²); three, (Σ F² d1,
@@ -74,6 +74,19 @@ def test_fixed_weights_match_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
         ours = run_replicates(cornell, R_OURS, 3000 + 100 * seed, strategies=S, weights0=w,
                               spp=SPP_OURS, max_depth=DEPTH)
         assert_agrees(ours, cornell_path, tests, median=0.35, image=0.04, label=f"{w}:")
+
+
+def test_the_ground_truth_matches_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
+    """render.groundtruth (Mitsuba's path integrator through the project's camera rays and
+    sums: the pipeline's ground truth) against mi.render(path), every pixel and the image
+    mean; its per-pixel variances are its own (reference.of_render). This pins the
+    pipeline's ground truth to Mitsuba's render.
+
+    Caught: the camera sample shifted inside sample_pixels (pos + 0.25), which moves the
+    ground truth with every render of the project. Power: a bias of 35 % of the value at the
+    median pixel, 4 % of the image mean (asserted)."""
+    truth = render.groundtruth(cornell, spp=16384, max_depth=DEPTH, seed=77, progress=False)
+    assert_agrees(of_render(truth), cornell_path, P, median=0.35, image=0.04)
 
 
 # ------------------------------------------------ 2. three strategies: the Newton step

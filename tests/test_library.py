@@ -111,13 +111,13 @@ import inspect, json, sys
 import localbalance
 from localbalance import backend
 import mitsuba as mi
-from localbalance.method import run
 # llvm_ad_mono stands for a second JIT variant: the integrator's classes can be defined under
 # it (the rebinding), though they render RGB only.
 backend.JIT_VARIANTS = backend.JIT_VARIANTS + ("llvm_ad_mono",)
 out = []
 for variant in $variants:
     mi.set_variant(variant)
+    from localbalance.method import run   # needs a variant; imported once
     classes = [cls for name in localbalance.MITSUBA_MODULES
                for cls in vars(sys.modules["localbalance." + name]).values()
                if inspect.isclass(cls) and cls.__module__ == "localbalance." + name]
@@ -155,9 +155,12 @@ def test_a_variant_switch_rebinds_every_class_deriving_from_a_mitsuba_type():
     renders. (No second RGB JIT variant runs here without a GPU: llvm_ad_mono stands for one;
     test_cuda_variant_renders_after_a_switch switches to cuda_ad_rgb where one is usable.)
 
-    Caught: the variant callback without its reload (the classes of the first variant kept:
-    "derive" false under llvm_ad_mono), and run.py holding the class it imported
-    (``from .integrator import LocalBalanceIntegrator``: "made" false)."""
+    Caught: integrator.py deriving from ``mitsuba.ad.integrators.common.ADIntegrator``, which
+    Mitsuba does not reload on a switch (it reloads ``mitsuba.python.ad.integrators.common``):
+    reloaded, the class still derived from the first variant's types ("derive" false); the
+    variant callback without its reload (the integrator unknown under the second variant);
+    and run.py holding the class it imported (``from .integrator import
+    LocalBalanceIntegrator``: "made" false)."""
     steps = rebind(("llvm_ad_rgb", "llvm_ad_mono", "llvm_ad_rgb"))
     assert steps[-1]["mean"] > 0.1
 

@@ -100,7 +100,7 @@ def test_material_id_map_follows_the_scene_file(name):
     """Every pixel's material id is that of the shape seen there as the scene file assigns it
     (the XML read apart from Mitsuba), and the image shows at least one material.
 
-    Caught: material_id_map indexing MATERIAL_IDS off by one (every pixel one id over)."""
+    Caught: shape_material one id over (cyclically): every scene failed at its first shape."""
     path = scene_file(name)
     scene = validate_scene(path)           # optimize=False: every shape keeps its id
     ids, shapes = material_id_map(scene), shape_index_map(scene)

@@ -121,7 +121,8 @@ def parser_defaults(command: str) -> dict[str, object]:
     """{option: its default} of one subcommand's parser (string defaults parsed, as argparse does)."""
     sub = next(a for a in cli.build_parser()._actions if a.dest == "command").choices[command]
     args = vars(sub.parse_args(["scene.xml", "--out", "out"]))
-    return {a.option_strings[-1]: args[a.dest] for a in sub._actions if a.option_strings and a.dest in args}
+    return {a.option_strings[-1]: args[a.dest] for a in sub._actions
+            if a.option_strings and not a.required and a.dest in args}
 
 
 def test_render_help_and_the_schema_agree_on_every_default(helps):

@@ -15,7 +15,7 @@ from pathlib import Path
 import yaml
 
 #: Table 1 as shipped in the package (a Traversable: a plain path unless installed zipped).
-DEFAULT_PATH = files(__package__) / "data" / "materials.yaml"
+DEFAULT_PATH = files(__package__.rpartition(".")[0]) / "data" / "materials.yaml"   # localbalance/data
 
 #: Table 1's ids in the table's order; a material-id image stores indices into this.
 MATERIAL_IDS = ("1", "2", "3", "4.a", "4.b", "4.c", "5", "6", "7", "8", "9", "10", "11")

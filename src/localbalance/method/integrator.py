@@ -14,7 +14,7 @@ from __future__ import annotations
 import drjit as dr
 import mitsuba as mi
 import numpy as np
-from mitsuba.ad.integrators.common import ADIntegrator, mis_weight
+from mitsuba.python.ad.integrators.common import ADIntegrator, mis_weight
 
 from ..defaults import MAX_WAVEFRONT, PAIR
 from ..learning.sums import LearningSample, sample_terms
