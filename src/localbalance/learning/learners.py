@@ -28,7 +28,8 @@ import numpy as np
 
 from ..defaults import W_MIN
 from ..vocabulary import OBJECTIVES, PAPER_OBJECTIVE
-from . import newton, pooling, sums
+from . import newton, pooling
+from .sums import DERIVATIVE_SUMS, GRID_STEP, SUM_GROUPS, candidates, cost_per_strategy
 
 # Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
 # logistic(θ_B − θ_L) crosses from 0.5 to the clamp (θ_B − θ_L = ±2.2) in about 8 steps.
@@ -67,7 +68,7 @@ LEARNERS = {
 # Sums added over every iteration: those that do not depend on the weights (the guides,
 # the cost per strategy) whatever the learner; with reuse also the grid's.
 _COST = ("picks", "rays")
-_ALWAYS_ADDED = ("count",) + _COST + sums.SUM_GROUPS["guides"]
+_ALWAYS_ADDED = ("count",) + _COST + SUM_GROUPS["guides"]
 _REUSED = ("grid",)
 
 
@@ -89,14 +90,14 @@ class Learner:
             raise ValueError(": ".join(bad))
         self.spec, self.objective = LEARNERS[name], objective
         self.strategies, self.size = strategies, size
-        self.candidates, self.coordinates = sums.candidates(strategies)
+        self.candidates, self.coordinates = candidates(strategies)
         # grid coordinates (offset by 1, so that every neighbour has a cell) -> candidate, or −1
         self._table = np.full((self.coordinates.max() + 3,) * self.coordinates.shape[1], -1)
         self._table[tuple((self.coordinates + 1).T)] = np.arange(len(self.coordinates))
         self.added: dict[str, np.ndarray] = {}   # sums over every iteration
         self.adam = None
         # the sums its step reads (those that pooling filters)
-        estimate = ("grid",) if self.spec.estimate == "grid" else sums.DERIVATIVE_SUMS[strategies] + ("F2",)
+        estimate = ("grid",) if self.spec.estimate == "grid" else DERIVATIVE_SUMS[strategies] + ("F2",)
         self._read = estimate + ("count",) + (_COST if objective == "efficiency" else ())
 
     @property
@@ -116,7 +117,7 @@ class Learner:
         if self.spec.pooled:
             used = {k: data[k] for k in self._read}
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
-        efficiency = (newton.Efficiency.of(weights, sums, M, sums.cost_per_strategy(data))
+        efficiency = (newton.Efficiency.of(weights, sums, M, cost_per_strategy(data))
                       if self.objective == "efficiency" else None)
         step = {"newton": self._newton_step, "grid": self._grid_step, "adam": self._adam_step}[self.spec.estimate]
         return step(weights, data, efficiency).astype(np.float32)
@@ -146,7 +147,7 @@ class Learner:
             both = (lower >= 0) & (upper >= 0)
             a, b, c = J[rows, np.where(both, lower, best)], J[rows, best], J[rows, np.where(both, upper, best)]
             curvature = a - 2 * b + c
-            x[:, axis] += np.divide(0.5 * sums.GRID_STEP[self.strategies] * (a - c), curvature,
+            x[:, axis] += np.divide(0.5 * GRID_STEP[self.strategies] * (a - c), curvature,
                                     out=np.zeros(len(J)), where=both & (curvature > 0))
         if self.strategies == 2:
             α = np.clip(x[:, 0], W_MIN, 1 - W_MIN)
