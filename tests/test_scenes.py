@@ -190,7 +190,12 @@ def test_envmap_density_integrates_to_one():
 
 def test_generators_reproduce_committed_assets(generated):
     """Each scene the generator builds is its committed folder, byte for byte (READMEs and
-    previews apart); scene folders it does not build (added by hand) are not its concern."""
+    previews apart); scene folders it does not build (added by hand) are not its concern.
+
+    Caught: a generated file edited by hand (the statue's scene.xml with one value changed);
+    and the former version failed a scene added by hand with its config entry (tried with
+    tests/test_extending.py's made-up scene, as test_material_id_map did with its
+    EXPECTED_IDS; this module passes with it)."""
     folders = sorted(p.name for p in generated.iterdir() if p.is_dir())
     assert folders, "the generator builds no scene"
     for name in folders:
