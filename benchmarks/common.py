@@ -18,7 +18,6 @@ import numpy as np
 import yaml
 
 from localbalance import backend, defaults
-from localbalance.vocabulary import VARIANTS
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
@@ -48,7 +47,8 @@ def parser(description: str, scene: str | None = scene_path(CORNELL), resolution
     p.add_argument("--resolution", type=int, default=[resolution] if resolutions else resolution,
                    nargs="+" if resolutions else None, help="image width and height (default %(default)s)")
     p.add_argument("--max-depth", type=int, default=defaults.MAX_DEPTH, help="(default %(default)s)")
-    p.add_argument("--variant", default=VARIANTS[0], choices=VARIANTS, help="Mitsuba variant (default %(default)s)")
+    p.add_argument("--variant", default=backend.VARIANTS[0], choices=backend.VARIANTS,
+                   help="Mitsuba variant (default %(default)s)")
     p.add_argument("--threads", type=int, help="CPU threads for Dr.Jit (default: all cores)")
     return p
 

@@ -1,5 +1,6 @@
-"""One home for each name and default (vocabulary.py, defaults.py): the command line, the
-library, the schema of the pipeline's configuration and a render's stats.json agree with it.
+"""One home for each name and default (vocabulary.py, defaults.py, backend.VARIANTS): the
+command line, the library, the schema of the pipeline's configuration and a render's
+stats.json agree with it.
 
 Each test compares copies that are written apart (the schema is YAML, the help text is
 what a user reads); none restates a value it checks."""
@@ -16,7 +17,7 @@ import pytest
 import yaml
 
 from conftest import CORNELL
-from localbalance import cli, defaults, vocabulary
+from localbalance import backend, cli, defaults, vocabulary
 from localbalance.learning.learners import LEARNERS
 from localbalance.measure import metrics
 from localbalance.method.run import Configuration
@@ -29,7 +30,7 @@ SETTINGS = ("scene_settings", "*")   # a scene's entry (additionalProperties)
 ENUMS = {
     ("learner",): list(LEARNERS),
     (*SETTINGS, "learner_strategies"): list(vocabulary.STRATEGIES),
-    ("variant",): list(vocabulary.VARIANTS),
+    ("variant",): list(backend.VARIANTS),
     ("budget",): SCHEMA["properties"]["budgets"]["required"],
 }
 # The schema's defaults that a render's option has too: the option's default must be the schema's.

@@ -14,8 +14,8 @@ import os
 import re
 import sys
 
-from .vocabulary import JIT_VARIANTS, VARIANTS  # noqa: F401  (re-exported: backend.VARIANTS)
-
+VARIANTS = ("auto", "llvm_ad_rgb", "cuda_ad_rgb")   # the integrator is JIT-compiled
+JIT_VARIANTS = VARIANTS[1:]                          # those the integrator registers under
 MIN_LLVM = 16
 
 _FIX = ("no usable libLLVM (version >= 16) found for Dr.Jit's CPU backend; install one with "

@@ -15,7 +15,7 @@ from . import defaults
 from .defaults import W_MIN
 from .files.scenes import SceneLoadError, load_scene, parse_resolution
 from .learning.learners import LEARNERS
-from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, VARIANTS, reference_weights
+from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, reference_weights
 
 EXIT_USAGE = 2
 
@@ -95,7 +95,7 @@ def _common(p: argparse.ArgumentParser) -> None:
                    help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite "
                         "(default %(default)s)")
     p.add_argument("--seed", type=non_negative_int, default=defaults.SEED, help="random seed (default %(default)s)")
-    p.add_argument("--variant", default=VARIANTS[0], choices=VARIANTS,
+    p.add_argument("--variant", default=backend.VARIANTS[0], choices=backend.VARIANTS,
                    help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb "
                         "(default %(default)s)")
     p.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")

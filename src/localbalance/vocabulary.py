@@ -1,16 +1,11 @@
-"""The names the whole project shares: Mitsuba variants, learning modes, strategies,
-objectives, the paper's choices, and the keys of ``stats.json``. Every other list of them
-(the CLI's choices, the schema's enums, the catalogue's grammar, the tables' columns)
-comes from here or is tested against it (tests/test_vocabulary.py). Pure Python:
-importing it loads neither Mitsuba nor Dr.Jit.
+"""The names the whole project shares: learning modes, strategies, objectives, the paper's
+choices, and the keys of ``stats.json`` (the Mitsuba variants are backend.VARIANTS). Every
+other list of them (the CLI's choices, the schema's enums, the catalogue's grammar, the
+tables' columns) comes from here or is tested against it (tests/test_vocabulary.py). Pure
+Python: importing it loads neither Mitsuba nor Dr.Jit.
 """
 
 from __future__ import annotations
-
-# The Mitsuba variants a render may ask for: auto (CUDA where usable, else LLVM), or one of
-# the JIT variants, those the integrator registers under (it is JIT-compiled, RGB).
-VARIANTS = ("auto", "llvm_ad_rgb", "cuda_ad_rgb")
-JIT_VARIANTS = VARIANTS[1:]
 
 # How the weights at the primary hit are learned: not at all (fixed weights), on the
 # direct-lighting integrand (Lu et al. 2013, Sbert et al. 2019) or on the full one (the paper's).
