@@ -40,6 +40,7 @@ def richardson(d_h, d_2h):
     return (4 * d_h - d_2h) / 3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode,depth", [("direct", 2), ("global", 6)])
 def test_derivative_estimates_match_finite_differences(cornell, mode, depth):
     """Image-mean V'(0.5) and V''(0.5): estimates from learning samples against Richardson-
@@ -70,6 +71,7 @@ def test_derivative_estimates_match_finite_differences(cornell, mode, depth):
     assert np.mean(est2) > 0, "V is convex in α"
 
 
+@pytest.mark.slow
 def test_newton_reaches_each_pixels_brute_force_minimum(cornell):
     """After 4 Newton iterations (direct lighting) the learned α of each lit pixel is within its
     uncertainty of the argmin of its brute-force V(α) on a grid of step 0.05."""
@@ -153,6 +155,7 @@ def test_three_strategies_hessian_positive_definite_and_weights_in_region(cornel
     assert np.all(det[signal] > 0) and np.all(H[signal, 0, 0] + H[signal, 1, 1] > 0)
 
 
+@pytest.mark.slow
 def test_step_minimises_its_quadratic_model_over_the_region():
     """newton_three's default step: the minimum of ∇V·d + ½ dᵀHd over the region, against a
     fine grid of the region, for random positive-definite H (ill-conditioned ones included)."""

@@ -60,6 +60,7 @@ def cornell_path(cornell):
 FIXED = [(2, (0.85, 0.15)), (2, (0.15, 0.85)), (3, (0.425, 0.15, 0.425)), (3, (0.1, 0.8, 0.1))]
 
 
+@pytest.mark.slow
 def test_fixed_weights_match_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
     """render.run with fixed weights (α = 0.15 and 0.85; two and three strategies; max_depth 6)
     against mi.render(path), every pixel (Bonferroni over 4 × 256 pixels) and the image mean.
@@ -76,6 +77,7 @@ def test_fixed_weights_match_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
         assert_agrees(ours, cornell_path, tests, median=0.35, image=0.04, label=f"{w}:")
 
 
+@pytest.mark.slow
 def test_the_ground_truth_matches_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
     """render.groundtruth (Mitsuba's path integrator through the project's camera rays and
     sums: the pipeline's ground truth) against mi.render(path), every pixel and the image
@@ -140,6 +142,7 @@ def richardson(d_h, d_2h):
     return (4 * d_h - d_2h) / 3
 
 
+@pytest.mark.slow
 def test_three_strategy_derivative_sums_match_finite_differences():
     """∇V and H in (α, β) = (w_L, w_B) from the learning sums of ``sample_pass(..., "global")``
     at (0.3, 0.3, 0.4), against Richardson-extrapolated central differences (and the mixed
@@ -184,6 +187,7 @@ def test_three_strategy_derivative_sums_match_finite_differences():
     assert fd[:, 0].mean() * fd[:, 1].mean() < 0, "the two directions differ in sign: d1 and d2 are told apart"
 
 
+@pytest.mark.slow
 def test_three_strategy_newton_reaches_each_pixels_brute_force_minimum(cornell):
     """Direct lighting (max_depth 2), three strategies: after 4 Newton iterations of 256 samples
     (4 replicates), each lit pixel's learned (w_L, w_B) lies within its uncertainty of the argmin
@@ -230,6 +234,7 @@ def test_three_strategy_newton_reaches_each_pixels_brute_force_minimum(cornell):
         f"median V(learned)/V(min) = {np.median(excess):.2f}{example}")
 
 
+@pytest.mark.slow
 def test_three_strategy_learned_weights_match_mitsuba_path_pixel_by_pixel(cornell, cornell_path):
     """Global learning, three strategies (2 iterations of 32 samples, 128 in all, learning samples
     in the image): every pixel against mi.render(path). Each replicate learns its own weights.
@@ -241,6 +246,7 @@ def test_three_strategy_learned_weights_match_mitsuba_path_pixel_by_pixel(cornel
 
 # ------------------------------------------------ 3. direct learning beyond direct lighting
 
+@pytest.mark.slow
 def test_direct_learning_at_depth_6_follows_the_direct_lighting_variance(cornell):
     """At max_depth 6, ``sample_pass(..., "direct")``'s V'(0.5) and V''(0.5) (two strategies)
     match Richardson-extrapolated finite differences of the brute-force variance of *direct
@@ -296,6 +302,7 @@ def sky_scene(size=SIZE):
     })
 
 
+@pytest.mark.slow
 def test_failed_light_samples_and_uniform_density_pixel_by_pixel(cornell, cornell_path):
     """Per pixel against mi.render(path), max_depth 6 (Bonferroni over both configurations):
 
@@ -331,6 +338,7 @@ def test_failed_light_samples_and_uniform_density_pixel_by_pixel(cornell, cornel
 
 # ------------------------------------------------ 5. every pass its own random numbers
 
+@pytest.mark.slow
 def test_passes_have_their_own_seeds(cornell):
     """Passes of a split wavefront draw their own random numbers.
 
@@ -370,6 +378,7 @@ def test_passes_have_their_own_seeds(cornell):
 
 # ------------------------------------------------ 6. determinism
 
+@pytest.mark.slow
 def test_same_seed_same_bits_across_runs_and_thread_counts():
     """64² × 256 samples, global learning (2 iterations of 32): two runs with one seed give the
     same bits (image, variances, weights, history), and so does a run on one thread."""
@@ -411,6 +420,7 @@ def thin_lens_scene():
     })
 
 
+@pytest.mark.slow
 def test_thin_lens_matches_mitsuba_path_pixel_by_pixel():
     """A thin-lens camera: render.run (α = 0.5, max_depth 6) against mi.render(path) pixel by pixel.
 

@@ -29,6 +29,7 @@ def weights_for(strategies, α):
     return (1 - α, α) if strategies == 2 else ((1 - α) / 2, α, (1 - α) / 2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("depth", [2, 6])
 @pytest.mark.parametrize("strategies", [2, 3])
@@ -43,6 +44,7 @@ def test_fixed_weights_match_path(scenes, mitsuba_path, scene_name, depth, strat
         assert stats["invalid_samples"] == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 def test_bsdf_sampling_only_at_deeper_vertices_matches_path(scenes, mitsuba_path, scene_name):
     """``next_event`` off (the indirect Cornell box's experiment): deeper vertices by BSDF
@@ -55,6 +57,7 @@ def test_bsdf_sampling_only_at_deeper_vertices_matches_path(scenes, mitsuba_path
     assert stats["variance"] != with_nee["variance"], "the flag changes the estimator"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("mode", ["direct", "global"])
 def test_learned_weights_match_path(scenes, mitsuba_path, scene_name, mode):
@@ -102,6 +105,7 @@ class VisibleLightDensity(MixedDensities):
     _light_density = integ.LocalBalanceIntegrator._light_density
 
 
+@pytest.mark.slow
 def test_one_function_per_density(scenes, mitsuba_path):
     """Blocked directions have f ≠ 0 under global illumination: mixing two functions for p_L is
     biased far beyond the standard error; either function alone, used everywhere, is not."""
@@ -114,6 +118,7 @@ def test_one_function_per_density(scenes, mitsuba_path):
         assert (z > Z_MAX) if biased else (abs(z) < Z_MAX), f"{integrator.__name__}: z = {z:.1f}"
 
 
+@pytest.mark.slow
 def test_consistent_densities_unbiased_at_alpha_015(scenes):
     """method.md's test case: α = 0.15, global illumination, where the mix of the two densities
     measured +1.2 %; the standard error here resolves a 1.2 % bias at more than 4σ (the pairs
@@ -126,6 +131,7 @@ def test_consistent_densities_unbiased_at_alpha_015(scenes):
     assert abs(z_score(stats, path)) < Z_MAX
 
 
+@pytest.mark.slow
 def test_scene_files_can_name_the_integrator(scenes, mitsuba_path):
     """``<integrator type="localbalance">``: Mitsuba's own mi.render goes through render()."""
     scene = scenes["cornell"]
@@ -147,6 +153,7 @@ COUNTS = {"statue": (24, 16384), "bathroom": (32, 16384)}
 R_PATH = 32   # mi.render(path) replicates, spp / R_PATH samples each
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", CONFIGURED)
 def test_project_scenes_match_path(name):
     """The configured scenes, light-heavy weights (where failed light samples matter most),

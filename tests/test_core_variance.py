@@ -8,6 +8,7 @@ import os
 
 import mitsuba as mi
 import numpy as np
+import pytest
 
 from conftest import load_cornell
 from localbalance.measure import metrics
@@ -42,6 +43,7 @@ def test_eq2_variance_is_zero_where_only_the_footprint_varies():
     assert result.stats["variance"] <= 1e-6 * result.stats["variance_image"]
 
 
+@pytest.mark.slow
 def test_eq2_variance_matches_pixel_centre_renders_on_the_cornell_box():
     """The mean eq. 2 variance of a jittered render is within 5 % of that of a render whose
     samples all pass through the pixel centres (the issue's criterion), while the image

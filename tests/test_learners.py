@@ -56,6 +56,7 @@ def assert_unbiased(result, reference, initial):
 
 # ------------------------------------------------------------ 1. unbiased, every learner
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene_name", ["cornell", "envmap"])
 @pytest.mark.parametrize("mode", ["direct", "global"])
 @pytest.mark.parametrize("strategies", [2, 3])
@@ -75,6 +76,7 @@ def test_every_learner_matches_path(scenes, mitsuba_path, name, strategies, mode
     assert_unbiased(result, mitsuba_path[scene_name, 6], config.initial_weights)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene_name,strategies", [("cornell", 2), ("envmap", 3)])
 @pytest.mark.parametrize("name", list(learners.LEARNERS))
 def test_every_learner_matches_path_with_the_efficiency_objective(scenes, mitsuba_path, name, scene_name, strategies):
@@ -194,6 +196,7 @@ def grid_pass(scene, strategies, w, seed, mode="direct", M=REUSE_M):
 
 @pytest.mark.parametrize("strategies,w1,w2", [(2, (0.8, 0.2), (0.3, 0.7)),
                                               (3, (0.6, 0.2, 0.2), (0.2, 0.5, 0.3))])
+@pytest.mark.slow
 def test_grid_sums_estimate_the_same_moment_whatever_the_weights_drawn_at(strategies, w1, w2):
     """An 8² Cornell box, direct lighting: the grid sums Σ F² p_w/p_g of passes drawn at w1 and
     at w2 estimate the same ∫ f²/p_g at every candidate g (image totals within 4 standard errors,
