@@ -152,7 +152,13 @@ def test_three_strategy_derivative_sums_match_finite_differences():
     surface under a constant sky) and towards the light both change V.
 
     Caught: the sign of either gradient component (both resolved at > 4σ, asserted) and d₁/d₂
-    swapped (their gradients have opposite signs, asserted)."""
+    swapped (their gradients have opposite signs, asserted).
+
+    On the Cornell box (tests/data/cornell.xml, max_depth 6) the sums agree too (every
+    component within 1.4 standard errors over 64 replicates of 32² × 2048 spp:
+    ``benchmarks/derivatives.py --scene tests/data/cornell.xml``), but there a replicate's
+    finite difference of d²V/dw_B² spreads by about 3.5 times the value itself, so that 12
+    replicates did not settle it, and some 60 would: minutes of rendering, not a test."""
     R, spp, h = 4, 256, 0.05
     a, b = 0.3, 0.3
     scene = sky_scene()

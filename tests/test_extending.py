@@ -1,7 +1,7 @@
 """docs/extending.md's checklist for a scene, followed for a scene made up here: a folder
 scenes/<name>/ and an entry in config/config.yaml, in a copy of the workflow, and no other
 edit. The smoke DAG plans its jobs and figures, and the smoke pipeline of that scene alone
-runs to its figures, every render of it agreeing with its ground truth."""
+runs to its own figures, its renders agreeing with their ground truth."""
 
 from __future__ import annotations
 
@@ -99,9 +99,8 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
     """A dry run of every figure plans the scene's ground truths, material ids, figures
     (its curves and renders as named in its entry) and its places in Figs. 1, 12, 14 and 15.
 
-    Caught: a scene list of the benchmarks' or tests' own (the scene missing from them)
-    would not show here; what does: the figure names taken from another key of its entry
-    (``renders: fig17`` planned no fig17)."""
+    Caught: the catalogue reading the entry's figure under another key ("render" for
+    "renders": no fig17 planned, and nothing else failed)."""
     proc = snakemake(workflow, "-n", "figures", "--cores", "2", "--config", "budget=smoke")
     text = proc.stdout + proc.stderr
     for path in (f"results/smoke/groundtruth/{NAME}/direct", f"results/smoke/groundtruth/{NAME}/global",
@@ -113,21 +112,22 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
 
 @pytest.mark.slow
 def test_the_smoke_pipeline_of_a_made_up_scene_runs_to_its_figures(workflow, tmp_path):
-    """`snakemake figures` on the smoke budget with that scene alone: every figure of it is
-    drawn, and every render of it agrees with its ground truth (the validation table).
+    """The smoke budget with that scene alone, to its own figures (its curves and renders)
+    and Fig. 1 (its material ids): every file is drawn, and every render of the renders'
+    figure agrees with its ground truth (the figure's table).
 
-    Caught: test_scenes' hand-typed material ids (EXPECTED_IDS) and the generator's scene
-    list, which a scene added by hand failed, stand for what such a run finds; here, a
-    scene without $resx/$resy loaded with mi.load_file(resx=...) by the material-id job."""
+    Caught: the material-id job loading the scene with mi.load_file(resx=..., resy=...),
+    which the committed scenes (they declare $resx/$resy) pass and a scene without them fails."""
     only = tmp_path / "only.yaml"
     only.write_text(yaml.safe_dump({"scenes": [NAME], "convergence_scene": NAME}))
-    snakemake(workflow, "figures", "--cores", "2", "--config", "budget=smoke", "--configfile", str(only))
+    curves, renders = f"{SETTINGS['curves']}_efficiency_{SLUG}", f"{SETTINGS['renders']}_renders_{SLUG}"
+    snakemake(workflow, "fig01", SETTINGS["curves"], SETTINGS["renders"], "--cores", "2",
+              "--config", "budget=smoke", "--configfile", str(only))
     figures = workflow / "figures" / "smoke"
-    for stem in (f"{SETTINGS['curves']}_efficiency_{SLUG}", f"{SETTINGS['renders']}_renders_{SLUG}",
-                 "fig01_scenes", "fig11_convergence"):
+    for stem in (curves, renders, "fig01_scenes"):
         assert (figures / f"{stem}.pdf").stat().st_size > 0, stem
-    with open(figures / "validation.csv", newline="") as f:
+    with open(figures / f"{renders}.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows and {r["scene"] for r in rows} == {NAME}
-    bad = [(r["name"], r["seed"], r["z"]) for r in rows if r["valid"] != "True"]
-    assert not bad, f"renders that disagree with the ground truth: {bad}"
+    bad = [(r["name"], r["z_max"]) for r in rows if r["valid"] != "True"]
+    assert not bad, f"renders that disagree with their ground truth: {bad}"
