@@ -222,7 +222,8 @@ def test_write_refuses_a_folder_holding_other_files(tmp_path, capsys):
     """A folder that holds anything but a render is never replaced: write raises naming it,
     and the CLI stops with status 2 and one line before it renders.
 
-    Caught: replacing whatever --out named (``--out .`` would have removed the user's files)."""
+    Caught: write without check_targets (it replaced the folder, the user's notes.txt with
+    it, as ``--out .`` would have replaced the working folder)."""
     folder = tmp_path / "mine"
     folder.mkdir()
     (folder / "notes.txt").write_text("keep")

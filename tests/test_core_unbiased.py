@@ -34,6 +34,11 @@ def weights_for(strategies, α):
 @pytest.mark.parametrize("depth", [2, 6])
 @pytest.mark.parametrize("strategies", [2, 3])
 def test_fixed_weights_match_path(scenes, mitsuba_path, scene_name, depth, strategies):
+    """Fixed weights, both strategy counts, direct and global illumination, α = 0.1 … 0.9.
+
+    Caught: p_U = 1.1/(2π) in integrator._sample_paths, on the Cornell box at max_depth 6
+    (z = −4.05; the environment-lit scene passed it: test_core_review's per-pixel test under
+    a constant sky is the one that resolves it everywhere)."""
     for α in (0.1, 0.5, 0.9):
         config = render.Configuration(strategies=strategies, weights0=weights_for(strategies, α),
                                       spp=2048, max_depth=depth, seed=7)

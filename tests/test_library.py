@@ -82,7 +82,7 @@ def test_import_loads_neither_mitsuba_nor_drjit_then_a_variant_renders_with_the_
     integrator is registered and renders. Without DRJIT_LIBLLVM_PATH, Debian 12's libLLVM 15
     aborts drjit on the first kernel.
 
-    Caught: ``from .method import integrator`` in the package's __init__ (mitsuba and drjit
+    Caught: an ``import mitsuba`` at the end of the package's __init__ (drjit and mitsuba
     loaded by the import)."""
     proc = python(NOTEBOOK)
     assert proc.returncode == 0, proc.stderr[-2000:]

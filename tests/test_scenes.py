@@ -119,7 +119,9 @@ def test_material_id_map_follows_the_scene_file(name):
 
 
 def test_generated_scenes_show_every_table_1_material(generated):
-    """Between them, the generated scenes show each of Table 1's materials (Fig. 1's point)."""
+    """Between them, the generated scenes show each of Table 1's materials (Fig. 1's point).
+
+    Caught: the bathtub's material 10 replaced by 11 in the bathroom (no other scene has 10)."""
     seen = set()
     for folder in sorted(p for p in generated.iterdir() if p.is_dir()):
         ids = material_id_map(load_scene(str(scene_file(folder.name)), (64, 48)))

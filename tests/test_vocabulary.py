@@ -84,7 +84,10 @@ def test_the_schemas_enums_are_the_vocabularys():
 
 
 def test_the_schemas_bounds_are_the_defaults_modules():
-    """The sample counts' lower bound is defaults.MIN_SPP and 'even' means a multiple of PAIR."""
+    """The sample counts' lower bound is defaults.MIN_SPP and 'even' means a multiple of PAIR.
+
+    Caught: the ground truth's minimum lowered to 2 in the schema (a budget of 2 spp passed
+    the configuration's validation, to fail in the CLI)."""
     nodes = dict(subschemas(SCHEMA))
     for key in ("spp", "groundtruth_spp"):
         assert nodes["budget", key]["minimum"] == defaults.MIN_SPP, key
