@@ -167,7 +167,12 @@ def test_project_scenes_match_path(name):
     light sample's continuation from a back face of the statue was NaN, and dropped). The
     bathroom's small sphere lamp caught light samples at grazing directions that missed it;
     its counts resolve that. The statue's sun makes some pixels' variance heavy-tailed
-    (estimates from 7 to 183 across seeds at 8192 spp), hence its counts."""
+    (estimates from 7 to 183 across seeds at 8192 spp), hence its counts.
+
+    Caught, against mi.render(path): p_U = 1.1/(2π) (cornell-box's three-strategy image mean
+    at z = −4.7). Failed light samples counted (``produced`` dropped) pass here, as these
+    scenes' emitters are black behind; tests/data/cornell.xml's two-sided light catches it
+    (test_core_review)."""
     size, spp = COUNTS.get(name, (24, 8192))
     scene = load_scene(os.path.join(SCENES, name, "scene.xml"), (size, size))
     path = path_replicates(scene, 6, R_PATH, spp // R_PATH, seed=21000)
