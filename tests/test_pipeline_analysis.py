@@ -10,7 +10,7 @@ import pytest
 from localbalance.files.outputs import Render, Result, write
 from localbalance.measure.analysis import (efficiency_map, mean_weights, summarise, table_row, table_rows,
                                            time_ratio, with_time_ratio, z_score, z_threshold)
-from localbalance.measure.metrics import LUMINANCE
+from localbalance.measure.metrics import luminance_weights
 from localbalance.pipeline.tables import (NOT_TIMED, SUMMARY_COLUMNS, VALIDATION_COLUMNS, Column, material_rows,
                                           read_table, write_table)
 from localbalance.vocabulary import Row, Stat
@@ -24,14 +24,15 @@ def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", ray
     lum = np.broadcast_to(np.asarray(luminance, dtype=np.float32), (4, 4))
     var = np.broadcast_to(np.asarray(variance, dtype=np.float64), (4, 4))
     V = float(var.mean())
-    stats = {Stat.MEAN_LUMINANCE: float(lum.mean()), Stat.STANDARD_ERROR: math.sqrt(var.sum() / spp) / 16,Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
+    stats = {Stat.MEAN_LUMINANCE: float(lum.mean()), Stat.STANDARD_ERROR: math.sqrt(var.sum() / spp) / 16,
+             Stat.V: V, Stat.V_IMAGE: V, Stat.V_RENDER: V if V_render is None else V_render,
              Stat.JOB_CLOCK: time_s, Stat.N: spp, Stat.N_IMAGE: spp,
              Stat.EFFICIENCY_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_PER_SAMPLE: 1 / (V * spp),
              Stat.EFFICIENCY_IMAGE_JOB_CLOCK: 1 / (V * time_s), Stat.EFFICIENCY_IMAGE_PER_SAMPLE: 1 / (V * spp),
              Stat.LEARNING: learning, Stat.M: 0 if learning == "none" else 8, Stat.K: 0 if learning == "none" else 2,
              Stat.STRATEGIES: ["light", "brdf"], Stat.ALPHA0: 0.5, Stat.SEED: seed, Stat.LEARNER: "newton",
              Stat.OBJECTIVE: "variance", Stat.FILM_RESOLUTION: [16, 16], Stat.STRIDE: 4, Stat.RAYS_PER_SAMPLE: rays}
-    rgb = np.repeat(lum[..., None], 3, axis=-1) / LUMINANCE.sum()
+    rgb = np.repeat(lum[..., None], 3, axis=-1) / luminance_weights().sum()
     w = np.zeros((4, 4, 0)) if weights is None else np.broadcast_to(np.asarray(weights, np.float32), (4, 4, 2))
     history = np.zeros((0, 4, 4, 0)) if weights is None else np.stack([np.full((4, 4, 2), 0.5), w])
     write([Result(rgb, var, var, w, history, ("light", "brdf") if weights is not None else (), stats)], [str(path)])

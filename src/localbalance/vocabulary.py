@@ -1,8 +1,9 @@
 """The names the whole project shares: learning modes, strategies, objectives, the
 paper's choices, the keys of ``stats.json``, the kinds of figure and the keys of the
-tables' rows. Every other list of them (the CLI's choices, the schema's enums, the
-catalogue's grammar, the plots, the report's captions, the tables' columns) comes from
-here or is tested against it. Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
+tables' rows (the Mitsuba variants are backend.VARIANTS). Every other list of them (the
+CLI's choices, the schema's enums, the catalogue's grammar, the plots, the report's
+captions, the tables' columns) comes from here or is tested against it
+(tests/test_vocabulary.py). Pure Python: importing it loads neither Mitsuba nor Dr.Jit.
 """
 
 from __future__ import annotations
@@ -36,7 +37,8 @@ RAY_TYPES = ("camera", "emitter_scene", "shadow", "closest_hit")
 
 
 class Stat:
-    """The keys of stats.json that the measurements read (method.run writes them)."""
+    """The keys of stats.json (method.run writes them, the CLI adds the versions and the
+    scene; STAT_KEYS is their set): every key a render folder holds is one of these."""
 
     V = "variance"                      # eq. 2's V: per-sample, at a fixed primary hit, mean over pixels
     V_IMAGE = "variance_image"          # the jittered image's per-sample V
@@ -54,6 +56,9 @@ class Stat:
     EFFICIENCY_IMAGE_PER_SAMPLE = "efficiency_image_per_sample"  # 1/(V_image·N)
     MEAN_LUMINANCE = "mean_luminance"   # the image's mean luminance
     STANDARD_ERROR = "standard_error"   # its standard error (the z test against a ground truth)
+    INVALID = "invalid_samples"         # samples dropped for a NaN/Inf value
+    SAMPLES_PER_SECOND = "samples_per_second"
+    SAMPLES_PER_CAMERA_RAY = "samples_per_camera_ray"            # defaults.PAIR
     RAYS_PER_SAMPLE = "rays_per_sample"                  # all of the run's samples, learning included
     RAYS_PER_SAMPLE_BY_TYPE = "rays_per_sample_by_type"  # {RAY_TYPES[i]: rays per sample}
     RESOLUTION = "resolution"           # [W, H] of the outputs: the lattice
@@ -74,8 +79,13 @@ class Stat:
     WEIGHTS0 = "weights0"               # starting weights, in the order of STRATEGIES
     LEARNING_IN_IMAGE = "learning_in_image"
     PIXEL_JITTER = "pixel_jitter"
-    VARIANT = "variant"
     INTEGRATOR = "integrator"           # "path" in a ground truth's folder, absent in a render's
+    MITSUBA = "mitsuba"                 # the versions and the variant that rendered it
+    DRJIT = "drjit"
+    VARIANT = "variant"
+
+
+STAT_KEYS = frozenset(value for name, value in vars(Stat).items() if name.isupper())
 
 
 # The kinds of figure of the pipeline's catalogue -> what its drawing shows. Each kind has

@@ -16,7 +16,7 @@ samples they use:
   strategies), one Adam step per iteration on ∇_θ J from the iteration's samples.
 
 The objective J is V (``variance``, the paper's) or, for ``efficiency``, the pixel's share of
-the image's V̄·c̄ (Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
+the image's V̄·c̄ (newton.Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
 mean number of rays traced by a sample that picked strategy s.
 """
 
@@ -28,8 +28,7 @@ import numpy as np
 
 from ..defaults import W_MIN
 from ..vocabulary import OBJECTIVES, PAPER_OBJECTIVE
-from . import pooling
-from .newton import Efficiency, gradient_hessian, newton_step, project_weights
+from . import newton, pooling
 from .sums import DERIVATIVE_SUMS, GRID_STEP, SUM_GROUPS, candidates, cost_per_strategy
 
 # Adam (Kingma and Ba 2015) on θ: the first steps move each θ_s by about the rate, so α =
@@ -37,15 +36,23 @@ from .sums import DERIVATIVE_SUMS, GRID_STEP, SUM_GROUPS, candidates, cost_per_s
 ADAM_RATE, ADAM_BETAS, ADAM_EPSILON = 0.15, (0.9, 0.999), 1e-8
 
 
+# What a learner estimates from the sums, each taking its step by a method of Learner.
+ESTIMATES = ("newton", "grid", "adam")
+
+
 @dataclass(frozen=True)
 class Spec:
-    """One learner: its estimate (newton, grid or adam), whether it reuses earlier
-    iterations and pools neighbours, and a line for --help."""
+    """One learner: its estimate (one of ESTIMATES), whether it reuses earlier iterations
+    and pools neighbours, and a line for --help."""
 
     estimate: str
     reuse: bool = False
     pooled: bool = False
     summary: str = ""
+
+    def __post_init__(self):
+        if self.estimate not in ESTIMATES:
+            raise ValueError(f"learner estimate: must be one of {', '.join(ESTIMATES)}, got {self.estimate!r}")
 
 
 LEARNERS = {
@@ -110,15 +117,14 @@ class Learner:
         if self.spec.pooled:
             used = {k: data[k] for k in self._read}
             data = pooling.pool(used, pooling.kernel(pooling.guides(self.added), self.size), self.size)
-        efficiency = (Efficiency.of(weights, sums, M, cost_per_strategy(data))
+        efficiency = (newton.Efficiency.of(weights, sums, M, cost_per_strategy(data))
                       if self.objective == "efficiency" else None)
-        if self.spec.estimate == "newton":
-            out = newton_step(weights, data, data["count"], efficiency)
-        elif self.spec.estimate == "grid":
-            out = self._grid_step(weights, data, efficiency)
-        else:
-            out = self._adam_step(weights, data, efficiency)
-        return out.astype(np.float32)
+        step = {"newton": self._newton_step, "grid": self._grid_step, "adam": self._adam_step}[self.spec.estimate]
+        return step(weights, data, efficiency).astype(np.float32)
+
+    def _newton_step(self, weights, data, efficiency):
+        """The paper's Newton step (newton.newton_step), on the iteration's (or pooled) sums."""
+        return newton.newton_step(weights, data, data["count"], efficiency)
 
     # ------------------------------------------------------------------ grid
 
@@ -147,7 +153,7 @@ class Learner:
             α = np.clip(x[:, 0], W_MIN, 1 - W_MIN)
             out = np.stack([1 - α, α], axis=1)
         else:
-            out = project_weights(np.concatenate([x, 1 - x.sum(axis=1, keepdims=True)], axis=1))
+            out = newton.project_weights(np.concatenate([x, 1 - x.sum(axis=1, keepdims=True)], axis=1))
         return np.where(informed[:, None], out, weights)
 
     # ------------------------------------------------------------------ adam
@@ -161,7 +167,7 @@ class Learner:
                 dJ = efficiency.c_mean * dJ + efficiency.gradient()[:, 0]
             g = np.stack([np.zeros_like(dJ), dJ], axis=1)
         else:
-            grad, _ = gradient_hessian(data, n, efficiency)
+            grad, _ = newton.gradient_hessian(data, n, efficiency)
             g = np.concatenate([grad, np.zeros((len(grad), 1))], axis=1)
         # dimensionless: the same rate for every pixel, whatever its brightness
         scale = data["F2"] / n * (1.0 if efficiency is None else efficiency.c_mean)
@@ -177,6 +183,6 @@ class Learner:
         m_hat, v_hat = s["m"] / (1 - β1 ** s["t"]), s["v"] / (1 - β2 ** s["t"])
         θ = s["θ"] - ADAM_RATE * m_hat / (np.sqrt(v_hat) + ADAM_EPSILON)
         e = np.exp(θ - θ.max(axis=1, keepdims=True))
-        out = project_weights(e / e.sum(axis=1, keepdims=True))
+        out = newton.project_weights(e / e.sum(axis=1, keepdims=True))
         s["θ"] = np.log(out)
         return out
