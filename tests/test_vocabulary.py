@@ -36,6 +36,7 @@ ENUMS = {
 # The schema's defaults that a render's option has too: the option's default must be the schema's.
 CLI_DEFAULTS = {
     ("budget", "max_depth"): [("render", "--max-depth"), ("groundtruth", "--max-depth")],
+    ("budget", "stride"): [("render", "--stride"), ("groundtruth", "--stride")],
     ("variant",): [("render", "--variant"), ("groundtruth", "--variant")],
     (*SETTINGS, "learner_strategies"): [("render", "--strategies")],
 }
@@ -48,6 +49,7 @@ PIPELINE_ONLY = {
     ("budget", "seeds", "render"): "render seeds (the CLI has one --seed a run)",
     ("budget", "seeds", "render_others"): "how many seeds the other renders have",
     ("budget", "seeds", "groundtruth"): "the ground truth's seed, apart from the renders'",
+    ("budget", "film_study", "seeds"): "how many seeds the film study's renders have",
     ("convergence_scene",): "Fig. 11's scene",
     ("validation",): "the z test, as a whole",
     ("validation", "false_alarm_rate"): "the z test's false-alarm rate",

@@ -96,7 +96,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--stride", type=positive_int, default=defaults.STRIDE,
                    help="S: render and measure only the lattice of the film's pixels at offset (S/2, S/2) of each "
                         "SxS block, each sampled over its own film pixel; every output is (W/S)x(H/S); S must "
-                        f"divide the film's width and height (default {defaults.STRIDE}: every pixel)")
+                        "divide the film's width and height; 1 renders every pixel (default %(default)s)")
     p.add_argument("--max-depth", type=int, default=defaults.MAX_DEPTH,
                    help="longest path, Mitsuba's meaning: 1 emitters only, 2 direct lighting, -1 infinite "
                         "(default %(default)s)")
