@@ -352,8 +352,9 @@ def test_passes_have_their_own_seeds(cornell):
       unsplit ones, 32 samples per pixel: the per-pixel spread of the pixel means over the
       seeds, and the per-pixel estimate of the (jittered) image variance, agree (mean over the
       pixels of the log-ratio, whose split and unsplit terms are identically distributed, so it
-      is 0 in expectation; 4σ of its spread over the pixels). Power (asserted): a 30 %
-      difference in either.
+      is 0 in expectation; 4σ of its spread over the pixels). Power (asserted): a 50 %
+      difference in either (the spread of the pixel means, over 12 replicates of the
+      Cornell box, measures an SE of its log-ratio of 0.069, so 30 % is out of reach).
     - The seeds that accumulate hands its passes differ across passes and phases.
 
     Caught: pass_seed ignoring the pass index (every pass of a phase identical: the mean of a
@@ -374,7 +375,7 @@ def test_passes_have_their_own_seeds(cornell):
         se = log_ratio.std(ddof=1) / np.sqrt(log_ratio.size)
         assert abs(log_ratio.mean()) < Z * se, \
             f"{name}: split / unsplit = {np.exp(log_ratio.mean()):.3f} (log-ratio {log_ratio.mean():.3f} ± {se:.3f})"
-        assert ok.sum() > P // 2 and Z * se < np.log(1.3), f"{name}: SE of the log-ratio {se:.3f}"
+        assert ok.sum() > P // 2 and Z * se < np.log(1.5), f"{name}: SE of the log-ratio {se:.3f}"
 
     seen = []
     for phase in (0, 1):

@@ -94,12 +94,14 @@ def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
 
 
 def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
-    """The job count of every rule of `figures`, from the catalogue's plan."""
+    """The job count of every rule of `figures`, from the catalogue's plan (the claims: one
+    job for their quantities, one for their table)."""
     figs = plan.figures.values()
     jobs = {"render": len(plan.jobs), "render_batch": len(plan.batches), "timing": len({s for s, _ in plan.timings}),
             "groundtruth": 2 * len(plan.config["scenes"]), "groundtruth_film": len(plan.film_groundtruths),
             "material_ids": 1, "table01": 1, "validate": 1,
-            "figure_table": sum(1 for f in figs if f.renders), "figures": 1}
+            "figure_table": sum(1 for f in figs if f.renders), "figures": 1,
+            "claim_quantities": 1, "claim_table": 1}
     for kind in FIGURE_KINDS:
         jobs[f"plot_{kind}"] = sum(1 for f in figs if f.kind == kind)
     return {rule: n for rule, n in jobs.items() if n}

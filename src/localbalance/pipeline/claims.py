@@ -158,19 +158,24 @@ def _quantity(config: dict, q: dict) -> Quantity:
                     tuple(strategies) if isinstance(strategies, list) else (int(strategies),), q.get("best"))
 
 
+def _needs(entry: dict) -> set[str]:
+    """The tables of a scene that an entry reads or links to (a scene without one has no instance)."""
+    needs = {q["table"] for q in (entry["quantity"], entry.get("than")) if isinstance(q, dict)}
+    return needs | ({"renders"} if entry.get("figure") == "renders" else set())
+
+
 def _each(config: dict, entry: dict) -> list[dict]:
     """The placeholder values of every instance of an entry, in the order of its ``each``."""
     axes = dict(entry.get("each", {}))
     if "scene" in axes:
         scenes = axes["scene"]
         if scenes == "*":
-            scenes = [s for s in config["scenes"] if _has_table(config, entry["quantity"]["table"], s)]
+            scenes = config["scenes"]
         elif scenes == "convergence":
             scenes = [config["convergence_scene"]]
-        else:   # named scenes: those configured, and only where they have the table
-            scenes = [s for s in scenes if s in config["scenes"]
-                      and _has_table(config, entry["quantity"]["table"], s)]
-        axes["scene"] = scenes
+        # the configured scenes, and only where they have what the entry reads
+        axes["scene"] = [s for s in scenes if s in config["scenes"]
+                         and all(_has_table(config, t, s) for t in _needs(entry))]
     return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
 
 
