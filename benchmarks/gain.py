@@ -1,10 +1,10 @@
 """ε_rel of global learning over the reference on one scene, for a grid of budgets: the
-controlled measurements behind the README's explanations (change one thing at a time).
+controlled measurements behind docs/results.md's explanations (change one thing at a time).
 
 For every resolution × N in the grid and every seed: the reference (α = 0.5, or 1/3 each)
 and global learning (M, K), both with the same seed; ε_rel per sample, 1/(V·N), with eq.
 2's V and with the image's, mean ± standard error over the seeds. ``--region project``
-takes three-strategy Newton steps by method.md's Euclidean projection instead of the
+takes three-strategy Newton steps by the supplemental's Euclidean projection instead of the
 minimum of the step's model over the region. Prints a JSON report.
 
     python benchmarks/gain.py --scene scenes/statue/scene.xml --resolution 32 64 --spp 2048 8192 \\
@@ -31,7 +31,7 @@ def main():
     from localbalance.learning import newton
     from localbalance.method import run as render
 
-    if args.region != "model":   # the step of method.md as written, for this measurement only
+    if args.region != "model":   # the supplemental's step as written, for this measurement only
         newton.newton_three = functools.partial(newton.newton_three, region=args.region)
     report = {**vars(args), "cases": []}
     for resolution in args.resolution:

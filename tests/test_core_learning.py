@@ -1,4 +1,4 @@
-"""Learning (method.md §2): the derivative estimates, the Newton steps, the weight region.
+"""Learning (docs/method.md §2): the derivative estimates, the Newton steps, the weight region.
 
 Statistical checks compare against brute force with replicate renders (different seeds);
 tolerances are 4 standard errors of the replicate means.

@@ -1,4 +1,4 @@
-"""Review tests of the core (method.md §1–2): each catches a deliberate bug that the rest
+"""Review tests of the core (docs/method.md §1–2): each catches a deliberate bug that the rest
 of the suite let through (named in its docstring).
 
 Statistics (tests/reference.py): seeds are fixed; every tolerance comes from standard
@@ -22,7 +22,7 @@ from localbalance.method.passes import accumulate
 from reference import (FALSE_ALARM, Z, assert_agrees, compare, from_replicates, of_render, path_replicates,
                        run_replicates, t_bound)
 
-# Learning sums by strategy count (method.md §2): two, (Σ F² r, Σ F² r²); three, (Σ F² d1,
+# Learning sums by strategy count (docs/method.md §2): two, (Σ F² r, Σ F² r²); three, (Σ F² d1,
 # Σ F² d2, Σ F² d1², Σ F² d1 d2, Σ F² d2²).
 SUMS_TWO, SUMS_THREE = DERIVATIVE_SUMS[2], DERIVATIVE_SUMS[3]
 Y_SUM, YY_SUM = "y", "yy"          # Σ luminance, Σ luminance² of a pass (passes.sample_pixels)
@@ -202,7 +202,7 @@ def test_three_strategy_newton_reaches_each_pixels_brute_force_minimum(cornell):
     grid step), as the two-strategy test of test_core_learning.py asks of 95 % of lit pixels.
 
     Caught: the gradient's sign flipped in newton_three (weights run away from the minimum), and
-    the Euclidean projection of the step's free minimum (method.md §2 as written, region=
+    the Euclidean projection of the step's free minimum (the supplemental's step as written, region=
     "project"): with f concentrated on the light's directions, d₁ and d₂ are nearly collinear
     and H nearly singular, the step overshoots along the valley of V, and the projection gives
     up w_L (learned (0.1, 0.8, 0.1) where the argmin is (0.8, 0.1, 0.1); 148 of 200 pixels far,

@@ -1,5 +1,5 @@
 """Every configuration's image mean matches Mitsuba's own ``path`` integrator run by Mitsuba
-itself (``mi.render``, box filter; method.md §1).
+itself (``mi.render``, box filter; docs/method.md §1).
 
 Tolerance: 4 combined standard errors (false-alarm rate about 6e-5 per comparison), ours
 from the render's own variances, path's from the spread of its replicates
@@ -72,7 +72,7 @@ def test_learned_weights_match_path(scenes, mitsuba_path, scene_name, mode):
 
 
 def test_back_facing_light_samples_fail(scenes):
-    """The consistency rule (method.md §1): Mitsuba's sampler reports ds.pdf > 0 at back-facing
+    """The consistency rule (docs/method.md §1): Mitsuba's sampler reports ds.pdf > 0 at back-facing
     points of the one-sided light (seen from the ceiling) where pdf_emitter_direction is 0;
     such samples count as failed and p_L is 0 for their directions, whoever sampled them."""
     scene = scenes["cornell"]
@@ -93,7 +93,7 @@ def test_back_facing_light_samples_fail(scenes):
 
 
 class MixedDensities(integ.LocalBalanceIntegrator):
-    """Two functions for one density, the pitfall of method.md §1: p_L found by intersecting
+    """Two functions for one density, the pitfall of docs/method.md §1: p_L found by intersecting
     the full scene (0 where an occluder hides the emitter), while a light sample counts as
     produced wherever the sampler's own point has a density."""
 
@@ -126,7 +126,7 @@ def test_one_function_per_density(scenes, mitsuba_path):
 
 @pytest.mark.slow
 def test_consistent_densities_unbiased_at_alpha_015(scenes):
-    """method.md's test case: α = 0.15, global illumination, where the mix of the two densities
+    """The case where two density functions once gave a bias: α = 0.15, global illumination, where the mix of the two densities
     measured +1.2 %; the standard error here resolves a 1.2 % bias at more than 4σ (the pairs
     that share a camera ray count the footprint's variance twice in the mean: hence 65536 spp)."""
     config = render.Configuration(weights0=(0.85, 0.15), spp=65536, max_depth=6, seed=3)

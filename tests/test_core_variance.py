@@ -1,4 +1,4 @@
-"""Eq. 2's variance at a fixed primary hit, beside the jittered image's (method.md §3).
+"""Eq. 2's variance at a fixed primary hit, beside the jittered image's (docs/method.md §3).
 
 Two samples share each camera ray; their spread measures E_x[Var(F | x)], the variance
 the supplemental reports and the weights change, while the camera sample stays jittered.

@@ -1,4 +1,4 @@
-"""The measurements of the pipeline (method.md §3) on render folders written by
+"""The measurements of the pipeline (docs/method.md §3) on render folders written by
 outputs.write with known values, checked against values worked out by hand."""
 
 import json

@@ -111,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="localbalance", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    r = sub.add_parser("render", help="learn per-pixel balance weights and render (method.md §1-3)",
+    r = sub.add_parser("render", help="learn per-pixel balance weights and render (docs/method.md §1-3)",
                        description="Learn the per-pixel MIS balance weights (by Newton steps, or another --learner), render, and write "
                                    "image.exr, variance.exr, weights.exr, weights_history.npz, stats.json. "
                                    + VARIANCES)

@@ -44,6 +44,8 @@ rule claim_quantities:
         tex=f"{FIGURES}/{claimbook.QUANTITIES_STEM}.tex",
     log:
         f"{LOGS}/claims/{claimbook.QUANTITIES_STEM}.log",
+    benchmark:
+        benchmark("claim_quantities")
     conda:
         CONDA
     params:
@@ -72,6 +74,8 @@ rule claim_table:
         rst=f"{FIGURES}/{claimbook.CLAIMS_STEM}.rst",
     log:
         f"{LOGS}/claims/{claimbook.CLAIMS_STEM}.log",
+    benchmark:
+        benchmark("claim_table")
     conda:
         CONDA
     message:

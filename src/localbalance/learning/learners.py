@@ -1,4 +1,4 @@
-"""The learners: how each pixel's weights follow from the learning samples (README, "Learners").
+"""The learners: how each pixel's weights follow from the learning samples (docs/learners.md).
 
 Every learner reads the same learning passes (per-pixel sums, sums.sample_terms) and
 takes one step per iteration; they differ in what they estimate from the sums and which

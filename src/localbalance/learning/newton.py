@@ -79,7 +79,7 @@ def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M,
     ``region="model"``: the minimum of the step's quadratic model over the region (where
     the model's minimum lies outside it, on the nearest edge in H's metric).
     ``region="project"``: the model's minimum, then the Euclidean projection onto the
-    region, as method.md §2 writes it. They agree where the minimum is inside; on the
+    region, as the supplemental writes it (docs/method.md §2). They agree where the minimum is inside; on the
     boundary, where direct lighting puts every pixel's optimum (w_U = 0.1), a nearly
     singular H makes the projection give up the light weight (tests/test_core_review.py
     measures it), so the model's minimum is the default.

@@ -1,4 +1,4 @@
-"""Measurements of renders (method.md §3): relative efficiency over the reference of the
+"""Measurements of renders (docs/method.md §3): relative efficiency over the reference of the
 same seed, per sample and timed, its mean and standard error over seeds, per-pixel
 efficiency maps, and the check of each render against the ground truth.
 

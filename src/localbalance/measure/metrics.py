@@ -1,4 +1,4 @@
-"""Per-pixel variances, image variance V and efficiency ε = 1/(V·T) (method.md §3).
+"""Per-pixel variances, image variance V and efficiency ε = 1/(V·T) (docs/method.md §3).
 
 Each camera ray is shared by a pair of samples (passes.py), so a pass yields two
 per-pixel variances of one sample's luminance F:
@@ -29,7 +29,7 @@ def luminance_weights() -> np.ndarray:
 
 
 def luminance(rgb: np.ndarray) -> np.ndarray:
-    """Luminance of RGB values (last axis), the scalar ``f`` of method.md §2: mi.luminance."""
+    """Luminance of RGB values (last axis), the scalar ``f`` of docs/method.md §2: mi.luminance."""
     return np.asarray(rgb) @ luminance_weights()
 
 

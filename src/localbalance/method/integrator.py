@@ -1,4 +1,4 @@
-"""The per-pixel balanced one-sample MIS mixture at the primary hit (method.md §1–2).
+"""The per-pixel balanced one-sample MIS mixture at the primary hit (docs/method.md §1–2).
 
 Every camera sample picks one strategy at its primary hit ``x`` with the per-pixel
 weights (light, BRDF, and optionally uniform hemisphere), divides by the *mixture*
@@ -210,7 +210,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         F_global = F_direct + β * L_z
         F_learn = F_direct if learning == "direct" else F_global
 
-        if three:   # d_1, d_2 of method.md §2 (1 = light, 2 = BRDF, 3 = uniform)
+        if three:   # d_1, d_2 of docs/method.md §2 (1 = light, 2 = BRDF, 3 = uniform)
             r = ((p_U - p_L) * dr.rcp(p), (p_U - p_B) * dr.rcp(p))
         else:       # r = (p_B − p_L) / p_α
             r = ((p_B - p_L) * dr.rcp(p),)
@@ -239,7 +239,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         of the emitters alone (an occluder does not hide it); an environment emitter also
         answers for every direction. Where the scene's own next hit ``si_z`` is an emitter,
         or nothing, that is the answer and no ray is traced (the emitters' scene holds a
-        subset of the shapes). The consistency rule of method.md §1: this one function
+        subset of the shapes). The consistency rule of docs/method.md §1: this one function
         gives p_L for the directions of every strategy, and a light sample succeeds only
         where it gives its own emitter a non-zero density there. So a back-facing point of a
         one-sided emitter (where the sampler's ``ds.pdf`` is still non-zero), a grazing

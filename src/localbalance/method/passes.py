@@ -1,6 +1,6 @@
 """Passes of samples over the pixels: camera rays, per-pixel sums, pass scheduling.
 
-Each camera ray is shared by a *pair* of primary-hit samples (method.md §3): the
+Each camera ray is shared by a *pair* of primary-hit samples (docs/method.md §3): the
 spread within a pair estimates the variance of eq. 2, Var(F | x), at a fixed primary
 hit, while the camera sample is still jittered over the pixel (and the lens and the
 shutter), so the image stays anti-aliased.

@@ -1,4 +1,4 @@
-"""One configuration, start to end: learn the weights, render, measure, write (method.md §2–3).
+"""One configuration, start to end: learn the weights, render, measure, write (docs/method.md §2–3).
 
 The total budget N includes the K·M learning samples; each learning iteration is a phase
 of M samples with that iteration's weights, the final render a phase of N − K·M samples
@@ -149,7 +149,7 @@ def reconstruction_filter(scene: mi.Scene) -> str:
 def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple[int, int],
             strategies: tuple[str, ...] = (), weights=None, history=None, rendered: bool = True,
             rays: np.ndarray | None = None, **stats) -> Result:
-    """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (method.md §3),
+    """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (docs/method.md §3),
     on an output of ``size`` (W, H); ``stats`` are added to the measurements (``strategies``
     as their names). ``rendered``: the last phase is a render with the final weights, whose
     own V is measured apart (the weights without the learning samples). ``rays`` (P,
