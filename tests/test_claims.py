@@ -291,12 +291,12 @@ def test_masks_sort_pixels_by_how_light_reaches_them(tmp_path):
     D = np.array([[0.0, 0.2, 0.9, 0.9, 0.0]])
     G = np.array([[0.5, 0.5, 1.0, 1.0, 0.0]])
     ids = np.array([[0, 0, 0, -1, 0]])
-    m = masks.masks(outputs.Render(_folder(tmp_path / "d", D)), outputs.Render(_folder(tmp_path / "g", G)), ids)
+    m = masks.masks(outputs.RenderFolder(_folder(tmp_path / "d", D)), outputs.RenderFolder(_folder(tmp_path / "g", G)), ids)
     assert m["lit"].tolist() == [[True, True, True, False, False]]
     assert m["unlit"].tolist() == [[True, False, False, False, False]]
     assert m["indirect"].tolist() == [[False, True, False, False, False]]
     assert m["direct"].tolist() == [[False, False, True, False, False]]
-    share, se = masks.direct_share(outputs.Render(tmp_path / "d"), outputs.Render(tmp_path / "g"), m["lit"])
+    share, se = masks.direct_share(outputs.RenderFolder(tmp_path / "d"), outputs.RenderFolder(tmp_path / "g"), m["lit"])
     assert share == pytest.approx(1.1 / 2.0, rel=1e-6) and 0 < se < 0.01
     assert masks.pixel_share(m["direct"], m["lit"]) == pytest.approx((1 / 3, math.sqrt(2 / 27)))
 
@@ -307,14 +307,14 @@ def test_alpha_statistics_and_spread_over_alpha0(tmp_path):
     H, W = 2, 3
     a = np.array([[0.8, 0.8, 0.1], [0.9, 0.5, 0.5]])
     weights = np.stack([1 - a, a], axis=-1)
-    render = outputs.Render(_folder(tmp_path / "r", np.ones((H, W)), weights))
+    render = outputs.RenderFolder(_folder(tmp_path / "r", np.ones((H, W)), weights))
     m = {"unlit": np.array([[True, True, False], [False, False, False]]),
          "indirect": np.zeros((H, W), bool), "direct": np.array([[False, False, True], [True, False, False]])}
     stats = masks.alpha_statistics([render], m)
     assert stats["alpha_unlit"] == pytest.approx(0.8) and stats["alpha_unlit_se"] == pytest.approx(0.0, abs=1e-7)
     assert math.isnan(stats["alpha_indirect"])
     assert stats["clamp_distance_direct"] == pytest.approx(0.0, abs=1e-7)   # 0.1 and 0.9: at the clamp
-    other = outputs.Render(_folder(tmp_path / "o", np.ones((H, W)), np.stack([1 - a + 0.1, a - 0.1], axis=-1)))
+    other = outputs.RenderFolder(_folder(tmp_path / "o", np.ones((H, W)), np.stack([1 - a + 0.1, a - 0.1], axis=-1)))
     spread, _ = masks.alpha0_spread({0.1: [other], 0.5: [render]}, np.ones((H, W), bool))
     assert spread == pytest.approx(0.1)
     assert masks.weight_min([render, other]) == pytest.approx(0.0, abs=1e-6)   # α − 0.1 reaches 0
@@ -346,15 +346,18 @@ def test_the_jobs_of_a_run_and_the_time_they_were_busy(tmp_path):
 
 def test_the_committed_results_doc_is_what_its_inputs_give():
     """docs/results.md and docs/summary.md are exactly what results_doc writes from the
-    committed docs/results/ (a default run's claims, quantities, tables and record).
-    Rewrite them with `python -m localbalance.pipeline.results_doc` after a change of the
-    doc's code; `snakemake results_doc --config budget=default` after a new run."""
+    committed docs/results/ (a default run's claims, quantities, tables and record), and
+    the README quotes that summary. After a new run: `snakemake results_doc --config
+    budget=default`; then, and after a change of the doc's code, `python -m
+    localbalance.pipeline.results_doc` (which also copies the summary into the README)."""
     folder = ROOT / results_doc.INPUTS
     if not (ROOT / results_doc.DOC).exists():
         pytest.skip("no default run is recorded in docs/results/ yet (snakemake results_doc --config budget=default)")
     doc, summary = results_doc.render(folder)
     assert (ROOT / results_doc.DOC).read_text() == doc
     assert (ROOT / results_doc.SUMMARY).read_text() == summary
+    readme = (ROOT / results_doc.README).read_text()
+    assert results_doc.readme_with_summary(readme, summary) == readme, "the README quotes another summary"
     assert (folder / results_doc.RUN).exists() and '"budget": "default"' in (folder / results_doc.RUN).read_text()
 
 

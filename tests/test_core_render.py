@@ -215,7 +215,7 @@ def test_write_places_all_folders_or_none(tmp_path, monkeypatch):
     assert {p.name: p.read_bytes() for p in earlier.iterdir()} == before
     monkeypatch.undo()
     outputs.write([small_result(2.0), small_result(3.0)], targets)
-    assert [outputs.Render(Path(t)).stats["value"] for t in targets] == [2.0, 3.0]
+    assert [outputs.RenderFolder(Path(t)).stats["value"] for t in targets] == [2.0, 3.0]
     assert sorted(os.listdir(tmp_path)) == ["earlier", "new"] and os.listdir(series) == ["K2"]
 
 
@@ -242,10 +242,10 @@ def test_weights_with_unknown_channels_are_an_error(tmp_path):
     Caught: the former reader, which dropped a channel it did not know ("guided" vanished
     and two weights summing to 2/3 were returned)."""
     outputs.write([small_result(1.0, ("light", "brdf", "uniform"))], [str(tmp_path / "run")])
-    assert outputs.Render(tmp_path / "run").weights.shape == (2, 3, 3)
+    assert outputs.RenderFolder(tmp_path / "run").weights.shape == (2, 3, 3)
     exr.write_exr(tmp_path / "run" / outputs.WEIGHTS, {c: np.full((2, 3), 1 / 3) for c in ("light", "brdf", "guided")})
     with pytest.raises(ValueError, match="guided.*allowed: light, brdf or light, brdf, uniform"):
-        outputs.Render(tmp_path / "run").weights
+        outputs.RenderFolder(tmp_path / "run").weights
 
 
 def test_backend_respects_user_llvm_path_and_names_the_fix(monkeypatch):

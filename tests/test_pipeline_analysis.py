@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from localbalance.files.outputs import Render, Result, write
+from localbalance.files.outputs import RenderFolder, Result, write
 from localbalance.measure.analysis import (efficiency_map, mean_weights, summarise, table_row, table_rows,
                                            time_ratio, with_time_ratio, z_score, z_threshold)
 from localbalance.measure.metrics import luminance_weights
@@ -36,7 +36,7 @@ def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", ray
     w = np.zeros((4, 4, 0)) if weights is None else np.broadcast_to(np.asarray(weights, np.float32), (4, 4, 2))
     history = np.zeros((0, 4, 4, 0)) if weights is None else np.stack([np.full((4, 4, 2), 0.5), w])
     write([Result(rgb, var, var, w, history, ("light", "brdf") if weights is not None else (), stats)], [str(path)])
-    return Render(path)
+    return RenderFolder(path)
 
 
 def test_z_score_uses_both_standard_errors(tmp_path):
@@ -90,7 +90,7 @@ def test_a_missing_stats_key_is_an_error(tmp_path):
     del stats[Stat.LEARNER]
     (tmp_path / "r/stats.json").write_text(json.dumps(stats))
     with pytest.raises(KeyError, match=Stat.LEARNER):
-        table_row(Render(tmp_path / "r"), ref, gt, 6.3e-5)
+        table_row(RenderFolder(tmp_path / "r"), ref, gt, 6.3e-5)
     assert r is not None
 
 

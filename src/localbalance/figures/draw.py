@@ -1,7 +1,7 @@
 """The supplemental's figures (and fig11–fig13 beyond it), drawn with matplotlib.
 
 Each function takes already measured numbers (rows of the figure's table, see
-``tables.read_table``) and render folders (``analysis.Render``), returns a
+``tables.read_table``) and render folders (``outputs.RenderFolder``), returns a
 ``matplotlib.figure.Figure``, and ``save`` writes it as PDF and PNG, atomically.
 """
 
@@ -22,7 +22,7 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 from ..files.atomic import atomic_path  # noqa: E402
 from ..files.materials import MATERIAL_IDS  # noqa: E402
 from ..files.matid import colour_id_map  # noqa: E402
-from ..measure.analysis import Render, efficiency_map, mean_weights  # noqa: E402
+from ..measure.analysis import RenderFolder, efficiency_map, mean_weights  # noqa: E402
 from ..vocabulary import LEARNED_MODES as MODES  # noqa: E402
 from ..vocabulary import OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, Row, Stat  # noqa: E402
 from .colormap import CLAMP, alpha_to_rgb, simplex, weights_to_rgb  # noqa: E402
@@ -40,7 +40,7 @@ def save(fig: plt.Figure, *paths: str | os.PathLike) -> None:
     plt.close(fig)
 
 
-def lattice(render: Render) -> str:
+def lattice(render: RenderFolder) -> str:
     """What an image of the render shows: "a 32² lattice of a 512² film"."""
     W, H = render.stats[Stat.FILM_RESOLUTION]
     S = render.stats[Stat.STRIDE]
@@ -60,7 +60,7 @@ def _by_name(rows: Sequence[dict], scene: str | None = None) -> dict[str, dict]:
 
 
 def scenes_figure(scenes: Sequence[str], material_ids: Sequence[np.ndarray],
-                  direct: Sequence[Render], full: Sequence[Render],
+                  direct: Sequence[RenderFolder], full: Sequence[RenderFolder],
                   exposure: Mapping[str, float]) -> plt.Figure:
     """Fig. 1: per scene (columns) the material map (labelled with Table 1's ids, in
     the scenes' own palette), direct and global illumination."""
@@ -179,7 +179,7 @@ def _weights_inset(ax: plt.Axes, weights: np.ndarray) -> None:
         side.set_edgecolor("white")
 
 
-def comparison_figure(rows: Sequence[dict], renders: Mapping[str, Render], reference: str,
+def comparison_figure(rows: Sequence[dict], renders: Mapping[str, RenderFolder], reference: str,
                       exposure: float, title: str) -> plt.Figure:
     """Figs. 6–10: the reference, then one column per shown K and one row per learning
     mode; each image with its weight-map inset and its ε_rel (timed and per sample), V and
@@ -253,7 +253,7 @@ def convergence_gif(histories: Mapping[float, np.ndarray], path: str | os.PathLi
         frames[0].save(tmp, save_all=True, append_images=frames[1:], duration=frame_ms, loop=0)
 
 
-def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tuple, Render],
+def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tuple, RenderFolder],
                 references: Mapping[str, str]) -> plt.Figure:
     """Fig. 12: per scene, the per-pixel ε_rel per sample of direct and global learning
     (log scale)."""
@@ -279,7 +279,7 @@ def maps_figure(scenes: Sequence[str], rows: Sequence[dict], renders: Mapping[tu
     return fig
 
 
-def decomposition_figure(rows: Sequence[dict], references: Mapping[str, Render],
+def decomposition_figure(rows: Sequence[dict], references: Mapping[str, RenderFolder],
                          films: Mapping[str, Sequence[str]]) -> plt.Figure:
     """Fig. 14: per scene, where the jittered image's variance exceeds eq. 2's (the share of
     the footprint term in the reference's image variance), both variances of the reference,
@@ -359,7 +359,7 @@ def _films_panel(ax: plt.Axes, rows: Sequence[dict]) -> None:
     ax.grid(alpha=0.3)
 
 
-def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, Render], ceilings: Mapping[str, str]
+def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, RenderFolder], ceilings: Mapping[str, str]
                     ) -> plt.Figure:
     """Fig. 15: per scene, (a) ε_rel per sample of each learner's weights alone (eq. 2's V,
     the learning samples left out) per K, solid at the largest M and dashed at the

@@ -9,7 +9,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..files.outputs import Render
+from ..files.outputs import RenderFolder
 from ..pipeline.tables import read_table
 from ..vocabulary import Row
 from . import draw
@@ -20,8 +20,8 @@ def _table(inputs) -> tuple[list[dict], dict]:
     return rows, next(r for r in rows if r[Row.REFERENCE])
 
 
-def _render(shown: Mapping[str, str], row: dict) -> Render:
-    return Render(shown[f"{row[Row.SCENE]}/{row[Row.NAME]}"])
+def _render(shown: Mapping[str, str], row: dict) -> RenderFolder:
+    return RenderFolder(shown[f"{row[Row.SCENE]}/{row[Row.NAME]}"])
 
 
 def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float],
@@ -29,8 +29,8 @@ def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float]
     """Fig. 1: material maps, direct and global illumination of every scene
     (``groundtruths[scene][kind]`` folders, ``material_ids[scene]`` maps)."""
     ids = [np.load(material_ids[s]) for s in scenes]
-    direct = [Render(groundtruths[s]["direct"]) for s in scenes]
-    full = [Render(groundtruths[s]["global"]) for s in scenes]
+    direct = [RenderFolder(groundtruths[s]["direct"]) for s in scenes]
+    full = [RenderFolder(groundtruths[s]["global"]) for s in scenes]
     draw.save(draw.scenes_figure(scenes, ids, direct, full, exposure), outputs["pdf"], outputs["png"])
 
 

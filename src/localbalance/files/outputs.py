@@ -140,7 +140,7 @@ def _write_folder(result: Result, folder: str, extra_stats: dict | None) -> None
 
 
 @dataclass(frozen=True)
-class Render:
+class RenderFolder:
     """One render folder, read lazily."""
 
     path: Path

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..files.outputs import Render
+from ..files.outputs import RenderFolder
 from ..vocabulary import Row, Stat, Timed
 
 # ε_rel columns per sample -> the stats key of their ε = 1/(V·N): eq. 2's V or the image's
@@ -28,7 +28,7 @@ PER_SAMPLE = {
 }
 
 
-def z_score(render: Render, groundtruth: Render) -> float:
+def z_score(render: RenderFolder, groundtruth: RenderFolder) -> float:
     """(mean − ground-truth mean) in units of the combined standard error of both, from
     the image mean luminance and its standard error that each render measured (stats)."""
     mean, err = float(render.stats[Stat.MEAN_LUMINANCE]), float(render.stats[Stat.STANDARD_ERROR])
@@ -44,12 +44,12 @@ def z_threshold(false_alarm_rate: float) -> float:
     return statistics.NormalDist().inv_cdf(1.0 - false_alarm_rate / 2.0)
 
 
-def relative_efficiency(render: Render, reference: Render, key: str) -> float:
+def relative_efficiency(render: RenderFolder, reference: RenderFolder, key: str) -> float:
     """ε / ε_reference of one stats key of ε (per sample, 1/(V·N), or the job's own clock)."""
     return float(render.stats[key]) / float(reference.stats[key])
 
 
-def efficiency_map(render: Render, reference: Render) -> np.ndarray:
+def efficiency_map(render: RenderFolder, reference: RenderFolder) -> np.ndarray:
     """Per-pixel ε_rel per sample, s²_ref / s² of eq. 2's V (both renders of the same N);
     NaN where either variance is 0 (no signal)."""
     num, den = reference.variance, render.variance
@@ -59,7 +59,7 @@ def efficiency_map(render: Render, reference: Render) -> np.ndarray:
     return ratio
 
 
-def weights_efficiency(render: Render, reference: Render) -> float:
+def weights_efficiency(render: RenderFolder, reference: RenderFolder) -> float:
     """ε_rel of the learned weights alone, per sample: V_reference / V of the final render
     (eq. 2's V, the learning samples left out); NaN where the render has no final phase
     (stats V_RENDER null)."""
@@ -74,7 +74,7 @@ def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndar
     return history[:, mask].mean(axis=1)
 
 
-def table_row(render: Render, reference: Render, groundtruth: Render, false_alarm_rate: float) -> dict:
+def table_row(render: RenderFolder, reference: RenderFolder, groundtruth: RenderFolder, false_alarm_rate: float) -> dict:
     """One table row of one seed: the configuration, both V, rays per sample, every
     per-sample ε_rel, ε_rel with rays as the cost and by the job's own clock, z against
     the ground truth and whether it agrees."""
@@ -184,10 +184,10 @@ def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool)
     ``groundtruth``, and ``timing`` (a JSON of `localbalance time`, or None) with
     ``timed_folder``, the folder it timed (the first seed's render).
     """
-    folders: dict[str, Render] = {}
+    folders: dict[str, RenderFolder] = {}
 
-    def render(path: str) -> Render:
-        return folders.setdefault(path, Render(path))
+    def render(path: str) -> RenderFolder:
+        return folders.setdefault(path, RenderFolder(path))
 
     rows = [{Row.SCENE: s["scene"], Row.NAME: s["name"],
              **table_row(render(s["render"]), render(s["reference"]), render(s["groundtruth"]),

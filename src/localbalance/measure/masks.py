@@ -29,7 +29,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ..defaults import W_MIN
-from ..files.outputs import Render
+from ..files.outputs import RenderFolder
 from ..vocabulary import STRATEGIES
 from .metrics import luminance, variance_of_mean
 
@@ -38,7 +38,7 @@ CONFIGURATION = ("strategies", "learning", "learn_spp", "iterations")   # of a r
 BRDF = STRATEGIES[2].index("brdf")
 
 
-def masks(direct: Render, global_: Render, material_ids: np.ndarray) -> dict[str, np.ndarray]:
+def masks(direct: RenderFolder, global_: RenderFolder, material_ids: np.ndarray) -> dict[str, np.ndarray]:
     """(H, W) boolean masks ``lit`` (a Table 1 surface with G > 0) and MASKS (see above)."""
     D, G = luminance(direct.image), luminance(global_.image)
     if D.shape != G.shape or D.shape != material_ids.shape:
@@ -49,14 +49,14 @@ def masks(direct: Render, global_: Render, material_ids: np.ndarray) -> dict[str
             "direct": lit & (D > G / 2)}
 
 
-def _sum_and_error(render: Render, mask: np.ndarray) -> tuple[float, float]:
+def _sum_and_error(render: RenderFolder, mask: np.ndarray) -> tuple[float, float]:
     """Σ over the mask of the pixels' mean luminance, and its standard error (pixels are
     independent; metrics.variance_of_mean gives each pixel mean's variance)."""
     variance = variance_of_mean(render.variance, render.variance_image)[mask] / render.spp
     return float(luminance(render.image)[mask].sum()), float(math.sqrt(variance.sum()))
 
 
-def direct_share(direct: Render, global_: Render, lit: np.ndarray) -> tuple[float, float]:
+def direct_share(direct: RenderFolder, global_: RenderFolder, lit: np.ndarray) -> tuple[float, float]:
     """ΣD / ΣG over the lit pixels and its standard error (first order, the two ground
     truths' errors taken as independent: they share a seed, so positively correlated
     errors make this an overestimate, never an underestimate)."""
@@ -83,7 +83,7 @@ def mean_and_error(values: np.ndarray) -> tuple[float, float]:
     return mean, (float(values.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan)
 
 
-def alpha(renders: Sequence[Render]) -> np.ndarray:
+def alpha(renders: Sequence[RenderFolder]) -> np.ndarray:
     """(H, W) α of two-strategy renders (one per seed), averaged over them."""
     weights = [r.weights for r in renders]
     if any(w is None or w.shape[-1] != 2 for w in weights):
@@ -97,7 +97,7 @@ def clamp_distance(a: np.ndarray) -> np.ndarray:
     return np.minimum(a - W_MIN, 1.0 - W_MIN - a)
 
 
-def alpha_statistics(renders: Sequence[Render], scene_masks: Mapping[str, np.ndarray]) -> dict:
+def alpha_statistics(renders: Sequence[RenderFolder], scene_masks: Mapping[str, np.ndarray]) -> dict:
     """Mean α (and its standard error) over each of MASKS, the pixel counts, and the mean
     distance to the clamp over the directly lit pixels."""
     a = alpha(renders)
@@ -109,7 +109,7 @@ def alpha_statistics(renders: Sequence[Render], scene_masks: Mapping[str, np.nda
     return row
 
 
-def alpha0_spread(runs: Mapping[float, Sequence[Render]], lit: np.ndarray) -> tuple[float, float]:
+def alpha0_spread(runs: Mapping[float, Sequence[RenderFolder]], lit: np.ndarray) -> tuple[float, float]:
     """Mean over the lit pixels of the range of α over the starting α₀ (``runs``: α₀ -> the
     renders of each seed, the same seeds for every α₀), averaged over the seeds; 0 when
     every start ends at the same α."""
@@ -122,7 +122,7 @@ def alpha0_spread(runs: Mapping[float, Sequence[Render]], lit: np.ndarray) -> tu
     return mean_and_error(spread[lit])
 
 
-def weight_min(renders: Sequence[Render]) -> float:
+def weight_min(renders: Sequence[RenderFolder]) -> float:
     """The smallest weight of any strategy, pixel and iteration (weights_history) of the renders."""
     mins = [float(r.history.min()) for r in renders if r.history is not None and r.history.size]
     if not mins:
@@ -138,7 +138,7 @@ def quantity_rows(plan: Mapping, scenes: Mapping[str, Mapping[str, str]]) -> lis
     means over the masks; the convergence's render has the spread over α₀."""
     scene_masks, rows = {}, {}
     for scene, paths in scenes.items():
-        direct, global_ = Render(paths["direct"]), Render(paths["global"])
+        direct, global_ = RenderFolder(paths["direct"]), RenderFolder(paths["global"])
         m = masks(direct, global_, np.load(paths["material_ids"]))
         scene_masks[scene] = m
         light, light_se = direct_share(direct, global_, m["lit"])
@@ -153,13 +153,13 @@ def quantity_rows(plan: Mapping, scenes: Mapping[str, Mapping[str, str]]) -> lis
             **{k: entry[k] for k in ("scene", "name", *CONFIGURATION)}, "seeds": len(folders)})
 
     for entry in plan["renders"]:
-        renders = [Render(f) for f in entry["folders"]]
+        renders = [RenderFolder(f) for f in entry["folders"]]
         row = render_row(entry, entry["folders"])
         row["weight_min"] = weight_min(renders)
         if entry["masks"]:
             row.update(alpha_statistics(renders, scene_masks[entry["scene"]]))
     conv = plan["convergence"]
-    runs = {float(a0): [Render(f) for f in folders] for a0, folders in conv["folders"].items()}
+    runs = {float(a0): [RenderFolder(f) for f in folders] for a0, folders in conv["folders"].items()}
     row = render_row(conv, next(iter(conv["folders"].values())))
     row["alpha0_spread"], row["alpha0_spread_se"] = alpha0_spread(runs, scene_masks[conv["scene"]]["lit"])
     return list(rows.values())

@@ -146,7 +146,7 @@ def reconstruction_filter(scene: mi.Scene) -> str:
     return name
 
 
-def measure(phases: list[dict], counts: list[int], N: int, T: float, size: tuple[int, int],
+def result_of(phases: list[dict], counts: list[int], N: int, T: float, size: tuple[int, int],
             strategies: tuple[str, ...] = (), weights=None, history=None, rendered: bool = True,
             rays: np.ndarray | None = None, **stats) -> Result:
     """The image, eq. 2's and the image's variances, and their V, ε, 1/(V·N) (docs/method.md §3),
@@ -282,7 +282,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                     rays = rays + phases[-1]["rays_by_type"]
                 dr.sync_thread()
                 time_render = time.perf_counter() - t0
-                results.append(measure(
+                results.append(result_of(
                     phases, counts, config.spp, time_learn + time_render, (width, height),
                     STRATEGIES[config.strategies], weights, history, N_render > 0, rays,
                     **{Stat.M: M, Stat.K: k, Stat.LEARNING: config.learning, Stat.SEED: config.seed,
@@ -334,8 +334,8 @@ def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
         sums = accumulate(pass_fn, spp, P, max_wavefront, seed, phase=0, progress=meter)
     dr.sync_thread()
     T = time.perf_counter() - t0
-    return measure([sums], [spp], spp, T, (width, height), max_depth=max_depth, seed=seed,
-                   integrator="path", **lattice_stats)
+    return result_of([sums], [spp], spp, T, (width, height), max_depth=max_depth, seed=seed,
+                     integrator="path", **lattice_stats)
 
 
 def versions() -> dict:

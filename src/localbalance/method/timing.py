@@ -37,7 +37,7 @@ from dataclasses import dataclass, replace
 
 from .. import defaults
 from ..defaults import MIN_SPP
-from ..files.outputs import STATS, Render
+from ..files.outputs import STATS, RenderFolder
 from ..vocabulary import Stat, Timed
 
 MEDIAN_SE = math.sqrt(math.pi / 2)   # SE(median) = 1.2533·σ/√R for normal data
@@ -64,7 +64,7 @@ def read_stats(folder: str) -> dict:
     if not os.path.isfile(os.path.join(folder, STATS)):
         raise TimingError(f"{folder}: not a render folder (no {STATS})")
     try:
-        stats = Render(folder).stats
+        stats = RenderFolder(folder).stats
     except ValueError as e:   # json.JSONDecodeError
         raise TimingError(f"{folder}: {STATS} is not JSON ({e})") from None
     if stats.get(Stat.INTEGRATOR) == "path":

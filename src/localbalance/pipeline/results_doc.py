@@ -8,7 +8,8 @@
   figures' numbers, the run) and ``docs/summary.md`` (what reproduces, a few lines for the
   README) are written from those copies alone, so that a test can check that the committed
   doc is what they give. ``python -m localbalance.pipeline.results_doc`` rewrites both from
-  the copies (after a change of this module).
+  the copies (after a change of this module, or a new run), and the README's copy of the
+  summary.
 """
 
 from __future__ import annotations
@@ -28,6 +29,10 @@ from .claims import CLAIM_COLUMNS, CLAIMS_STEM, QUANTITIES_STEM, VERDICTS
 from .tables import SUMMARY_COLUMNS, read_table
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
+# the README quotes docs/summary.md between these lines (readme_with_summary)
+README = "README.md"
+README_BEGIN = "<!-- summary: docs/summary.md, as `python -m localbalance.pipeline.results_doc` copies it -->"
+README_END = "<!-- end of summary -->"
 RUN = "run.json"
 FIXED_INPUTS = (f"{CLAIMS_STEM}.csv", f"{QUANTITIES_STEM}.csv", RUN)
 # The columns of the figure tables that the doc shows, where the table has them
@@ -164,10 +169,11 @@ def _counts(rows: Sequence[dict]) -> dict[str, int]:
 def summary(claims: Sequence[dict], run: dict) -> str:
     """What reproduces: the verdicts' counts, overall and per group of claims."""
     c = _counts(claims)
-    lines = [f"On the `{run['budget']}` budget (run of {run['last_end'][:10]}, commit {run['commit']}), "
+    m = run["machine"]
+    lines = [f"On the `{run['budget']}` budget (run of {run['last_end'][:10]}, commit {run['commit']}; "
+             f"{_duration(run['span_s'])} on {m['cores']} cores of {m['processor']}), "
              f"{c['reproduced']} of the supplemental's {len(claims)} claims reproduce, "
-             f"{c['not reproduced']} do not and {c['inconclusive']} are inconclusive "
-             f"(every claim: [results.md](results.md)).", ""]
+             f"{c['not reproduced']} do not and {c['inconclusive']} are inconclusive.", ""]
     for group in dict.fromkeys(r["group"] for r in claims):
         g = [r for r in claims if r["group"] == group]
         gc = _counts(g)
@@ -240,6 +246,17 @@ def write(folder: str | os.PathLike, doc: str | os.PathLike, brief: str | os.Pat
     write_text(brief, short)
 
 
-if __name__ == "__main__":   # rewrite the committed doc from its committed inputs
+def readme_with_summary(readme: str, brief: str) -> str:
+    """The README's text with ``brief`` (docs/summary.md) between its two summary markers."""
+    if readme.count(README_BEGIN) != 1 or readme.count(README_END) != 1:
+        raise ValueError(f"{README}: needs the lines {README_BEGIN!r} and {README_END!r} once each")
+    head, rest = readme.split(README_BEGIN + "\n", 1)
+    return head + README_BEGIN + "\n" + brief + README_END + rest.split(README_END, 1)[1]
+
+
+if __name__ == "__main__":   # rewrite the committed docs and the README's summary from docs/results/
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
     write(root / INPUTS, root / DOC, root / SUMMARY)
+    readme = root / README
+    write_text(readme, readme_with_summary(readme.read_text(encoding="utf-8"),
+                                           (root / SUMMARY).read_text(encoding="utf-8")))
