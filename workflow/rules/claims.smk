@@ -22,6 +22,10 @@ if not os.path.relpath(CLAIMS_YAML).startswith(".."):
     CLAIMS_YAML = os.path.relpath(CLAIMS_YAML)
 CLAIMS = claimbook.resolve(config, claimbook.load(CLAIMS_YAML))
 CLAIM_TABLES = claimbook.figure_tables(config, CLAIMS)
+# the results doc also shows the film study's table (ε_rel against the film resolution)
+RESULTS_TABLES = CLAIM_TABLES + [
+    f.stem for f in CATALOGUE.values() if f.kind == "decomposition" and f.renders
+]
 QUANTITY_PLAN = claimbook.quantity_plan(config, RESULTS)
 CLAIM_FILES = [
     f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")
@@ -109,14 +113,14 @@ rule results_doc:
         claims=rules.claim_table.output.csv,
         quantities=rules.claim_quantities.output.csv,
         run=rules.run_record.output[0],
-        tables=[f"{FIGURES}/{stem}.csv" for stem in CLAIM_TABLES],
+        tables=[f"{FIGURES}/{stem}.csv" for stem in RESULTS_TABLES],
         code=code("results_doc.py"),
     output:
         doc=results_doc.DOC,
         summary=results_doc.SUMMARY,
         copies=[
             f"{results_doc.INPUTS}/{name}"
-            for name in results_doc.input_names(CLAIM_TABLES)
+            for name in results_doc.input_names(RESULTS_TABLES)
         ],
     log:
         f"{LOGS}/claims/results_doc.log",

@@ -225,7 +225,8 @@ def render(folder: str | os.PathLike) -> tuple[str, str]:
     lines += ["## The figures' tables", "",
               "Mean ± standard error over the seeds (ε_rel over the reference of the same seed).", ""]
     for stem, rows in tables.items():
-        shown = [c for c in SUMMARY_COLUMNS if c.key in SHOWN and c.key in rows[0]]
+        keys = SHOWN if len({r["scene"] for r in rows}) == 1 else ("scene", *SHOWN)   # the film study's scenes
+        shown = [c for c in SUMMARY_COLUMNS if c.key in keys and c.key in rows[0]]
         lines += [f"### {stem}", ""] + _md_table(rows, shown) + [""]
     return "\n".join(lines).rstrip() + "\n", brief
 
