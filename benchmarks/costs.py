@@ -27,16 +27,14 @@ scene's own distributions of rays:
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
 import sys
 import time
 
-from localbalance import backend
+import common
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 KINDS = ("camera", "emitter_scene", "shadow", "closest_hit")
 FRACTIONS = (1.0, 0.5, 0.1)   # the lanes active in a kernel
 
@@ -152,9 +150,7 @@ def ray_costs(scene, integrator, spp: int, seed: int, stride: int, repeats: int)
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
-    p.add_argument("--resolution", type=int, default=64, help="the film's")
+    p = common.parser(__doc__.splitlines()[0], scene=common.scene_path("cornell-indirect"), resolution=64)
     p.add_argument("--stride", type=int, help="render the lattice of every S-th film pixel")
     p.add_argument("--learner", default="grid-reuse-pooled")
     p.add_argument("--learn-spp", type=int, default=128)
@@ -164,22 +160,17 @@ def main():
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--repeats", type=int, default=7)
-    p.add_argument("--variant", default="llvm_ad_rgb")
-    p.add_argument("--threads", type=int)
     args = p.parse_args()
-    variant = backend.set_variant(args.variant)
-    from localbalance.files.scenes import load_scene
+    variant = common.start(args)
     from localbalance.method import timing
     from localbalance.method.run import Configuration, make_integrator, run
     from localbalance.vocabulary import OBJECTIVES
 
-    scene = load_scene(args.scene, (args.resolution, args.resolution))
-    if args.threads:
-        backend.set_threads(args.threads)
+    scene = common.load(args.scene, args.resolution, args)
     import drjit as dr
 
     load = os.getloadavg()
-    lattice = {"stride": args.stride} if args.stride else {}
+    lattice = {"max_depth": args.max_depth, **({"stride": args.stride} if args.stride else {})}
     configs = {"reference": Configuration(spp=args.spp, seed=args.seed, **lattice)}
     for objective in OBJECTIVES:
         configs[objective] = Configuration(learning="global", iterations=args.iterations, learn_spp=args.learn_spp,
@@ -213,7 +204,7 @@ def main():
     predicted_vertices = {name: per_sample_fixed + per_vertex * hits[name] + rays_cost[name] for name in configs}
     paired = timing.median_and_error([a / b for a, b in zip(per_sample["efficiency"], per_sample["variance"])])
     report = {
-        "scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+        "scene": os.path.relpath(args.scene, common.ROOT), "resolution": args.resolution,
         "learner": args.learner, "learn_spp": args.learn_spp, "iterations": args.iterations, "spp": args.spp,
         "rounds": args.rounds, "repeats": args.repeats, "variant": variant, "threads": dr.thread_count(),
         **timing.machine(), "load_average_before": list(load), "load_average_after": list(os.getloadavg()),

@@ -40,10 +40,9 @@ def render_job(scene: str, out: str) -> dict:
         parts[name] = now - t
         t = now
 
-    import localbalance  # noqa: F401
+    from localbalance import backend
     lap("import localbalance")
-    import mitsuba as mi
-    mi.set_variant("llvm_ad_rgb")
+    backend.set_variant(backend.VARIANTS[0])   # as a render job does (variant auto)
     lap("import mitsuba, set the variant")
     from localbalance.files import outputs
     from localbalance.files.scenes import load_scene

@@ -11,7 +11,6 @@ error over the seeds, and the per-seed differences.
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import statistics
@@ -19,28 +18,24 @@ import sys
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+import common
+
 LEARNERS = ("newton", "grid", "grid-reuse", "grid-reuse-pooled", "adam")
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scene", default=os.path.join(ROOT, "scenes/statue/scene.xml"))
+    p = common.parser(__doc__.splitlines()[0], scene=common.scene_path("statue"), resolution=512)
     p.add_argument("--spp", type=int, nargs=2, default=[4096, 8192], help="the two N compared")
     p.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     p.add_argument("--learn-spp", type=int, default=128)
     p.add_argument("--iterations", type=int, nargs="+", default=[1, 8, 16])
     p.add_argument("--strategies", type=int, default=2)
-    p.add_argument("--resolution", type=int, default=512)
     p.add_argument("--stride", type=int, default=16)
-    p.add_argument("--max-depth", type=int, default=6)
-    p.add_argument("--variant", default="auto")
-    p.add_argument("--threads", type=int)
     args = p.parse_args(argv)
 
     from localbalance import backend
 
-    backend.set_variant(args.variant)
+    common.start(args)
     from localbalance.files.scenes import load_scene
     from localbalance.method.batch import Series, run_batch
     from localbalance.method.run import Configuration

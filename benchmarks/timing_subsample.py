@@ -22,16 +22,13 @@ efficiency objective, each at K = 1, 8, 16 from one learning run per round.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
 import sys
 import time
 
-from localbalance import backend
-
-HERE = os.path.dirname(os.path.abspath(__file__))
+import common
 
 
 def configurations(spp: int, max_depth: int, seed: int, ks, **lattice):
@@ -52,27 +49,19 @@ def configurations(spp: int, max_depth: int, seed: int, ks, **lattice):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
-    p.add_argument("--resolution", type=int, default=32, help="the film's")
+    p = common.parser(__doc__.splitlines()[0], scene=common.scene_path("cornell-indirect"), resolution=32)
     p.add_argument("--stride", type=int, help="render the lattice of every S-th film pixel")
     p.add_argument("--spp", type=int, default=8192)
-    p.add_argument("--max-depth", type=int, default=6)
     p.add_argument("--iterations", type=int, nargs="+", default=[1, 8, 16])
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--render-spp", type=int, nargs="+", default=[256, 1024])
-    p.add_argument("--variant", default="llvm_ad_rgb")
-    p.add_argument("--threads", type=int)
     p.add_argument("--json", help="also write the report here")
     args = p.parse_args()
-    variant = backend.set_variant(args.variant)
-    from localbalance.files.scenes import load_scene
+    variant = common.start(args)
     from localbalance.method import timing
 
-    scene = load_scene(args.scene, (args.resolution, args.resolution))
-    if args.threads:
-        backend.set_threads(args.threads)
+    scene = common.load(args.scene, args.resolution, args)
     import drjit as dr
 
     configs = configurations(args.spp, args.max_depth, args.seed, tuple(args.iterations),
@@ -103,7 +92,7 @@ def main():
                 row[e] = {"ratio": ratio, "se": se, "over_full": over, "over_full_se": over_se,
                           "seconds": statistics.median(T[(e, name, k)]), "rounds": ratios[e]}
             rows.append(row)
-    report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+    report = {"scene": os.path.relpath(args.scene, common.ROOT), "resolution": args.resolution,
               "stride": args.stride,
               "fixed_cost_per_pass_s": dict(zip([f"{m} {n}" for m, n in runs], per_pass)),
               "spp": args.spp, "max_depth": args.max_depth, "rounds": args.rounds, "variant": variant,
