@@ -170,12 +170,12 @@ def main():
     import drjit as dr
 
     load = os.getloadavg()
-    lattice = {"max_depth": args.max_depth, **({"stride": args.stride} if args.stride else {})}
-    configs = {"reference": Configuration(spp=args.spp, seed=args.seed, **lattice)}
+    shared = {"max_depth": args.max_depth, **({"stride": args.stride} if args.stride else {})}   # every run's
+    configs = {"reference": Configuration(spp=args.spp, seed=args.seed, **shared)}
     for objective in OBJECTIVES:
         configs[objective] = Configuration(learning="global", iterations=args.iterations, learn_spp=args.learn_spp,
                                            spp=args.spp, seed=args.seed, learner=args.learner, objective=objective,
-                                           **lattice)
+                                           **shared)
     rays = {}
     for name, config in configs.items():
         stats = run(scene, config, progress=False).stats
