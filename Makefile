@@ -21,7 +21,7 @@ figures: $(STAMP)
 	$(BIN)/snakemake figures --cores $(CORES) --config budget=$(BUDGET)
 
 test: $(STAMP)
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n $(CORES) --dist loadgroup
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/throughput.py

@@ -37,6 +37,12 @@ film_study:
 # Mitsuba variant of every render: auto (CUDA where usable, else LLVM), llvm_ad_rgb, cuda_ad_rgb.
 variant: auto
 
+# Threads of each render, batch and ground-truth job: `--cores C` runs C / render_threads
+# of them at once. One job per core is faster than one job on every core, as a render's
+# learning passes are too small to keep several threads busy (benchmarks/render_threads.py).
+# The timing stage takes every core whatever this says, so that nothing shares its clock.
+render_threads: 1
+
 # Scene of Fig. 11 (convergence from several alpha0).
 convergence_scene: cornell-box
 

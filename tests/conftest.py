@@ -18,12 +18,29 @@ def pytest_addoption(parser):
                      help="Mitsuba variant of the tests (default llvm_ad_rgb; cuda_ad_rgb on a GPU machine)")
 
 
+def _threads() -> int:
+    """Dr.Jit's threads in this process: the cores, shared among pytest-xdist's workers."""
+    return max(1, os.cpu_count() // int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+
+
 def pytest_configure(config):
     """Set the variant before collection: test modules import localbalance.method.integrator."""
     try:
-        backend.set_variant(config.getoption("variant"), threads=os.cpu_count())
+        backend.set_variant(config.getoption("variant"), threads=_threads())
     except backend.BackendError as e:
         raise pytest.UsageError(str(e)) from None
+
+
+# Under pytest-xdist (`make test` runs `pytest -n CORES --dist loadgroup`), the tests that
+# use one of these session fixtures run on one worker, so that it is made once; every
+# other test runs on the worker of its module, whose module fixtures are then made once.
+SHARED_FIXTURES = ("smoke", "mitsuba_path")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        group = next((f for f in SHARED_FIXTURES if f in item.fixturenames), item.module.__name__)
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 DATA = os.path.join(os.path.dirname(__file__), "data")

@@ -90,3 +90,17 @@ def test_bad_series_stop_the_batch_before_anything_renders(tmp_path, case):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and where in lines[0] and what in lines[0], proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_one_thread_batch_loads_every_film_of_a_scene_with_an_environment_map(tmp_path):
+    """The statue (an EXR sky) at two films with --threads 1: Mitsuba deadlocks loading an
+    EXR on one thread, so the batch loads every film before it sets the thread count (the
+    pipeline's default, render_threads 1). Caught: the thread count set after the first
+    film's load (the second load hung: the timeout)."""
+    statue = str(ROOT / "scenes/statue/scene.xml")
+    args = [a for folder, res in (("f8", 8), ("f16", 16)) for a in
+            ("--series", str(tmp_path / folder), f"--learning none --spp 4 --resolution {res} --stride {res // 8}")]
+    proc = subprocess.run([sys.executable, "-m", "localbalance", "batch", statue, *args, "--threads", "1"],
+                          capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert all((tmp_path / folder / outputs.STATS).is_file() for folder in ("f8", "f16"))

@@ -8,6 +8,8 @@ integrator run by ``mi.render``, each side's variance from the spread of R indep
 renders, Bonferroni over a test's pixels.
 """
 
+import os
+
 import drjit as dr
 import mitsuba as mi
 import numpy as np
@@ -391,15 +393,16 @@ def test_same_seed_same_bits_across_runs_and_thread_counts():
     same bits (image, variances, weights, history), and so does a run on one thread."""
     scene = load_cornell(64)
     config = render.Configuration(learning="global", iterations=2, learn_spp=32, spp=256, seed=17)
-    a = render.run(scene, config, progress=False)
-    b = render.run(scene, config, progress=False)
-    threads = dr.thread_count()
+    threads, many = dr.thread_count(), max(2, os.cpu_count())   # the session may run on one (xdist)
     try:
+        dr.set_thread_count(many)
+        a = render.run(scene, config, progress=False)
+        b = render.run(scene, config, progress=False)
         dr.set_thread_count(1)
         c = render.run(scene, config, progress=False)
     finally:
         dr.set_thread_count(threads)
-    for other, label in ((b, "same seed, second run"), (c, "one thread vs %d" % threads)):
+    for other, label in ((b, "same seed, second run"), (c, "one thread vs %d" % many)):
         for f in ("image", "variance", "variance_image", "weights", "history"):
             x, y = getattr(a, f), getattr(other, f)
             assert np.array_equal(x, y), f"{label}: {f} differs, max |Δ| = {np.max(np.abs(x - y)):.3g}"

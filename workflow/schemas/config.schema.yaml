@@ -228,6 +228,13 @@ properties:
     type: string
     enum: [auto, llvm_ad_rgb, cuda_ad_rgb]
     default: auto
+  render_threads:
+    description: >-
+      threads of each render, batch and ground-truth job (Dr.Jit's CPU threads), so that
+      --cores C runs C/render_threads of them at once; the timing stage always takes every core
+    type: integer
+    minimum: 1
+    default: 1
   convergence_scene:
     description: scene of Fig. 11 (one of scenes)
     type: string

@@ -39,17 +39,16 @@ def run_batch(load: Callable[[tuple[int, int] | None], object], series: Sequence
     """The results of every series, in order (per series, one Result per K); SeriesError
     for a configuration that run_series refuses.
 
-    ``load(size)`` loads the scene at a film size (once per size); ``loaded`` runs after
-    the first load (the CLI sets the thread count there, see backend.set_threads).
+    ``load(size)`` loads the scene at a film size (once per size, every size before the
+    first series); ``loaded`` runs after the loads (the CLI sets the thread count there:
+    Mitsuba deadlocks loading an EXR on one thread, see backend.set_threads).
     """
-    scenes: dict = {}
+    scenes = {size: load(size) for size in dict.fromkeys(s.size for s in series)}
+    if loaded is not None:
+        loaded()
     integrators: dict = {}
     out = []
     for i, s in enumerate(series):
-        if s.size not in scenes:
-            scenes[s.size] = load(s.size)
-            if loaded is not None and len(scenes) == 1:
-                loaded()
         key = (s.config.strategies, s.config.max_depth)   # what make_integrator reads
         if key not in integrators:
             integrators[key] = make_integrator(s.config)
