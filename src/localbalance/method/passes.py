@@ -5,14 +5,11 @@ spread within a pair estimates the variance of eq. 2, Var(F | x), at a fixed pri
 hit, while the camera sample is still jittered over the pixel (and the lens and the
 shutter), so the image stays anti-aliased.
 
-A pass runs lanes over (chunk, pixel): each lane loops over its chunk of the pixel's
+A pass runs lanes over (pixel, chunk): each lane loops over its chunk of the pixel's
 samples inside the kernel and keeps its sums in registers, so a pass stores no
 per-sample values and its memory does not grow with spp. A block sum over a pixel's
 chunks then gives its sums. Lanes, chunks and their random numbers depend only on the
-pass's seed, spp and pixel count, so the sums do not depend on the thread count. The
-lanes are chunk-major (lane = chunk·P + pixel): Dr.Jit's CPU backend gives each thread
-a range of consecutive lanes, and a range then holds every pixel, the sky's and the
-statue's alike, so that the threads finish together.
+pass's seed, spp and pixel count, so the sums do not depend on the thread count.
 
 The pixels are those of a *lattice* of the film (``stride`` S): in each S×S block, the
 pixel at offset (⌊S/2⌋, ⌊S/2⌋). Each lattice pixel is sampled over its own film pixel, as
@@ -91,8 +88,8 @@ def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int, estim
     counted = RAY_TYPES[1:] if primary_hits else ()
     with dr.suspend_grad():
         lane = dr.arange(mi.UInt32, P * C)
-        chunk = lane // dr.opaque(mi.UInt32, P)
-        pixel = lane - chunk * dr.opaque(mi.UInt32, P)
+        pixel = lane // dr.opaque(mi.UInt32, C)
+        chunk = lane - pixel * dr.opaque(mi.UInt32, C)
         row = pixel // dr.opaque(mi.UInt32, width)
         S, offset = dr.opaque(mi.UInt32, stride), dr.opaque(mi.UInt32, stride // 2)
         film_pixel = mi.Vector2u((pixel - row * dr.opaque(mi.UInt32, width)) * S + offset, row * S + offset)
@@ -145,13 +142,9 @@ def sample_pixels(scene: mi.Scene, sensor: mi.Sensor, seed: int, spp: int, estim
                                                      label="localbalance pass")
 
         # ------------------- Per-pixel sums: a block sum over each pixel's chunks
-        # (gathered pixel-major first: lane p·C + c of the gather is lane c·P + p)
         lanes = lane_sums + lane_rays
         dr.eval(lanes)   # one kernel for every channel (a block sum evaluates only its own input)
-        by_pixel = (lane % dr.opaque(mi.UInt32, C)) * dr.opaque(mi.UInt32, P) + lane // dr.opaque(mi.UInt32, C)
-        gathered = [dr.gather(mi.Float64, s, by_pixel) for s in lanes]
-        dr.eval(gathered)
-        sums = [dr.block_sum(s, C, mode="evaluated") for s in gathered]
+        sums = [dr.block_sum(s, C, mode="evaluated") for s in lanes]
         dr.eval(sums)
     arrays = [s.numpy() for s in sums]
     out, i = {}, 0
