@@ -19,8 +19,9 @@ def pytest_addoption(parser):
 
 
 def _threads() -> int:
-    """Dr.Jit's threads in this process: the cores, shared among pytest-xdist's workers."""
-    return max(1, os.cpu_count() // int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    """Dr.Jit's threads in this process: the cores, shared among pytest-xdist's workers, but
+    never one (Mitsuba 3.9 deadlocks loading an EXR on one thread, see backend.set_threads)."""
+    return max(2, os.cpu_count() // int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
 
 
 def pytest_configure(config):
