@@ -17,6 +17,7 @@ dependencies:
   - colour-science>=0.4.4
   - pillow>=10
   - pytest>=8
+  - pytest-xdist>=3.8
   - pip:
       - mitsuba==3.9.1
       - drjit==1.5.0

@@ -51,6 +51,7 @@ PIPELINE_ONLY = {
     ("budget", "seeds", "groundtruth"): "the ground truth's seed, apart from the renders'",
     ("budget", "film_study", "seeds"): "how many seeds the film study's renders have",
     ("convergence_scene",): "Fig. 11's scene",
+    ("render_threads",): "a render job's threads (the CLI's --threads is every core unless given)",
     ("validation",): "the z test, as a whole",
     ("validation", "false_alarm_rate"): "the z test's false-alarm rate",
 }
