@@ -38,9 +38,10 @@ film_study:
 variant: auto
 
 # Threads of each render, batch and ground-truth job: `--cores C` runs C / render_threads
-# of them at once. One job per core is faster than one job on every core, as a render's
-# learning passes are too small to keep several threads busy (benchmarks/render_threads.py).
-# The timing stage takes every core whatever this says, so that nothing shares its clock.
+# of them at once, so that one job's single-threaded parts (start, scene load, the
+# learners' steps) overlap another's kernels; benchmarks/render_threads.py measures it
+# against one job on every core. The timing stage takes every core whatever this says,
+# so that nothing shares its clock.
 render_threads: 1
 
 # Scene of Fig. 11 (convergence from several alpha0).
