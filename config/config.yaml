@@ -37,12 +37,11 @@ film_study:
 # Mitsuba variant of every render: auto (CUDA where usable, else LLVM), llvm_ad_rgb, cuda_ad_rgb.
 variant: auto
 
-# Threads of each render, batch and ground-truth job: `--cores C` runs C / render_threads
-# of them at once, so that one job's single-threaded parts (start, scene load, the
-# learners' steps) overlap another's kernels; benchmarks/render_threads.py measures it
-# against one job on every core. The timing stage takes every core whatever this says,
-# so that nothing shares its clock.
-render_threads: 1
+# Threads of each render, batch and ground-truth job: `all` (every core of --cores, so
+# that no two renders share the machine and each job's own clock is its own), or N, so
+# that `--cores C` runs C / N of them at once. benchmarks/render_threads.py measures the
+# two side by side. The timing stage takes every core whatever this says.
+render_threads: all
 
 # Scene of Fig. 11 (convergence from several alpha0).
 convergence_scene: cornell-box

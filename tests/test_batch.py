@@ -95,7 +95,7 @@ def test_bad_series_stop_the_batch_before_anything_renders(tmp_path, case):
 def test_one_thread_batch_loads_every_film_of_a_scene_with_an_environment_map(tmp_path):
     """The statue (an EXR sky) at two films with --threads 1: Mitsuba deadlocks loading an
     EXR on one thread, so the batch loads every film before it sets the thread count (the
-    pipeline's default, render_threads 1). Caught: the thread count set after the first
+    pipeline's render_threads 1). Caught: the thread count set after the first
     film's load (the second load hung: the timeout)."""
     statue = str(ROOT / "scenes/statue/scene.xml")
     args = [a for folder, res in (("f8", 8), ("f16", 16)) for a in

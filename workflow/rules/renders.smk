@@ -3,8 +3,8 @@
 # the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). The series of one
 # batch group (the learners' figure, the film study) render together, per scene and
 # seed, in one `localbalance batch` process into renders/{scene}/seed{seed}/{group}/.
-# Each job takes `render_threads` cores (default 1: one render per core); the CLI
-# writes its folders whole or not at all.
+# Each job takes `render_threads` cores (default all, so that no two renders share
+# them); the CLI writes its folders whole or not at all.
 
 
 wildcard_constraints:
@@ -34,7 +34,7 @@ rule groundtruth:
         benchmark("groundtruth", "scene", "illumination")
     conda:
         CONDA
-    threads: config["render_threads"]
+    threads: RENDER_THREADS
     params:
         cli=LOCALBALANCE,
         spp=BUDGET["groundtruth_spp"],
@@ -62,7 +62,7 @@ rule groundtruth_film:
         benchmark("groundtruth_film", "scene", "film")
     conda:
         CONDA
-    threads: config["render_threads"]
+    threads: RENDER_THREADS
     params:
         cli=LOCALBALANCE,
         spp=BUDGET["film_study"].get("groundtruth_spp", BUDGET["groundtruth_spp"]),
@@ -89,7 +89,7 @@ rule render:
         benchmark("render", "scene", "seed", "series")
     conda:
         CONDA
-    threads: config["render_threads"]
+    threads: RENDER_THREADS
     params:
         cli=LOCALBALANCE,
         config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
@@ -116,7 +116,7 @@ rule render_batch:
         benchmark("render_batch", "scene", "seed", "group")
     conda:
         CONDA
-    threads: config["render_threads"]
+    threads: RENDER_THREADS
     params:
         cli=LOCALBALANCE,
         series=batch_series,

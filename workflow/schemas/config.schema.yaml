@@ -230,11 +230,13 @@ properties:
     default: auto
   render_threads:
     description: >-
-      threads of each render, batch and ground-truth job (Dr.Jit's CPU threads), so that
-      --cores C runs C/render_threads of them at once; the timing stage always takes every core
-    type: integer
-    minimum: 1
-    default: 1
+      threads of each render, batch and ground-truth job (Dr.Jit's CPU threads): all (every
+      core of --cores) or N, so that --cores C runs C/N of them at once; the timing stage
+      always takes every core
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {const: all}
+    default: all
   convergence_scene:
     description: scene of Fig. 11 (one of scenes)
     type: string
