@@ -27,10 +27,18 @@ CATALOGUE = PLAN.figures
 SCENES = config["scenes"]
 # the timing stage times the first seed's renders
 TIMING_SEED = BUDGET["seeds"]["render"][0]
-# threads of a render, batch or ground-truth job (config render_threads)
-RENDER_THREADS = (
-    workflow.cores if config["render_threads"] == "all" else config["render_threads"]
-)
+
+
+def render_threads(wildcards):
+    """Threads of a render, batch or ground-truth job (config render_threads); a function,
+    as workflow.cores is known only once the jobs are scheduled."""
+    return (
+        workflow.cores
+        if config["render_threads"] == "all"
+        else config["render_threads"]
+    )
+
+
 RESULTS = f"results/{BUDGET_NAME}"
 FIGURES = f"figures/{BUDGET_NAME}"
 LOGS = f"logs/{BUDGET_NAME}"

@@ -34,7 +34,7 @@ rule groundtruth:
         benchmark("groundtruth", "scene", "illumination")
     conda:
         CONDA
-    threads: RENDER_THREADS
+    threads: render_threads
     params:
         cli=LOCALBALANCE,
         spp=BUDGET["groundtruth_spp"],
@@ -62,7 +62,7 @@ rule groundtruth_film:
         benchmark("groundtruth_film", "scene", "film")
     conda:
         CONDA
-    threads: RENDER_THREADS
+    threads: render_threads
     params:
         cli=LOCALBALANCE,
         spp=BUDGET["film_study"].get("groundtruth_spp", BUDGET["groundtruth_spp"]),
@@ -89,7 +89,7 @@ rule render:
         benchmark("render", "scene", "seed", "series")
     conda:
         CONDA
-    threads: RENDER_THREADS
+    threads: render_threads
     params:
         cli=LOCALBALANCE,
         config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
@@ -116,7 +116,7 @@ rule render_batch:
         benchmark("render_batch", "scene", "seed", "group")
     conda:
         CONDA
-    threads: RENDER_THREADS
+    threads: render_threads
     params:
         cli=LOCALBALANCE,
         series=batch_series,
