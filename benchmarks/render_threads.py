@@ -6,8 +6,9 @@ It runs one scene and seed's render jobs of a budget, the commands Snakemake run
 goes first over the repeats: one after another with ``--threads CORES``, and CORES at a
 time with ``--threads 1``. It prints each arrangement's wall time, the CPU seconds the
 jobs used, and the ratio of the two walls; the first repeat warms Dr.Jit's kernel cache
-and is not counted. A render's learning passes are small kernels (M samples of a 32²
-lattice), too small to keep several threads busy, so its cores idle between them.
+and is not counted. One job per core overlaps a job's single-threaded parts (start,
+scene load, the learners' steps) with another's kernels, but leaves a core idle when the
+last job runs alone; the CPU seconds show which of the two costs more.
 
     python benchmarks/render_threads.py [--budget default] [--scene statue] [--seed 1]
         [--jobs 6] [--repeats 3] [--cores 2]
