@@ -90,10 +90,11 @@ $defs:
         additionalProperties: false
         required: [learn_spp, iterations, ceiling]
         properties:
-          spp:
+          render_spp:
             description: >-
-              total samples per pixel N of the learners' renders and their reference, if not
-              the budget's spp (the ceiling keeps the budget's)
+              samples per pixel of each K's final render, which measure the weights' V: a
+              learner's series (and its reference) then has N = M*K + render_spp at its
+              largest K; without it, the budget's spp (the ceiling keeps the budget's)
             $ref: "#/$defs/even"
             minimum: 4
           learn_spp:
@@ -121,8 +122,10 @@ $defs:
         properties:
           lattice: {description: "the lattice's width in pixels, the same for every film", $ref: "#/$defs/count"}
           films: {description: film widths in pixels, $ref: "#/$defs/counts"}
-          spp:
-            description: total samples per pixel N of its renders, if not the budget's spp
+          render_spp:
+            description: >-
+              samples per pixel of the final render, which measure the weights' V: its renders
+              (and their references) then have N = M*K + render_spp; without it, the budget's spp
             $ref: "#/$defs/even"
             minimum: 4
           iterations: {description: the learning iterations K of its renders, $ref: "#/$defs/count"}
