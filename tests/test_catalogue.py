@@ -143,7 +143,6 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
     fig = catalogue.figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
-    jobs = set(catalogue.plan(config_for("default")).jobs)   # the series rendered alone
     N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
         S = CONFIG["scene_settings"][scene].get("learner_strategies", 2)
@@ -156,22 +155,10 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
         assert {(r.learner, r.objective, r.M, r.spp) for r in timed[1:]} == {
             (CONFIG["learner_comparison"]["objective_learner"], o, max(counts["learn_spp"]), N)
             for o in ("variance", "efficiency")}
-        # every learner's series measures its weights at its largest K on render_spp samples,
-        # but Newton at the shown M: the other figures' series at the budget's N, not rendered twice
-        shown = catalogue.shown_learn_spp(budget, scene)
+        # every learner's series measures its weights at its largest K on render_spp samples
         for r in map(catalogue.parse, fig.renders[scene]):
-            if r.learning == "none" or str(r) == fig.ceiling[scene]:
-                continue
-            if (r.learner, r.M) == ("newton", shown):
-                assert r.spp is None and all((scene, seed, r.series) in jobs for seed in budget["seeds"]["render"]), r
-            else:
+            if r.learning != "none" and str(r) != fig.ceiling[scene]:
                 assert r.spp - r.M * max(counts["iterations"]) == counts["render_spp"], r
-    # without a three-strategy figure no other figure renders the bathroom's Newton at three
-    settings = {**CONFIG["scene_settings"], "bathroom": {
-        k: v for k, v in CONFIG["scene_settings"]["bathroom"].items() if k != "three_strategies"}}
-    alone = catalogue.figures(config_for("default", scene_settings=settings))[CONFIG["learner_comparison"]["figure"]]
-    M = catalogue.shown_learn_spp(budget, "bathroom")
-    assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
     fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]

@@ -291,16 +291,7 @@ def _learners(config, budget, scene):
     comparison, counts = config["learner_comparison"], budget["learner_comparison"]
     S = config["scene_settings"][scene].get("learner_strategies", 2)
     K_max, M_timed = max(counts["iterations"]), max(counts["learn_spp"])
-    # Newton at the shown M is a series the other figures render on every seed at the
-    # budget's N (the maps' with two strategies, the three-strategy figure's with three):
-    # its weights do not depend on N, so the figure takes it from them
-    shown = shown_learn_spp(budget, scene) if S == 2 or config["scene_settings"][scene].get(
-        "three_strategies") else None
-
-    def N(learner, M):
-        return None if learner == NEWTON and M == shown else _study_spp(budget, counts, M, K_max)
-
-    names = [render_name(S, "global", M, K, learner=learner, spp=N(learner, M))
+    names = [render_name(S, "global", M, K, learner=learner, spp=_study_spp(budget, counts, M, K_max))
              for learner in comparison["learners"] for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
     top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
