@@ -90,11 +90,10 @@ $defs:
         additionalProperties: false
         required: [learn_spp, iterations, ceiling]
         properties:
-          render_spp:
+          spp:
             description: >-
-              samples per pixel of each K's final render, which measure the weights' V: a
-              learner's series (and its reference) then has N = M*K + render_spp at its
-              largest K; without it, the budget's spp (the ceiling keeps the budget's)
+              total samples per pixel N of the learners' renders and their reference, if not
+              the budget's spp (the ceiling keeps the budget's)
             $ref: "#/$defs/even"
             minimum: 4
           learn_spp:
@@ -122,10 +121,8 @@ $defs:
         properties:
           lattice: {description: "the lattice's width in pixels, the same for every film", $ref: "#/$defs/count"}
           films: {description: film widths in pixels, $ref: "#/$defs/counts"}
-          render_spp:
-            description: >-
-              samples per pixel of the final render, which measure the weights' V: its renders
-              (and their references) then have N = M*K + render_spp; without it, the budget's spp
+          spp:
+            description: total samples per pixel N of its renders, if not the budget's spp
             $ref: "#/$defs/even"
             minimum: 4
           iterations: {description: the learning iterations K of its renders, $ref: "#/$defs/count"}

@@ -112,14 +112,6 @@ def _spp(budget: dict, N: int) -> int | None:
     return None if N == budget["spp"] else N
 
 
-def _study_spp(budget: dict, study: dict, M: int, K: int) -> int | None:
-    """A name's N part for a study's series of ``M`` up to ``K`` iterations (the learners'
-    figure, the film study): ``M·K + render_spp`` where the study has a ``render_spp``
-    (the final render's samples at K, which measure the weights' V), else the budget's N."""
-    R = study.get("render_spp")
-    return _spp(budget, budget["spp"] if R is None else M * K + R)
-
-
 def _film(budget: dict, F: int) -> int | None:
     """A name's film part: None where an F² film at the film study's stride is the budget's own."""
     lattice = budget["film_study"]["lattice"]
@@ -131,20 +123,15 @@ def check_budget(name: str, budget: dict) -> None:
     exceeds its N (method.run.Configuration's own check, for every render the budget
     asks for), an α₀ lies outside the region, or a stride or film does not divide."""
     comparison, films = budget["learner_comparison"], budget["film_study"]
-
-    def study(key, counts, M, K):   # a study's N is its own only with a render_spp, then it fits
-        return ("spp" if counts.get("render_spp") is None else f"{key}.render_spp",
-                _study_spp(budget, counts, M, K) or budget["spp"], M, K)
-
     budgets = (  # (the key of N, N, M, K, the keys of M and K)
         ("spp", budget["spp"], max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
          max(budget["iterations"] + budget["shown_iterations"]), "learn_spp, shown_learn_spp, iterations"),
-        (*study("learner_comparison", comparison, max(comparison["learn_spp"]), max(comparison["iterations"])),
-         "learner_comparison"),
+        ("learner_comparison.spp", comparison.get("spp", budget["spp"]), max(comparison["learn_spp"]),
+         max(comparison["iterations"]), "learner_comparison"),
         ("spp", budget["spp"], comparison["ceiling"]["learn_spp"], comparison["ceiling"]["iterations"],
          "learner_comparison.ceiling"),
-        (*study("film_study", films, max(budget["shown_learn_spp"].values()), films["iterations"]),
-         "shown_learn_spp, film_study.iterations"))
+        ("film_study.spp", films.get("spp", budget["spp"]), max(budget["shown_learn_spp"].values()),
+         films["iterations"], "shown_learn_spp, film_study.iterations"))
     for spp_key, N, M, K, keys in budgets:
         try:
             check_learning_budget(N, M, K)
@@ -278,8 +265,7 @@ def _films(budget, scene):
     """The film study of one scene: at each film, both learning modes at the shown M and
     the study's K, beside the reference of the same film and N (rows() adds it)."""
     study = budget["film_study"]
-    M = shown_learn_spp(budget, scene)
-    N = _study_spp(budget, study, M, study["iterations"])
+    M, N = shown_learn_spp(budget, scene), _spp(budget, study.get("spp", budget["spp"]))
     return [render_name(2, mode, M, study["iterations"], spp=N, film=_film(budget, F))
             for F in study["films"] for mode in LEARNED_MODES]
 
@@ -290,16 +276,15 @@ def _learners(config, budget, scene):
     panel, with the variance objective of the same learner); and the ceiling's name."""
     comparison, counts = config["learner_comparison"], budget["learner_comparison"]
     S = config["scene_settings"][scene].get("learner_strategies", 2)
-    K_max, M_timed = max(counts["iterations"]), max(counts["learn_spp"])
-    names = [render_name(S, "global", M, K, learner=learner, spp=_study_spp(budget, counts, M, K_max))
-             for learner in comparison["learners"] for M in counts["learn_spp"] for K in counts["iterations"]]
+    N = _spp(budget, counts.get("spp", budget["spp"]))
+    names = [render_name(S, "global", M, K, learner=learner, spp=N) for learner in comparison["learners"]
+             for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
     top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
-    N_timed = _study_spp(budget, counts, M_timed, K_max)
-    timed = [render_name(S, "global", M_timed, K, learner=comparison["objective_learner"],
-                         objective=objective, spp=N_timed) for objective in OBJECTIVES for K in counts["iterations"]]
+    timed = [render_name(S, "global", max(counts["learn_spp"]), K, learner=comparison["objective_learner"],
+                         objective=objective, spp=N) for objective in OBJECTIVES for K in counts["iterations"]]
     names = list(dict.fromkeys(names + [top] + timed))
-    return names, [render_name(S, spp=N_timed)] + timed, top
+    return names, [render_name(S, spp=N)] + timed, top
 
 
 def _taken(cat: dict, fig: str, key: str, owners: dict) -> None:
