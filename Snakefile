@@ -7,6 +7,7 @@
 configfile: "config/config.yaml"
 
 
+include: "workflow/rules/scheduler.smk"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/scenes.smk"
 include: "workflow/rules/renders.smk"
