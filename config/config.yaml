@@ -68,8 +68,8 @@ budgets:
     iterations: [1, 2]
     shown_learn_spp: {default: 8}
     shown_iterations: [1, 2]
-    # its own N for the learners, as the default budget's, so that CI runs that path too
-    learner_comparison: {spp: 48, learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
+    # its own N for the learners (M*K + render_spp), as the default budget's, so that CI runs that path too
+    learner_comparison: {render_spp: 32, learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
     film_study: {lattice: 16, films: [16, 32, 64], iterations: 2, seeds: 1}
     timing: {rounds: 2, render_spp: 8}
     alpha0: [0.1, 0.5, 0.9]
@@ -77,8 +77,9 @@ budgets:
   # `snakemake figures --cores 2`: the whole DAG within 30 minutes on 2 cores. A 32^2
   # lattice of the paper's 512^2 film (so each pixel's footprint is the paper's) and
   # the supplemental's learning counts: M = 128 shown, M*K <= N/4 at K = 16. The learners'
-  # figure and the film study show the weights' V, which needs no more than 2048 final
-  # samples: their N is 4096.
+  # figure compares the weights by their V, which 2048 final samples measure
+  # (`render_spp`): a learner's series has N = M*K + 2048 at its largest K. The film
+  # study's N is 4096, where M*K = N/4.
   default:
     resolution: 512
     stride: 16
@@ -90,7 +91,7 @@ budgets:
     shown_learn_spp: {default: 128}
     shown_iterations: [1, 8, 16]
     # the ceiling leaves N - 6*1024 = 2048 samples to measure its weights
-    learner_comparison: {spp: 4096, learn_spp: [32, 128], iterations: [1, 8, 16],
+    learner_comparison: {render_spp: 2048, learn_spp: [32, 128], iterations: [1, 8, 16],
                          ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2,
                  groundtruth_spp: 8192}

@@ -17,6 +17,11 @@ def config_for(budget, **changes):
     return {**CONFIG, "budget": budget, **changes}
 
 
+def study_N(counts: dict, M: int) -> int:
+    """N of a learners' series of M: M times its largest K plus its final render's samples."""
+    return M * max(counts["iterations"]) + counts["render_spp"]
+
+
 @pytest.mark.parametrize("name", ["s2-none", "s3-none", "s2-global-M32-K8", "s2-direct-M128-K16",
                                   "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32",
                                   "s2-global-M32-K8-grid", "s2-global-M32-K8-grid-reuse-pooled",
@@ -53,7 +58,7 @@ def test_batched_series_live_in_their_group_folder():
     """The learners' own series render together per scene and seed (one job's folder holds
     them); a series another figure shows too renders alone. Caught: a series shared by the
     learners' and another figure put into the batch (the figures' groups not intersected)."""
-    N = CONFIG["budgets"]["smoke"]["learner_comparison"]["spp"]
+    N = study_N(CONFIG["budgets"]["smoke"]["learner_comparison"], 8)
     plan = catalogue.plan(config_for("smoke"))
     batch = plan.batches["cornell-box", 1, "learners"]
     assert f"s2-global-M8-grid-N{N}" in batch and "s2-none" not in batch   # the ceiling's reference is all's
@@ -62,11 +67,13 @@ def test_batched_series_live_in_their_group_folder():
     assert (plan.render_folder("R", "cornell-box", 1, f"s2-global-M8-K2-grid-N{N}")
             == f"R/renders/cornell-box/seed1/learners/s2-global-M8-grid-N{N}/K2")
     assert plan.job_folder("R", "cornell-box", 1, "s2-none") == "R/renders/cornell-box/seed1/s2-none"
-    # the default budget's Newton at the learners' N is the film study's too, at the budget's film
+    # the default budget: each M of the learners has its own N, and their references too
     plan = catalogue.plan(config_for("default"))
-    N = CONFIG["budgets"]["default"]["learner_comparison"]["spp"]
-    assert plan.job_folder("R", "statue", 1, f"s2-global-M128-K8-N{N}") == f"R/renders/statue/seed1/s2-global-M128-N{N}"
-    assert f"s2-global-M128-grid-N{N}" in plan.batches["statue", 1, "learners"]
+    counts = CONFIG["budgets"]["default"]["learner_comparison"]
+    for M in counts["learn_spp"]:
+        N = study_N(counts, M)
+        assert f"s2-global-M{M}-grid-N{N}" in plan.batches["statue", 1, "learners"]
+        assert ("statue", 1, f"s2-none-N{N}") in plan.renders
     for config in (config_for("smoke"), config_for("default")):
         plan = catalogue.plan(config)
         for (scene, seed, group), series in plan.batches.items():
@@ -95,7 +102,7 @@ def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
     ceiling = budget["learner_comparison"]["ceiling"]
     args = plan.cli_arguments(f"s2-global-M{ceiling['learn_spp']}")
     assert args[args.index("--iterations") + 1] == str(ceiling["iterations"])
-    N = budget["learner_comparison"]["spp"]
+    N = study_N(budget["learner_comparison"], 128)
     args = plan.cli_arguments(f"s2-global-M128-grid-reuse-pooled-efficiency-N{N}")
     assert args[args.index("--learner") + 1] == "grid-reuse-pooled"
     assert args[args.index("--objective") + 1] == "efficiency"
@@ -135,7 +142,8 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
     fig = catalogue.figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
-    N = counts["spp"]
+    jobs = set(catalogue.plan(config_for("default")).jobs)   # the series rendered alone
+    N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
         S = CONFIG["scene_settings"][scene].get("learner_strategies", 2)
         ceiling = catalogue.parse(fig.ceiling[scene])
@@ -147,6 +155,22 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
         assert {(r.learner, r.objective, r.M, r.spp) for r in timed[1:]} == {
             (CONFIG["learner_comparison"]["objective_learner"], o, max(counts["learn_spp"]), N)
             for o in ("variance", "efficiency")}
+        # every learner's series measures its weights at its largest K on render_spp samples,
+        # but Newton at the shown M: the other figures' series at the budget's N, not rendered twice
+        shown = catalogue.shown_learn_spp(budget, scene)
+        for r in map(catalogue.parse, fig.renders[scene]):
+            if r.learning == "none" or str(r) == fig.ceiling[scene]:
+                continue
+            if (r.learner, r.M) == ("newton", shown):
+                assert r.spp is None and all((scene, seed, r.series) in jobs for seed in budget["seeds"]["render"]), r
+            else:
+                assert r.spp - r.M * max(counts["iterations"]) == counts["render_spp"], r
+    # without a three-strategy figure no other figure renders the bathroom's Newton at three
+    settings = {**CONFIG["scene_settings"], "bathroom": {
+        k: v for k, v in CONFIG["scene_settings"]["bathroom"].items() if k != "three_strategies"}}
+    alone = catalogue.figures(config_for("default", scene_settings=settings))[CONFIG["learner_comparison"]["figure"]]
+    M = catalogue.shown_learn_spp(budget, "bathroom")
+    assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
     fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]
@@ -190,7 +214,7 @@ def test_timing_stage_times_what_the_timed_figures_show():
             if timed:
                 assert plan.timing_of(scene, name) == catalogue.parse(name).reference, (fig.name, name)
     assert {ref for scene, ref in plan.timings if scene == "bathroom"} == {
-        "s2-none", "s3-none", f"s3-none-N{CONFIG['budgets']['default']['learner_comparison']['spp']}"}
+        "s2-none", "s3-none", f"s3-none-N{study_N(CONFIG['budgets']['default']['learner_comparison'], 128)}"}
     convergence = plan.figures["fig11"]
     assert all(plan.timing_of(s, n) is None for s, n in convergence.rows() if "-a0" in n)
     assert all(plan.timing_of(s, n) is None for s, names in plan.figures["fig14"].films.items() for n in names)

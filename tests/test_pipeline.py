@@ -315,7 +315,22 @@ def test_every_table_has_its_rows(smoke):
     learners = _rows(folder / "fig15_learners.csv")
     assert {r["learner"] for r in learners if r["reference"] != "True"} == set(CONFIG["learner_comparison"]["learners"])
     assert all(float(r["epsilon_rel_weights"]) > 0 for r in learners)
-    assert {float(r["epsilon_rel_weights"]) for r in learners if r["reference"] == "True"} == {1.0}
+
+
+@pytest.mark.slow
+def test_the_weights_are_measured_against_every_equal_weight_render_of_the_seed(smoke):
+    """Per scene, seed, strategy count and film, every reference's weights' ε_rel times its
+    own V is one number, the N-weighted mean V of them all (a reference's V_render is its
+    V). Caught: the pool left out the references of another N."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in _rows(smoke / "figures/smoke/validation.csv"):
+        if r["learning"] == "none":
+            groups.setdefault((r["scene"], r["seed"], r["strategies"], r["film_resolution"]), []).append(r)
+    assert any(len({r["spp"] for r in refs}) > 1 for refs in groups.values())   # some pool several N
+    for key, refs in groups.items():
+        pooled = sum(int(r["spp"]) * float(r["V"]) for r in refs) / sum(int(r["spp"]) for r in refs)
+        for r in refs:
+            assert float(r["epsilon_rel_weights"]) * float(r["V"]) == pytest.approx(pooled, rel=1e-9), (key, r["name"])
 
 
 @pytest.mark.slow

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from localbalance.files.outputs import RenderFolder, Result, write
-from localbalance.measure.analysis import (efficiency_map, mean_weights, summarise, table_row, table_rows,
-                                           time_ratio, with_time_ratio, z_score, z_threshold)
+from localbalance.measure.analysis import (efficiency_map, mean_weights, pooled_variance, summarise, table_row,
+                                           table_rows, time_ratio, with_time_ratio, z_score, z_threshold)
 from localbalance.measure.metrics import luminance_weights
 from localbalance.pipeline.tables import (NOT_TIMED, SUMMARY_COLUMNS, VALIDATION_COLUMNS, Column, material_rows,
                                           read_table, write_table)
@@ -67,7 +67,7 @@ def test_table_row_has_the_values_worked_out_by_hand(tmp_path):
     gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
     ref = make_render(tmp_path / "ref", 1.0, 2.0, 64, time_s=1.0, rays=3.0)
     r = make_render(tmp_path / "r", 1.02, 1.0, 64, time_s=4.0, learning="global", rays=2.0, V_render=0.5)
-    row = table_row(r, ref, gt, 6.3e-5)
+    row = table_row(r, ref, gt, 6.3e-5, V_equal=2.0)
     assert row[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(2.0)
     assert row[Row.EPSILON_REL_IMAGE_PER_SAMPLE] == pytest.approx(2.0)
     assert row[Row.EPSILON_REL_WEIGHTS] == pytest.approx(4.0)       # V_ref / V_render
@@ -77,7 +77,7 @@ def test_table_row_has_the_values_worked_out_by_hand(tmp_path):
     assert row[Row.Z] == pytest.approx(0.02 / se, rel=1e-3) and row[Row.VALID]
     assert (row[Row.FILM], row[Row.STRIDE], row[Row.LEARNER], row[Row.M], row[Row.K]) == (16, 4, "newton", 8, 2)
     biased = make_render(tmp_path / "b", 1.5, 1.0, 64, learning="global")
-    row = table_row(biased, ref, gt, 6.3e-5)
+    row = table_row(biased, ref, gt, 6.3e-5, V_equal=2.0)
     assert not row[Row.VALID] and row[Row.Z] > 4
 
 
@@ -90,7 +90,7 @@ def test_a_missing_stats_key_is_an_error(tmp_path):
     del stats[Stat.LEARNER]
     (tmp_path / "r/stats.json").write_text(json.dumps(stats))
     with pytest.raises(KeyError, match=Stat.LEARNER):
-        table_row(RenderFolder(tmp_path / "r"), ref, gt, 6.3e-5)
+        table_row(RenderFolder(tmp_path / "r"), ref, gt, 6.3e-5, V_equal=1.0)
     assert r is not None
 
 
@@ -122,12 +122,22 @@ def test_time_ratio_of_a_folder_and_of_a_folder_it_did_not_time():
         time_ratio(timing, "results/b")
 
 
+def test_the_equal_weights_pool_by_samples(tmp_path):
+    """V 2 at N 64 and V 4 at N 192: (64·2 + 192·4) / 256 = 3.5. Caught: the plain mean (3.0)."""
+    refs = [make_render(tmp_path / "a", 1.0, 2.0, 64), make_render(tmp_path / "b", 1.0, 4.0, 192)]
+    assert pooled_variance(refs) == pytest.approx(3.5)
+    with pytest.raises(ValueError, match="no render of the equal weights"):
+        pooled_variance([])
+
+
 def test_table_rows_of_a_figure_read_the_timing(tmp_path):
-    """Two seeds of one render and its reference, timed on the first seed's folder."""
+    """Two seeds of one render and its reference, timed on the first seed's folder; the
+    weights' ε_rel against both equal-weight renders of the seed, pooled (N 64 and 192)."""
     gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
     specs = []
     for seed in (1, 2):
         make_render(tmp_path / f"ref{seed}", 1.0, 2.0, 64, seed=seed)
+        make_render(tmp_path / f"big{seed}", 1.0, 4.0, 192, seed=seed)
         make_render(tmp_path / f"r{seed}", 1.0, 1.0 + 0.5 * (seed - 1), 64, learning="global", seed=seed)
     timing = tmp_path / "timing.json"
     timing.write_text(json.dumps({"folders": {str(tmp_path / "ref1"): {"time_ratio": 1.0, "time_ratio_se": 0.0},
@@ -136,12 +146,15 @@ def test_table_rows_of_a_figure_read_the_timing(tmp_path):
         for seed in (1, 2):
             specs.append({"scene": "box", "name": name, "seed": seed, "render": str(tmp_path / f"{folder}{seed}"),
                           "reference": str(tmp_path / f"ref{seed}"), "groundtruth": str(gt.path),
+                          "equal_weights": [str(tmp_path / f"{f}{seed}") for f in ("ref", "big")],
                           "timing": str(timing), "timed_folder": str(tmp_path / f"{folder}1")})
     ref, learned = table_rows(specs, 6.3e-5, summarised=True)
     assert ref[Row.REFERENCE] and ref[Row.EPSILON_REL] == 1.0 and ref[Row.TIME_RATIO] == 1.0
     per_sample = (2.0 + 2.0 / 1.5) / 2
     assert learned[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(per_sample)
     assert learned[Row.EPSILON_REL] == pytest.approx(per_sample / 2.0)
+    assert learned[Row.EPSILON_REL_WEIGHTS] == pytest.approx((3.5 + 3.5 / 1.5) / 2)
+    assert ref[Row.EPSILON_REL_WEIGHTS] == pytest.approx(3.5 / 2.0)
     assert len(table_rows(specs, 6.3e-5, summarised=False)) == 4
 
 

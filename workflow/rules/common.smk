@@ -88,8 +88,9 @@ def timing_file(scene, reference):
 
 
 def measured_rows(fig):
-    """Per (scene, render, seed): the folders of the render, its reference and ground truth,
-    and the timing (JSON and the folder it timed) where the timing stage times the render.
+    """Per (scene, render, seed): the folders of the render, its reference, every render of
+    the equal weights pooled for its weights' ε_rel, its ground truth, and the timing (JSON
+    and the folder it timed) where the timing stage times the render.
     """
     if fig == "validation":
         triples = PLAN.renders
@@ -111,6 +112,10 @@ def measured_rows(fig):
                 "reference": PLAN.render_folder(
                     RESULTS, scene, seed, catalogue.parse(name).reference
                 ),
+                "equal_weights": [
+                    PLAN.render_folder(RESULTS, scene, seed, ref)
+                    for ref in PLAN.equal_weights(scene, seed, name)
+                ],
                 "groundtruth": groundtruth(scene, film=catalogue.parse(name).film),
                 "timing": timed and timing_file(scene, timed),
                 "timed_folder": timed
@@ -124,7 +129,8 @@ def measured_jobs(fig):
     """The job folders, ground truths and timings that a table reads."""
     inputs = {}
     for row in measured_rows(fig):
-        for name in (row["name"], catalogue.parse(row["name"]).reference):
+        pooled = PLAN.equal_weights(row["scene"], row["seed"], row["name"])
+        for name in [row["name"], catalogue.parse(row["name"]).reference, *pooled]:
             inputs.setdefault(
                 PLAN.job_folder(RESULTS, row["scene"], row["seed"], name), None
             )

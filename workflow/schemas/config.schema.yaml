@@ -90,10 +90,11 @@ $defs:
         additionalProperties: false
         required: [learn_spp, iterations, ceiling]
         properties:
-          spp:
+          render_spp:
             description: >-
-              total samples per pixel N of the learners' renders and their reference, if not
-              the budget's spp (the ceiling keeps the budget's)
+              samples per pixel of each K's final render, which measure the weights' V: a
+              learner's series (and its reference) then has N = M*K + render_spp at its
+              largest K; without it, the budget's spp (the ceiling keeps the budget's)
             $ref: "#/$defs/even"
             minimum: 4
           learn_spp:

@@ -59,12 +59,22 @@ def efficiency_map(render: RenderFolder, reference: RenderFolder) -> np.ndarray:
     return ratio
 
 
-def weights_efficiency(render: RenderFolder, reference: RenderFolder) -> float:
-    """ε_rel of the learned weights alone, per sample: V_reference / V of the final render
-    (eq. 2's V, the learning samples left out); NaN where the render has no final phase
-    (stats V_RENDER null)."""
+def pooled_variance(references: Sequence[RenderFolder]) -> float:
+    """Eq. 2's V of the equal weights from several renders of them (one scene, seed,
+    strategy count and film; any N): the mean of their V weighted by their samples per
+    pixel. Each is unbiased, and their noise falls about as 1/N."""
+    if not references:
+        raise ValueError("pooled_variance: no render of the equal weights")
+    counts = [int(r.stats[Stat.N]) for r in references]
+    return sum(n * float(r.stats[Stat.V]) for n, r in zip(counts, references)) / sum(counts)
+
+
+def weights_efficiency(render: RenderFolder, V_equal: float) -> float:
+    """ε_rel of the learned weights alone, per sample: ``V_equal`` (eq. 2's V of the equal
+    weights, pooled_variance) / V of the final render (the learning samples left out);
+    NaN where the render has no final phase (stats V_RENDER null)."""
     V = render.stats[Stat.V_RENDER]
-    return float(reference.stats[Stat.V]) / float(V) if V else math.nan
+    return V_equal / float(V) if V else math.nan
 
 
 def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
@@ -74,10 +84,13 @@ def mean_weights(history: np.ndarray, mask: np.ndarray | None = None) -> np.ndar
     return history[:, mask].mean(axis=1)
 
 
-def table_row(render: RenderFolder, reference: RenderFolder, groundtruth: RenderFolder, false_alarm_rate: float) -> dict:
+def table_row(render: RenderFolder, reference: RenderFolder, groundtruth: RenderFolder, false_alarm_rate: float,
+              V_equal: float) -> dict:
     """One table row of one seed: the configuration, both V, rays per sample, every
-    per-sample ε_rel, ε_rel with rays as the cost and by the job's own clock, z against
-    the ground truth and whether it agrees."""
+    per-sample ε_rel (against ``reference``, of the same N), the weights' alone (against
+    ``V_equal``, the pooled V of every equal-weight render of the seed), ε_rel with rays
+    as the cost and by the job's own clock, z against the ground truth and whether it
+    agrees."""
     s = render.stats
     z = z_score(render, groundtruth)
     learned = s[Stat.LEARNING] != "none"
@@ -97,7 +110,7 @@ def table_row(render: RenderFolder, reference: RenderFolder, groundtruth: Render
         Row.V_IMAGE: float(s[Stat.V_IMAGE]),
         Row.T_JOB_CLOCK: float(s[Stat.JOB_CLOCK]),
         **{column: relative_efficiency(render, reference, key) for column, key in PER_SAMPLE.items()},
-        Row.EPSILON_REL_WEIGHTS: weights_efficiency(render, reference),
+        Row.EPSILON_REL_WEIGHTS: weights_efficiency(render, V_equal),
         Row.RAYS: float(s[Stat.RAYS_PER_SAMPLE]),
         Row.EPSILON_REL_RAYS: relative_efficiency(render, reference, Stat.EFFICIENCY_PER_SAMPLE)
         * float(reference.stats[Stat.RAYS_PER_SAMPLE]) / float(s[Stat.RAYS_PER_SAMPLE]),
@@ -181,8 +194,10 @@ def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool)
     where the timing stage timed it) or of the validation (one per render and seed).
 
     Each spec names the folders of one render and seed: ``render``, ``reference``,
-    ``groundtruth``, and ``timing`` (a JSON of `localbalance time`, or None) with
-    ``timed_folder``, the folder it timed (the first seed's render).
+    ``equal_weights`` (every render of the equal weights of its scene, seed, strategy
+    count and film, pooled for the weights' ε_rel), ``groundtruth``, and ``timing`` (a
+    JSON of `localbalance time`, or None) with ``timed_folder``, the folder it timed (the
+    first seed's render).
     """
     folders: dict[str, RenderFolder] = {}
 
@@ -191,7 +206,8 @@ def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool)
 
     rows = [{Row.SCENE: s["scene"], Row.NAME: s["name"],
              **table_row(render(s["render"]), render(s["reference"]), render(s["groundtruth"]),
-                         false_alarm_rate)} for s in specs]
+                         false_alarm_rate, pooled_variance([render(p) for p in s["equal_weights"]]))}
+            for s in specs]
     if not summarised:
         return rows
     timings: dict[str, dict] = {}

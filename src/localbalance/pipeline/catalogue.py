@@ -112,6 +112,14 @@ def _spp(budget: dict, N: int) -> int | None:
     return None if N == budget["spp"] else N
 
 
+def _study_spp(budget: dict, study: dict, M: int, K: int) -> int | None:
+    """A name's N part for a learners' series of ``M`` up to ``K`` iterations: ``M·K +
+    render_spp`` where the budget's ``learner_comparison`` has a ``render_spp`` (the final
+    render's samples at K, which measure the weights' V), else the budget's N."""
+    R = study.get("render_spp")
+    return _spp(budget, budget["spp"] if R is None else M * K + R)
+
+
 def _film(budget: dict, F: int) -> int | None:
     """A name's film part: None where an F² film at the film study's stride is the budget's own."""
     lattice = budget["film_study"]["lattice"]
@@ -123,11 +131,16 @@ def check_budget(name: str, budget: dict) -> None:
     exceeds its N (method.run.Configuration's own check, for every render the budget
     asks for), an α₀ lies outside the region, or a stride or film does not divide."""
     comparison, films = budget["learner_comparison"], budget["film_study"]
+
+    def study(key, counts, M, K):   # the learners' N is their own only with a render_spp, then it fits
+        return ("spp" if counts.get("render_spp") is None else f"{key}.render_spp",
+                _study_spp(budget, counts, M, K) or budget["spp"], M, K)
+
     budgets = (  # (the key of N, N, M, K, the keys of M and K)
         ("spp", budget["spp"], max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
          max(budget["iterations"] + budget["shown_iterations"]), "learn_spp, shown_learn_spp, iterations"),
-        ("learner_comparison.spp", comparison.get("spp", budget["spp"]), max(comparison["learn_spp"]),
-         max(comparison["iterations"]), "learner_comparison"),
+        (*study("learner_comparison", comparison, max(comparison["learn_spp"]), max(comparison["iterations"])),
+         "learner_comparison"),
         ("spp", budget["spp"], comparison["ceiling"]["learn_spp"], comparison["ceiling"]["iterations"],
          "learner_comparison.ceiling"),
         ("film_study.spp", films.get("spp", budget["spp"]), max(budget["shown_learn_spp"].values()),
@@ -276,15 +289,25 @@ def _learners(config, budget, scene):
     panel, with the variance objective of the same learner); and the ceiling's name."""
     comparison, counts = config["learner_comparison"], budget["learner_comparison"]
     S = config["scene_settings"][scene].get("learner_strategies", 2)
-    N = _spp(budget, counts.get("spp", budget["spp"]))
-    names = [render_name(S, "global", M, K, learner=learner, spp=N) for learner in comparison["learners"]
-             for M in counts["learn_spp"] for K in counts["iterations"]]
+    K_max, M_timed = max(counts["iterations"]), max(counts["learn_spp"])
+    # Newton at the shown M is a series the other figures render on every seed at the
+    # budget's N (the maps' with two strategies, the three-strategy figure's with three):
+    # its weights do not depend on N, so the figure takes it from them
+    shown = shown_learn_spp(budget, scene) if S == 2 or config["scene_settings"][scene].get(
+        "three_strategies") else None
+
+    def N(learner, M):
+        return None if learner == NEWTON and M == shown else _study_spp(budget, counts, M, K_max)
+
+    names = [render_name(S, "global", M, K, learner=learner, spp=N(learner, M))
+             for learner in comparison["learners"] for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
     top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
-    timed = [render_name(S, "global", max(counts["learn_spp"]), K, learner=comparison["objective_learner"],
-                         objective=objective, spp=N) for objective in OBJECTIVES for K in counts["iterations"]]
+    N_timed = _study_spp(budget, counts, M_timed, K_max)
+    timed = [render_name(S, "global", M_timed, K, learner=comparison["objective_learner"],
+                         objective=objective, spp=N_timed) for objective in OBJECTIVES for K in counts["iterations"]]
     names = list(dict.fromkeys(names + [top] + timed))
-    return names, [render_name(S, spp=N)] + timed, top
+    return names, [render_name(S, spp=N_timed)] + timed, top
 
 
 def _taken(cat: dict, fig: str, key: str, owners: dict) -> None:
@@ -390,6 +413,21 @@ class Plan:
     def seeds(self, scene: str, name: str) -> list[int]:
         """Every seed of one render (as often as any figure asks for it)."""
         return self._seeds[scene, name]
+
+    def equal_weights(self, scene: str, seed: int, name: str) -> list[str]:
+        """Every reference rendered on ``seed`` of ``scene`` with the strategy count and film
+        of ``name`` (any N): the renders whose V is pooled for its weights' ε_rel."""
+        r = parse(name)
+        return self._equal_weights[scene, seed, r.strategies, r.film]
+
+    @cached_property
+    def _equal_weights(self) -> dict[tuple, list[str]]:
+        out: dict[tuple, list[str]] = {}
+        for scene, seed, name in self.renders:
+            r = parse(name)
+            if r.learning == "none":
+                out.setdefault((scene, seed, r.strategies, r.film), []).append(name)
+        return out
 
     @cached_property
     def series_iterations(self) -> dict[str, list[int]]:
