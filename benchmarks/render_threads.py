@@ -56,7 +56,7 @@ def run(jobs: list[tuple[str, list[str]]], threads: int, at_once: int, folder: s
 
     def one(job):
         series, cmd = job
-        out = os.path.join(folder, series) + ("" if catalogue.parse(series).learning == "none" else "/K{K}")
+        out = catalogue.series_out(os.path.join(folder, series), series)
         subprocess.run(cmd + ["--out", out, "--threads", str(threads)], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 

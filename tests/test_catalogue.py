@@ -331,3 +331,8 @@ def test_stamps_change_only_with_content(tmp_path):
     Path(first[0]).write_text("stale")
     provenance.stamps(tmp_path, "vocabulary")
     assert os.stat(first[0]).st_mtime > 1 and Path(first[0]).read_text() != "stale"
+
+
+def test_series_out_puts_each_k_of_a_learning_run_in_its_folder():
+    assert catalogue.series_out("R/s2-none-N48", "s2-none-N48") == "R/s2-none-N48"
+    assert catalogue.series_out("R/s2-global-M8", "s2-global-M8") == "R/s2-global-M8/K{K}"

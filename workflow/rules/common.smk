@@ -193,11 +193,6 @@ def benchmark(rule, *wildcards):
     )
 
 
-def series_out(folder, series):
-    """The --out of one series: its folder, with K{K} inside it for a learning run."""
-    return folder if catalogue.parse(series).learning == "none" else f"{folder}/K{{K}}"
-
-
 def batch_series(w):
     """`--series OUT OPTIONS` of every series of one batch job (of the wildcards alone, so
     that Snakemake records it and reruns the batch when a series' options change)."""
@@ -208,7 +203,7 @@ def batch_series(w):
         shlex.join(
             [
                 "--series",
-                series_out(f"{folder}/{s}", s),
+                catalogue.series_out(f"{folder}/{s}", s),
                 shlex.join(PLAN.cli_arguments(s)),
             ]
         )

@@ -93,7 +93,7 @@ rule render:
     params:
         cli=LOCALBALANCE,
         config=lambda w: shlex.join(PLAN.cli_arguments(w.series)),
-        out=lambda w: series_out(
+        out=lambda w: catalogue.series_out(
             PLAN.job_folder(RESULTS, w.scene, int(w.seed), w.series), w.series
         ),
         variant=config["variant"],

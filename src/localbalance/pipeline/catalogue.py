@@ -99,6 +99,12 @@ def parse(name: str) -> RenderName:
                       int(m["N"]) if m["N"] else None, int(m["film"]) if m["film"] else None)
 
 
+def series_out(folder: str, series: str) -> str:
+    """The ``--out`` of one series rendered into ``folder``: the folder itself for a
+    reference, ``folder/K{K}`` for a learning run (the CLI puts each K there)."""
+    return folder if parse(series).learning == "none" else f"{folder}/K{{K}}"
+
+
 def render_name(strategies: int, learning: str = "none", M: int | None = None, K: int | None = None,
                 alpha0: float = ALPHA_REF, learner: str = NEWTON, objective: str = VARIANCE,
                 spp: int | None = None, film: int | None = None) -> str:
