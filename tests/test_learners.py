@@ -194,6 +194,23 @@ def grid_pass(scene, strategies, w, seed, mode="direct", M=REUSE_M):
                                                            sums=frozenset({"grid"}))
 
 
+def test_the_material_guide_does_not_depend_on_the_scene_load():
+    """The guides' sums of one pass are the same bits for two loads of one scene: the
+    material guide numbers the BSDFs by their ids, not by their registry ids, which the
+    second load's objects get anew (and Mitsuba's parallel loading orders differently in
+    every process). Caught: the registry id as the guide (the pooled learners' weights
+    then differed from run to run)."""
+    props = mi.Properties()
+    props["max_depth"] = 6
+    W = np.full((8 * 8, 2), 0.5, np.float32)
+    first, second = (integ.LocalBalanceIntegrator(props).sample_pass(
+        scene, scene.sensors()[0], W, 7, 8, "global", sums=frozenset({"guides"})) for scene in
+        (load_cornell(8), load_cornell(8)))
+    assert np.unique(first["material"]).size > 2   # several BSDFs seen
+    for key in ("material", "normal", "depth", "lit"):
+        np.testing.assert_array_equal(first[key], second[key], err_msg=key)
+
+
 @pytest.mark.parametrize("strategies,w1,w2", [(2, (0.8, 0.2), (0.3, 0.7)),
                                               (3, (0.6, 0.2, 0.2), (0.2, 0.5, 0.3))])
 @pytest.mark.slow

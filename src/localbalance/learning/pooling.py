@@ -3,7 +3,7 @@
 Neighbouring pixels that see the same surface under the same light want nearly the same
 weights, so a pixel may add its neighbours' sums to its own. The filter's weight of a
 neighbour falls with the difference of what the renderer knows at the primary hit: the
-normal, the material (the BSDF's id), the depth, and the fraction of light samples that reached their
+normal, the material (the BSDF's number), the depth, and the fraction of light samples that reached their
 emitter, which jumps at a shadow boundary, where the best α jumps too. None of these
 depend on the weights, so they are summed over every learning iteration. The image stays
 unbiased: pooling only changes which density each pixel samples with.
@@ -18,7 +18,7 @@ RADIUS = 2   # a (2R + 1)² window
 # The filter's scale per guide: a neighbour whose guide differs by one scale has weight e^(−½).
 SCALE = {
     "normal": 0.2,   # |Δn| of unit normals (about 11°)
-    "material": 0.05,  # of the pixel's mean BSDF id: only the same material, or the same mix
+    "material": 0.05,  # of the pixel's mean BSDF number: only the same material, or the same mix
     "depth": 0.05,   # relative: |Δd| / d
     "lit": 0.2,      # Δ of the fraction of light samples that reached their emitter
 }

@@ -43,7 +43,7 @@ class LearningSample:
     pick: object     # the index of the strategy that sampled
     rays: object     # the rays the sample traced: its cost
     normal: object   # at the primary hit, on the camera's side (0 for a miss)
-    material: object # the BSDF's id there (0 for a miss)
+    material: object # the BSDF's number there (integrator.material_numbers; 0 for a miss)
     depth: object    # the distance to it
     lit: object      # a light sample that reached its emitter
 

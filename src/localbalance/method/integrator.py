@@ -75,6 +75,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
         self.weights: np.ndarray | None = None
         self._emitter_scene: tuple[mi.Scene, mi.Scene] | None = None   # (scene, its emitters' scene)
+        self._materials: tuple[mi.Scene, mi.Float] | None = None        # (scene, material_numbers)
         self._channels: dict[frozenset, dict[str, int]] = {}
 
     # ---------------------------------------------------------------- weights
@@ -226,7 +227,7 @@ class LocalBalanceIntegrator(ADIntegrator):
             pick=dr.select(pick_B, mi.UInt32(1), dr.select(pick_L, mi.UInt32(0), mi.UInt32(2))),
             rays=1.0 / PAIR + sum(rays.values()),   # the camera ray, shared by a pair, and the rest
             normal=dr.select(valid, si.sh_frame.n * facing, 0.0),
-            material=mi.Float(dr.reinterpret_array(mi.UInt32, bsdf)),   # the BSDF's registry id
+            material=dr.gather(mi.Float, self.material_numbers(scene), dr.reinterpret_array(mi.UInt32, bsdf)),
             depth=dr.select(valid, si.t, 0.0),
             lit=pick_L & active & dr.any(Le_z > 0.0))
         return Le_x + F_global, sample, rays
@@ -264,6 +265,22 @@ class LocalBalanceIntegrator(ADIntegrator):
             p_L += dr.select(on_emitter | si_E.is_valid(), scene.pdf_emitter_direction(si, ds_env, active), 0.0)
             produced |= ds_L.emitter == env_ptr
         return p_L, produced & pick_L, traced
+
+    def material_numbers(self, scene: mi.Scene) -> mi.Float:
+        """Per registry id of a BSDF of ``scene``, its number: 1 + its rank among the scene's
+        BSDF ids, sorted (0 where no surface was hit, registry id 0). The pooled learners'
+        material guide reads it. A BSDF's registry id itself depends on the order in which
+        the scene's objects were loaded, which Mitsuba's parallel loading changes from
+        process to process. Built once for the last scene seen, matched by identity."""
+        if self._materials is None or self._materials[0] is not scene:
+            bsdfs = {int(dr.reinterpret_array(mi.UInt32, mi.BSDFPtr(s.bsdf()))[0]): s.bsdf().id()
+                     for s in scene.shapes()}
+            rank = {name: i + 1 for i, name in enumerate(sorted(set(bsdfs.values())))}
+            numbers = np.zeros(max(bsdfs) + 1, np.float32)
+            for registry_id, name in bsdfs.items():
+                numbers[registry_id] = rank[name]
+            self._materials = (scene, mi.Float(numbers))
+        return self._materials[1]
 
     def emitter_scene(self, scene: mi.Scene) -> mi.Scene:
         """A scene of the shapes of ``scene``'s area emitters alone, built once for the last
