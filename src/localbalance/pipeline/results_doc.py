@@ -77,11 +77,20 @@ def busy_seconds(entries: Sequence[dict]) -> float:
 
 
 def machine() -> dict:
-    """The machine, in words: system, processor, cores, memory (no host name)."""
+    """The machine, in words: system, processor (on Linux with its family, model and
+    vector extension: hosts of one model name have differed in both speed and bits),
+    cores, memory (no host name)."""
     model = ""
     if os.path.exists("/proc/cpuinfo"):
         with open("/proc/cpuinfo", encoding="utf-8") as f:
-            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
+            cpu = dict(line.split(":", 1) for line in f.read().split("\n\n", 1)[0].splitlines() if ":" in line)
+        cpu = {k.strip(): v.strip() for k, v in cpu.items()}
+        flags = cpu.get("flags", "").split()
+        vector = next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2"), ("avx", "AVX"))
+                       if flag in flags), "no AVX")
+        model = cpu.get("model name", "")
+        if model and "cpu family" in cpu:
+            model += f" (family {cpu['cpu family']}, model {cpu.get('model', '?')}, {vector})"
     memory = None
     if os.path.exists("/proc/meminfo"):
         with open("/proc/meminfo", encoding="utf-8") as f:
