@@ -118,11 +118,11 @@ def _spp(budget: dict, N: int) -> int | None:
     return None if N == budget["spp"] else N
 
 
-def _study_spp(budget: dict, study: dict, M: int, K: int) -> int | None:
+def _learners_spp(budget: dict, M: int, K: int) -> int | None:
     """A name's N part for a learners' series of ``M`` up to ``K`` iterations: ``M·K +
     render_spp`` where the budget's ``learner_comparison`` has a ``render_spp`` (the final
     render's samples at K, which measure the weights' V), else the budget's N."""
-    R = study.get("render_spp")
+    R = budget["learner_comparison"].get("render_spp")
     return _spp(budget, budget["spp"] if R is None else M * K + R)
 
 
@@ -137,15 +137,12 @@ def check_budget(name: str, budget: dict) -> None:
     exceeds its N (method.run.Configuration's own check, for every render the budget
     asks for), an α₀ lies outside the region, or a stride or film does not divide."""
     comparison, films = budget["learner_comparison"], budget["film_study"]
-
-    def study(key, counts, M, K):   # the learners' N is their own only with a render_spp, then it fits
-        return ("spp" if counts.get("render_spp") is None else f"{key}.render_spp",
-                _study_spp(budget, counts, M, K) or budget["spp"], M, K)
-
+    M_learners, K_learners = max(comparison["learn_spp"]), max(comparison["iterations"])
     budgets = (  # (the key of N, N, M, K, the keys of M and K)
         ("spp", budget["spp"], max(budget["learn_spp"] + list(budget["shown_learn_spp"].values())),
          max(budget["iterations"] + budget["shown_iterations"]), "learn_spp, shown_learn_spp, iterations"),
-        (*study("learner_comparison", comparison, max(comparison["learn_spp"]), max(comparison["iterations"])),
+        ("learner_comparison.render_spp" if "render_spp" in comparison else "spp",
+         _learners_spp(budget, M_learners, K_learners) or budget["spp"], M_learners, K_learners,
          "learner_comparison"),
         ("spp", budget["spp"], comparison["ceiling"]["learn_spp"], comparison["ceiling"]["iterations"],
          "learner_comparison.ceiling"),
@@ -303,13 +300,13 @@ def _learners(config, budget, scene):
         "three_strategies") else None
 
     def N(learner, M):
-        return None if learner == NEWTON and M == shown else _study_spp(budget, counts, M, K_max)
+        return None if learner == NEWTON and M == shown else _learners_spp(budget, M, K_max)
 
     names = [render_name(S, "global", M, K, learner=learner, spp=N(learner, M))
              for learner in comparison["learners"] for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
     top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
-    N_timed = _study_spp(budget, counts, M_timed, K_max)
+    N_timed = _learners_spp(budget, M_timed, K_max)
     timed = [render_name(S, "global", M_timed, K, learner=comparison["objective_learner"],
                          objective=objective, spp=N_timed) for objective in OBJECTIVES for K in counts["iterations"]]
     names = list(dict.fromkeys(names + [top] + timed))
