@@ -11,6 +11,7 @@ rewritten only when the content changes.
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -51,10 +52,18 @@ def _package_of(path: Path) -> list[str]:
 
 def _imports(path: Path) -> set[str]:
     """The package modules ``path`` imports, anywhere in it (function-level imports too)."""
+    stat = path.stat()
+    return _imports_of(path.resolve(), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.cache
+def _imports_of(path: Path, mtime_ns: int, size: int) -> frozenset[str]:
+    """``_imports`` of one version of a file (its modification time and size): a DAG build
+    asks for the closures of several entries, which share most of their modules."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
     package = _package_of(path)
     found = set()
-    for node in ast.walk(tree):
+    for node in _statements(tree):
         if isinstance(node, ast.ImportFrom):
             if node.level > 0:
                 if package is None or node.level - 1 > len(package):
@@ -80,7 +89,16 @@ def _imports(path: Path) -> set[str]:
             prefix = ".".join(parts[:i]) or INIT
             if module_file(prefix) is not None:
                 out.add(prefix)
-    return out
+    return frozenset(out)
+
+
+def _statements(node: ast.AST):
+    """Every statement in ``node``, nested ones too (an import is a statement; expressions,
+    most of a module's nodes, hold none)."""
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.stmt | ast.excepthandler | ast.match_case):
+            yield child
+            yield from _statements(child)
 
 
 def closure(*entries: str | os.PathLike) -> list[str]:
