@@ -35,6 +35,8 @@ import time
 
 import common
 
+from localbalance.host import machine
+
 KINDS = ("camera", "emitter_scene", "shadow", "closest_hit")
 FRACTIONS = (1.0, 0.5, 0.1)   # the lanes active in a kernel
 
@@ -207,7 +209,7 @@ def main():
         "scene": os.path.relpath(args.scene, common.ROOT), "resolution": args.resolution,
         "learner": args.learner, "learn_spp": args.learn_spp, "iterations": args.iterations, "spp": args.spp,
         "rounds": args.rounds, "repeats": args.repeats, "variant": variant, "threads": dr.thread_count(),
-        **timing.machine(), "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
+        "machine": machine(), "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
         "ray_costs": costs, "rays_per_sample_by_type": rays,
         "rays_per_sample": {name: sum(v.values()) for name, v in rays.items()},
         "time_per_sample_ns": t, "time_per_sample_rounds_ns": {k: [1e9 * x for x in v] for k, v in per_sample.items()},

@@ -19,12 +19,12 @@ import argparse
 import csv
 import datetime as dt
 import json
-import os
-import platform
 import re
 import subprocess
 import sys
 from pathlib import Path
+
+from localbalance.host import machine
 
 ROOT = Path(__file__).resolve().parents[1]
 # Snakemake's timestamps in its log: "[Tue Dec 15 08:45:12 2026]"
@@ -161,8 +161,7 @@ def main(argv=None) -> int:
         data = {"budget": args.budget, "rules": rules, "summed_seconds": total, "summed_cpu_seconds": cpu,
                 "wall_seconds": wall,
                 "start": run and run[1].isoformat(), "end": run and run[2].isoformat(), "commit": commit,
-                "machine": {"system": platform.platform(), "processor": platform.processor() or platform.machine(),
-                            "cpus": os.cpu_count()}}
+                "machine": machine()}
         args.json.write_text(json.dumps(data, indent=2) + "\n")
     return 0
 

@@ -147,7 +147,7 @@ def main():
     first = runs["curves"][0]
     report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
               "stride": args.stride, "spp": args.spp, "rounds": args.rounds, "seeds": args.seeds,
-              "threads": first["threads"], "processor": first["processor"], "cores": first["cores"],
+              "threads": first["threads"], "machine": first["machine"],
               "load_average": {t: [r["load_average_before"] + r["load_average_after"] for r in v]
                                for t, v in runs.items()},
               "render_seconds": render_seconds, "second_over_first": repeat,

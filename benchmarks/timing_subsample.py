@@ -25,10 +25,11 @@ from __future__ import annotations
 import json
 import os
 import statistics
-import sys
 import time
 
 import common
+
+from localbalance.host import machine
 
 
 def configurations(spp: int, max_depth: int, seed: int, ks, **lattice):
@@ -96,7 +97,7 @@ def main():
               "stride": args.stride,
               "fixed_cost_per_pass_s": dict(zip([f"{m} {n}" for m, n in runs], per_pass)),
               "spp": args.spp, "max_depth": args.max_depth, "rounds": args.rounds, "variant": variant,
-              "threads": dr.thread_count(), **timing.machine(), "load_average_before": list(load),
+              "threads": dr.thread_count(), "machine": machine(), "load_average_before": list(load),
               "load_average_after": list(os.getloadavg()), "seconds": time.perf_counter() - start, "rows": rows}
 
     print(f"{report['scene']}, {args.resolution}² film, stride {args.stride or 1}, N = {args.spp}, {args.rounds} rounds, {dr.thread_count()} threads, "

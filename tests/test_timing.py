@@ -2,13 +2,15 @@
 folders. The speed itself is measured by benchmarks/timing_subsample.py, never asserted here."""
 
 import json
+import re
 import shutil
 import statistics
+from pathlib import Path
 
 import pytest
 
 from conftest import CORNELL
-from localbalance import cli
+from localbalance import cli, host
 from localbalance.files.scenes import load_scene
 from localbalance.method import run as render
 from localbalance.method import timing
@@ -60,8 +62,9 @@ def test_the_report_of_every_folder(folders, tmp_path):
     report = json.loads(out.read_text())
     assert report[Timed.ROUNDS] == 3 and report[Timed.RENDER_SPP] == 16
     assert report[Timed.REFERENCE] == str(folders / "ref")
-    for key in ("variant", "threads", "machine", "cores", Timed.STANDARD_ERROR, Timed.ORDER):
+    for key in ("variant", "threads", "machine", Timed.STANDARD_ERROR, Timed.ORDER):
         assert key in report, key
+    assert {"processor", "cores"} <= set(report["machine"])
     entries = report[Timed.FOLDERS]
     assert list(entries) == [str(folders / n) for n in ["ref", *names]]
     ref = entries[str(folders / "ref")]
@@ -160,3 +163,13 @@ def test_the_reference_must_have_fixed_weights(folders, tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "fixed weights" in err, err
     assert not out.exists()
+
+
+def test_the_machine_names_the_processors_family():
+    """Every report's machine (localbalance.host) names the processor with its family: hosts
+    of one model name ran at 1.0 and 1.8 M samples/s. Caught: the model name alone."""
+    cpuinfo = Path("/proc/cpuinfo")
+    family = re.search(r"^cpu family\s*:\s*(\d+)", cpuinfo.read_text(), re.M) if cpuinfo.exists() else None
+    if family is None:
+        pytest.skip("no cpu family in /proc/cpuinfo")
+    assert f"family {family.group(1)}," in host.machine()["processor"]

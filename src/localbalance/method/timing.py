@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import math
 import os
-import platform
 import statistics
 import sys
 import time
@@ -36,6 +35,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from .. import defaults
+from ..host import machine
 from ..defaults import MIN_SPP
 from ..files.outputs import STATS, RenderFolder
 from ..vocabulary import Stat, Timed
@@ -227,12 +227,6 @@ def median_and_error(values: Sequence[float]) -> tuple[float, float]:
     return statistics.median(values), MEDIAN_SE * statistics.stdev(values) / math.sqrt(len(values))
 
 
-def machine() -> dict:
-    """What the clock ran on."""
-    return {"machine": platform.machine(), "processor": platform.processor() or platform.platform(),
-            "cores": os.cpu_count(), "python": platform.python_version()}
-
-
 def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys.stderr):
     """Time every (series, render_spp) run over ``rounds`` rounds after an untimed warm-up
     round (each at its first K: the same kernels), in alternating order: per run, K -> what every round measured (Clocked), and
@@ -322,6 +316,6 @@ def time_folders(reference: str, folders: Sequence[str], rounds: int,
                 report[name] = entry
     return {Timed.REFERENCE: reference, Timed.ROUNDS: rounds, Timed.RENDER_SPP: render_spp,
             Timed.STANDARD_ERROR: STANDARD_ERROR, Timed.ORDER: ORDER,
-            "variant": variant, "threads": dr.thread_count(), **machine(),
+            "variant": variant, "threads": dr.thread_count(), "machine": machine(),
             "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
             "stage_seconds": stage, Timed.FOLDERS: {f: report[f] for f in stats}}

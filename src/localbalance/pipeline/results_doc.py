@@ -17,7 +17,6 @@ from __future__ import annotations
 import datetime
 import json
 import os
-import platform
 import shutil
 import subprocess
 import sys
@@ -25,6 +24,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ..files.atomic import write_text
+from ..host import machine
 from .claims import CLAIM_COLUMNS, CLAIMS_STEM, QUANTITIES_STEM, VERDICTS
 from .tables import SUMMARY_COLUMNS, read_table
 
@@ -74,31 +74,6 @@ def busy_seconds(entries: Sequence[dict]) -> float:
             total += e["end"] - start
         reach = max(reach, e["end"])
     return total
-
-
-def machine() -> dict:
-    """The machine, in words: system, processor (on Linux with its family, model and
-    vector extension: hosts of one model name have differed in both speed and bits),
-    cores, memory (no host name)."""
-    model = ""
-    if os.path.exists("/proc/cpuinfo"):
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            cpu = dict(line.split(":", 1) for line in f.read().split("\n\n", 1)[0].splitlines() if ":" in line)
-        cpu = {k.strip(): v.strip() for k, v in cpu.items()}
-        flags = cpu.get("flags", "").split()
-        vector = next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2"), ("avx", "AVX"))
-                       if flag in flags), "no AVX")
-        model = cpu.get("model name", "")
-        if model and "cpu family" in cpu:
-            model += f" (family {cpu['cpu family']}, model {cpu.get('model', '?')}, {vector})"
-    memory = None
-    if os.path.exists("/proc/meminfo"):
-        with open("/proc/meminfo", encoding="utf-8") as f:
-            kib = next((int(line.split()[1]) for line in f if line.startswith("MemTotal:")), None)
-            memory = None if kib is None else round(kib / 2**20, 1)
-    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return {"system": f"{platform.system()} {platform.machine()}", "processor": model or platform.processor(),
-            "cores": usable, "memory_gib": memory, "python": platform.python_version()}
 
 
 def commit(folder: str | os.PathLike = ".") -> str:
