@@ -399,22 +399,28 @@ RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `f
 @pytest.mark.parametrize("module", RERUNS)
 def test_editing_a_module_reruns_exactly_what_imports_it(smoke, tmp_path, module):
     """A copy of the finished smoke run (modification times kept); one module of its package
-    gains a line; the dry run plans the jobs whose code imports it and nothing else, and
-    an edit that restores the content plans nothing."""
+    gains a line; the dry run plans the jobs whose code imports it and nothing else."""
     wd = tmp_path / "wf"
     shutil.copytree(smoke, wd, symlinks=True)
     source = wd / "src/localbalance" / f"{module}.py"
-    original = source.read_text()
-    source.write_text(original + "\n# an edit\n")
+    source.write_text(source.read_text() + "\n# an edit\n")
     jobs = planned(snakemake(wd, "-n", "figures", "--config", "budget=smoke"))
     assert set(jobs) == RERUNS[module] | {"figures"}, jobs
     if "render" in jobs:
         expected = expected_jobs(SMOKE)
         assert {rule: jobs[rule] for rule in RENDERS} == {rule: expected[rule] for rule in RENDERS}
-    wd2 = tmp_path / "wf2"   # the same content in a newer file: the stamp keeps its time
-    shutil.copytree(smoke, wd2, symlinks=True)
-    (wd2 / "src/localbalance" / f"{module}.py").write_text(original)
-    assert "Nothing to be done" in snakemake(wd2, "-n", "figures", "--config", "budget=smoke").stdout
+
+
+@pytest.mark.slow
+def test_rewriting_a_module_with_its_own_content_reruns_nothing(smoke, tmp_path):
+    """The same content in a newer file (the integrator's, which every render imports): its
+    stamp keeps its time, and the dry run plans nothing (once for every module: the stamps
+    do not depend on which module it is)."""
+    wd = tmp_path / "wf"
+    shutil.copytree(smoke, wd, symlinks=True)
+    source = wd / "src/localbalance/method/integrator.py"
+    source.write_text(source.read_text())
+    assert "Nothing to be done" in snakemake(wd, "-n", "figures", "--config", "budget=smoke").stdout
 
 
 @pytest.mark.slow
