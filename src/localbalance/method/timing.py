@@ -35,9 +35,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from .. import defaults
-from ..host import machine
 from ..defaults import MIN_SPP
 from ..files.outputs import STATS, RenderFolder
+from ..host import machine
 from ..vocabulary import Stat, Timed
 
 MEDIAN_SE = math.sqrt(math.pi / 2)   # SE(median) = 1.2533·σ/√R for normal data

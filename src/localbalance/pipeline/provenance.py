@@ -50,7 +50,7 @@ def _package_of(path: Path) -> list[str]:
         return None
 
 
-def _imports(path: Path) -> set[str]:
+def _imports(path: Path) -> frozenset[str]:
     """The package modules ``path`` imports, anywhere in it (function-level imports too)."""
     stat = path.stat()
     return _imports_of(path.resolve(), stat.st_mtime_ns, stat.st_size)
