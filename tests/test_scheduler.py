@@ -10,6 +10,7 @@ thread counts are asserted; the CPU time is the benchmark's to measure.
 
 from __future__ import annotations
 
+import csv
 import json
 import subprocess
 import sys
@@ -44,3 +45,36 @@ def test_the_workaround_keeps_one_timer(toy_runs):
 
 def test_the_pipeline_includes_the_workaround():
     assert 'include: "workflow/rules/scheduler.smk"' in (ROOT / "Snakefile").read_text()
+
+
+# ------------------------------------------------------------------ benchmark sampling
+# A job that sleeps past Snakemake's 15 s of fast sampling and then spends its CPU: its
+# benchmark counts that CPU only where a sample is taken after it began.
+LATE_CPU = """
+{include}
+
+rule late_cpu:
+    output: "own_cpu.txt"
+    benchmark: "late_cpu.tsv"
+    shell: "sleep {sleep}; {python} -c 'import time; t = time.process_time(); " \\
+           "exec(\\"while time.process_time() - t < {spin}: pass\\"); print(time.process_time())' > {{output}}"
+"""
+
+
+@pytest.mark.parametrize("workaround", [True, False])
+def test_a_jobs_benchmark_counts_its_late_cpu_time_with_the_workaround(tmp_path, workaround):
+    """The job's own CPU time (2 s, after 16 s asleep) against its benchmark file's: with
+    scheduler.smk, at most the last second of sampling is lost; without, everything after
+    Snakemake's fast sampling stopped (the upstream behaviour: where that case fails, a
+    release has fixed it and the workaround can go)."""
+    include = f"include: {str(ROOT / 'workflow/rules/scheduler.smk')!r}" if workaround else ""
+    (tmp_path / "Snakefile").write_text(LATE_CPU.format(include=include, sleep=16, spin=2.0, python=sys.executable))
+    subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--quiet"], cwd=tmp_path, check=True,
+                   capture_output=True, timeout=120)
+    own = float((tmp_path / "own_cpu.txt").read_text())
+    with open(tmp_path / "late_cpu.tsv") as f:
+        counted = float(next(csv.DictReader(f, delimiter="\t"))["cpu_time"])
+    if workaround:
+        assert counted >= own - 1.0, (counted, own)
+    else:
+        assert counted < own / 2, (counted, own)

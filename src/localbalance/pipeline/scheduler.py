@@ -1,5 +1,6 @@
-"""A workaround for Snakemake 9's job scheduler, whose main loop wakes ever more often
-during a long run and takes CPU time from the renders.
+"""Two workarounds in Snakemake 9's own process: its job scheduler, whose main loop wakes
+ever more often during a long run and takes CPU time from the renders; and its benchmark
+files, whose CPU time leaves out up to a job's last 30 s (``sample_benchmarks_often``).
 
 After each pass, ``JobScheduler.schedule`` arms a new one-second ``threading.Timer``
 (``_schedule_reevalutation``, the re-evaluation of the job-rate limiter,
@@ -55,3 +56,30 @@ def keep_one_reevaluation_timer() -> None:
 
     _schedule_reevalutation.keeps_one_timer = True
     JobScheduler._schedule_reevalutation = _schedule_reevalutation
+
+
+# ----------------------------------------------------------------------- benchmark sampling
+
+#: Seconds between two samples of a job's CPU time in its Snakemake benchmark file.
+BENCHMARK_SAMPLE_S = 1.0
+
+
+def sample_benchmarks_often(seconds: float = BENCHMARK_SAMPLE_S) -> None:
+    """Let Snakemake's benchmark of a job sample its process tree every ``seconds``;
+    idempotent.
+
+    Snakemake 9 samples every 0.5 s for the first 15 s of a job, then every 30 s, and its
+    ``cpu_time`` is the CPU seconds seen at the last sample: a job's last 30 s are lost
+    whole. A 32 s render that kept both cores busy (63 s of CPU, by the kernel's count)
+    was written as 29.8 CPU s, 0.93 of a core. Sampling every second loses at most the
+    last second. ``shell:`` jobs call ``benchmarked(pid, record)`` with its default
+    interval, which this replaces; where the function is not there, it warns.
+    """
+    import snakemake.benchmark as benchmark
+
+    benchmarked = getattr(getattr(benchmark, "benchmarked", None), "__wrapped__", None)
+    if benchmarked is None or benchmarked.__defaults__ is None or len(benchmarked.__defaults__) != 3:
+        warnings.warn("localbalance.pipeline.scheduler: this Snakemake's benchmarked() is not the "
+                      "(pid, benchmark_record, interval) of Snakemake 9.27; its sampling is left as it is")
+        return
+    benchmarked.__defaults__ = (*benchmarked.__defaults__[:2], seconds)
