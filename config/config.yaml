@@ -74,7 +74,7 @@ budgets:
     # its own N for the learners (M*K + render_spp), as the default budget's, so that CI runs that path too
     learner_comparison: {render_spp: 32, learn_spp: [8], iterations: [1, 2], ceiling: {learn_spp: 16, iterations: 2}}
     film_study: {lattice: 16, films: [16, 32, 64], iterations: 2, seeds: 1}
-    timing: {rounds: 2, render_spp: 8}
+    timing: {rounds: 2, render_spp: 8, max_rounds: 4, target_se: 0.02}
     # the pictures: a 32^2 lattice of the same film, plumbing only
     display: {stride: 2, spp: 64, groundtruth_spp: 256}
     alpha0: [0.1, 0.5, 0.9]
@@ -100,7 +100,8 @@ budgets:
                          ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2,
                  groundtruth_spp: 8192}
-    timing: {rounds: 5, render_spp: 512}
+    # 5 rounds, and on to 15 until every time ratio's standard error is at most 2 % of it
+    timing: {rounds: 5, render_spp: 512, max_rounds: 15, target_se: 0.02}
     # The pictures: a 128^2 lattice of the same film. N = M*K + 512 at the shown M = 128
     # and K = 16, so that the last column's render has 512 samples after its learning;
     # the images include the learning samples, and at N = 2560 the reference's median
@@ -128,6 +129,6 @@ budgets:
     shown_iterations: [1, 8, 16]
     learner_comparison: {learn_spp: [32, 128], iterations: [1, 8, 16], ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 512, films: [512, 1024, 2048], iterations: 8, seeds: 3}
-    timing: {rounds: 9, render_spp: 4096}
+    timing: {rounds: 9, render_spp: 4096, max_rounds: 25, target_se: 0.02}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 3, groundtruth: 1001}

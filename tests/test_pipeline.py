@@ -268,6 +268,9 @@ BAD = {
     "one timing round": ({"budgets": {"smoke": {"timing": {"rounds": 1}}}}, ["rounds", "minimum of 2"]),
     "misspelt timing key": ({"budgets": {"smoke": {"timing": {"rounds": 2, "render_sp": 8}}}},
                             ["render_sp", "not allowed"]),
+    "fewer most rounds than rounds": ({"budgets": {"smoke": {"timing": {"rounds": 5, "max_rounds": 3}}}},
+                                      ["budgets.smoke.timing.max_rounds", "3", "below rounds (5)"]),
+    "a target SE of 0": ({"budgets": {"smoke": {"timing": {"target_se": 0}}}}, ["target_se", "0"]),
 }
 
 

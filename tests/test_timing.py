@@ -132,6 +132,22 @@ def test_a_round_renders_the_reduced_count_in_the_whole_runs_passes():
     assert [r.stats[Stat.N_IMAGE] for r in full] == [N, N]
 
 
+@pytest.mark.parametrize("target,rounds", [(1e9, 2), (1e-9, 4)])
+def test_rounds_go_on_to_the_target_two_at_a_time(folders, tmp_path, target, rounds):
+    """Past --rounds, rounds are added two at a time until every ratio's SE is at most
+    --target-se of it, up to --max-rounds: a target any SE meets (10⁹ of the ratio: the
+    tiny renders' rounds are noisy on a busy machine) stops at 2, one none meets
+    runs to 4, and the report says how many ran and what was asked. Caught: the target's
+    test inverted (2 rounds where none meets it, 4 where all do)."""
+    out = tmp_path / "time.json"
+    assert run_time(folders, ["global-K1", "direct-K1"], out, "--rounds", "2", "--max-rounds", "4",
+                    "--target-se", str(target), "--render-spp", "16") == 0
+    report = json.loads(out.read_text())
+    assert report[Timed.ROUNDS] == rounds and report[Timed.MIN_ROUNDS] == 2
+    assert report[Timed.MAX_ROUNDS] == 4 and report[Timed.TARGET_SE] == target
+    assert all(len(e[Timed.ROUND_RATIOS]) == rounds for e in report[Timed.FOLDERS].values())
+
+
 BAD = [
     (["ref-seed2"], ["--rounds", "0"], "--rounds"),
     (["ref-seed2"], ["--rounds", "-1"], "--rounds"),
@@ -141,6 +157,9 @@ BAD = [
     (["other-scene"], ["--rounds", "2"], "cornell-copy.xml' differs"),
     (["gt"], ["--rounds", "2"], "ground truth"),
     (["ref-seed2"], ["--rounds", "2", "--render-spp", "7"], "--render-spp"),
+    (["ref-seed2"], ["--rounds", "4", "--max-rounds", "3", "--target-se", "0.02"], "--max-rounds: must be at least"),
+    (["ref-seed2"], ["--rounds", "2", "--max-rounds", "4"], "give both"),
+    (["ref-seed2"], ["--rounds", "2", "--max-rounds", "4", "--target-se", "0"], "--target-se"),
 ]
 
 

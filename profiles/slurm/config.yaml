@@ -50,6 +50,6 @@ set-resources:
   timing:
     slurm_partition: gpu
     gpu: 1
-    runtime: 56522
+    runtime: 53904
     mem_mb: 1000
     slurm_extra: "'--exclusive'"

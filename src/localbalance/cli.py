@@ -164,6 +164,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("folders", metavar="DIR", nargs="+",
                    help="render folders of the same scene, film, N, max depth and variant")
     t.add_argument("--rounds", type=int, required=True, help="R, timed rounds (at least 2)")
+    t.add_argument("--max-rounds", type=int,
+                   help="go on after R rounds, two at a time, up to this many, until --target-se is met")
+    t.add_argument("--target-se", type=float,
+                   help="the relative standard error every folder's ratio is taken to (with --max-rounds)")
     t.add_argument("--out", required=True, help="the JSON file (written whole or not at all)")
     t.add_argument("--render-spp", type=positive_int, default=defaults.TIMING_RENDER_SPP,
                    help="most render samples per pixel timed; the render's time is scaled to its "
@@ -218,7 +222,8 @@ def _time(args) -> None:
     from .method.timing import TimingError, time_folders
 
     try:
-        report = time_folders(args.reference, args.folders, args.rounds, args.render_spp, args.threads)
+        report = time_folders(args.reference, args.folders, args.rounds, args.render_spp, args.threads,
+                              max_rounds=args.max_rounds, target_se=args.target_se)
     except TimingError as e:
         raise UsageError(str(e)) from None
     write_text(args.out, json.dumps(report, indent=2) + "\n")

@@ -156,7 +156,10 @@ class Timed:
     WALL = "wall_seconds"               # what a round spent on the run that timed it (median; shared by its K's)
     PER_PASS = "fixed_cost_per_pass_s"  # a render pass's fixed cost, from the reduced renders (timing.Clocked)
     REFERENCE = "reference"             # the folder every ratio is relative to
-    ROUNDS = "rounds"
+    ROUNDS = "rounds"                   # the rounds run
+    MIN_ROUNDS = "min_rounds"           # the rounds asked for (--rounds)
+    MAX_ROUNDS = "max_rounds"           # the most rounds, going on to the target
+    TARGET_SE = "target_se"             # the relative SE every ratio is taken to (null: R rounds)
     RENDER_SPP = "render_spp"           # the most render samples per pixel timed
     STANDARD_ERROR = "standard_error"   # how time_ratio_se is computed
     ORDER = "order"                     # the order of the configurations in the rounds

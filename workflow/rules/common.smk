@@ -284,8 +284,13 @@ def timing_run(w):
     names = PLAN.timings[w.scene, w.unit]
     folders = [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
     args = ["--rounds", str(timing["rounds"])]
-    if "render_spp" in timing:
-        args += ["--render-spp", str(timing["render_spp"])]
+    for key, option in (
+        ("render_spp", "--render-spp"),
+        ("max_rounds", "--max-rounds"),
+        ("target_se", "--target-se"),
+    ):
+        if key in timing:
+            args += [option, str(timing[key])]
     return shlex.join([*folders, *args])
 
 

@@ -3,7 +3,10 @@
 # sampled every second, so that its CPU time counts the whole job
 # (localbalance.pipeline.scheduler).
 
-from localbalance.pipeline.scheduler import keep_one_reevaluation_timer, sample_benchmarks_often
+from localbalance.pipeline.scheduler import (
+    keep_one_reevaluation_timer,
+    sample_benchmarks_often,
+)
 
 keep_one_reevaluation_timer()
 sample_benchmarks_often()

@@ -135,12 +135,20 @@ $defs:
       timing:
         description: >-
           the timing stage (`localbalance time`): `rounds` interleaved rounds, each timing
-          every timed render's learning and `render_spp` samples of its final render
+          every timed render's learning and `render_spp` samples of its final render; with
+          `max_rounds` and `target_se`, more rounds, two at a time, until every ratio's
+          standard error is at most `target_se` of it
         type: object
         additionalProperties: false
         required: [rounds]
+        dependencies: {max_rounds: [target_se], target_se: [max_rounds]}
         properties:
           rounds: {description: "R, the timed rounds (a standard error needs two)", type: integer, minimum: 2}
+          max_rounds: {description: "the most rounds, going on to target_se (at least rounds)", type: integer, minimum: 2}
+          target_se:
+            description: the relative standard error of every time ratio the rounds go on to
+            type: number
+            exclusiveMinimum: 0
           render_spp:
             description: render samples per pixel timed per round (default that of localbalance time)
             $ref: "#/$defs/even"

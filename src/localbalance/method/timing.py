@@ -21,11 +21,16 @@ gives one ratio T / T_ref against the reference's T of the same round:
   ratio stays that of the whole run);
 - a folder's ``time_ratio`` is the median of its rounds' ratios, ``time_ratio_se`` that
   median's standard error 1.2533·σ/√R (σ the rounds' standard deviation: the median's
-  for normally distributed ratios).
+  for normally distributed ratios);
+- with a ``target_se`` and ``max_rounds``, the rounds go on after the first R, two at a
+  time (one of each order), until every folder's ratio has a standard error of at most
+  ``target_se`` of the ratio, or ``max_rounds`` were run: a quiet machine stops at R, a
+  noisy one measures longer (the report's ``rounds`` are those run).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import statistics
@@ -227,17 +232,20 @@ def median_and_error(values: Sequence[float]) -> tuple[float, float]:
     return statistics.median(values), MEDIAN_SE * statistics.stdev(values) / math.sqrt(len(values))
 
 
-def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys.stderr):
+def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys.stderr,
+          enough=None, max_rounds: int | None = None):
     """Time every (series, render_spp) run over ``rounds`` rounds after an untimed warm-up
-    round (each at its first K: the same kernels), in alternating order: per run, K -> what every round measured (Clocked), and
-    the run's wall time of every round."""
+    round (each at its first K: the same kernels), in alternating order, and then two
+    rounds at a time up to ``max_rounds`` until ``enough(measured)``: per run, K -> what
+    every round measured (Clocked), and the run's wall time of every round."""
     from .run import make_integrator
 
     integrators = [make_integrator(series.config) for series, _ in runs]
     measured = [{k: [] for k in series.ks} for series, _ in runs]
     wall = [[] for _ in runs]
     warm_up = [(Series(replace(s.config, iterations=s.ks[0]), {s.ks[0]: s.folders[s.ks[0]]}), n) for s, n in runs]
-    for r in range(rounds + 1):   # round 0 compiles (each run at its first K): not kept
+    last = max_rounds or rounds
+    for r in itertools.count():   # round 0 compiles (each run at its first K): not kept
         t0 = time.perf_counter()
         for i in (range(len(runs)) if r % 2 else reversed(range(len(runs)))):
             t1 = time.perf_counter()
@@ -246,20 +254,33 @@ def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys
                 wall[i].append(time.perf_counter() - t1)
                 for k, clocked in times.items():
                     measured[i][k].append(clocked)
-        print(f"round {r}/{rounds}{' (warm-up)' if r == 0 else ''}: {time.perf_counter() - t0:.1f} s",
-              file=log, flush=True)
-    return measured, wall
+        print(f"round {r}/{rounds if r <= rounds else last}{' (warm-up)' if r == 0 else ''}: "
+              f"{time.perf_counter() - t0:.1f} s", file=log, flush=True)
+        if r >= last or r >= rounds and (r - rounds) % 2 == 0 and (enough is None or enough(measured)):
+            return measured, wall
+
+
+def check_rounds(rounds: int, max_rounds: int | None = None, target_se: float | None = None) -> None:
+    """TimingError unless R ≥ 2 and, where the rounds go on to a target, both the target
+    (a positive relative standard error) and max_rounds ≥ R are given."""
+    if rounds < 2:
+        raise TimingError(f"--rounds: must be at least 2 (a standard error needs two rounds), got {rounds}")
+    if (max_rounds is None) != (target_se is None):
+        raise TimingError("--max-rounds and --target-se: give both (rounds go on to a target) or neither")
+    if max_rounds is not None and max_rounds < rounds:
+        raise TimingError(f"--max-rounds: must be at least --rounds ({rounds}), got {max_rounds}")
+    if target_se is not None and not target_se > 0:
+        raise TimingError(f"--target-se: must be a positive relative standard error, got {target_se:g}")
 
 
 def prepare(reference: str, folders: Sequence[str], rounds: int, render_spp: int | None,
-            threads: int | None = None):
+            threads: int | None = None, max_rounds: int | None = None, target_se: float | None = None):
     """Check the input, set the folders' variant and ``threads``, load the scene: (the
     folders' stats, the runs to time, the scene, the variant). TimingError on bad input."""
     from .. import backend
     from ..files.scenes import SceneLoadError, load_scene
 
-    if rounds < 2:
-        raise TimingError(f"--rounds: must be at least 2 (a standard error needs two rounds), got {rounds}")
+    check_rounds(rounds, max_rounds, target_se)
     if render_spp is not None:
         try:
             defaults.check_spp(render_spp)
@@ -288,33 +309,49 @@ def prepare(reference: str, folders: Sequence[str], rounds: int, render_spp: int
     return stats, plan, scene, variant
 
 
-def time_folders(reference: str, folders: Sequence[str], rounds: int,
-                 render_spp: int | None = defaults.TIMING_RENDER_SPP, threads: int | None = None,
-                 log=sys.stderr) -> dict:
-    """Time every folder's configuration against the reference's, over ``rounds`` rounds:
-    the JSON report (vocabulary.Timed). Sets the folders' Mitsuba variant and ``threads``."""
-    stats, plan, scene, variant = prepare(reference, folders, rounds, render_spp, threads)
-    import drjit as dr
-
-    load, start = os.getloadavg(), time.perf_counter()
-    measured, wall = clock(scene, [(series, render_spp) for series in plan], rounds, log)
-    stage = time.perf_counter() - start
+def ratios(plan: Sequence[Series], measured, reference: str) -> tuple[list[float], dict[tuple[int, int], tuple]]:
+    """Each run's fixed cost per pass, and per (run, K) the rounds' whole-run T and their
+    ratios to the reference's T of the same round."""
     per_pass = fixed_costs([series.config for series in plan], measured)
     ref_index = next(i for i, s in enumerate(plan) if reference in s.folders.get(0, ()))
     T_ref = [clocked.seconds(per_pass[ref_index]) for clocked in measured[ref_index][0]]
-    report = {}
+    out = {}
     for i, series in enumerate(plan):
-        for k, names in series.folders.items():
+        for k in series.ks:
             T = [clocked.seconds(per_pass[i]) for clocked in measured[i][k]]
-            ratios = [t / t_ref for t, t_ref in zip(T, T_ref)]
-            ratio, se = median_and_error(ratios)
-            entry = {Timed.RATIO: ratio, Timed.RATIO_SE: se, Timed.SECONDS: statistics.median(T),
-                     Timed.ROUND_RATIOS: ratios, Timed.ROUND_SECONDS: T, Timed.WALL: statistics.median(wall[i]),
-                     Timed.PER_PASS: per_pass[i],
-                     Timed.RENDER_SPP_TIMED: render_spp_timed(replace(series.config, iterations=k), render_spp)}
-            for name in names:
-                report[name] = entry
-    return {Timed.REFERENCE: reference, Timed.ROUNDS: rounds, Timed.RENDER_SPP: render_spp,
+            out[i, k] = T, [t / t_ref for t, t_ref in zip(T, T_ref)]
+    return per_pass, out
+
+
+def time_folders(reference: str, folders: Sequence[str], rounds: int,
+                 render_spp: int | None = defaults.TIMING_RENDER_SPP, threads: int | None = None,
+                 log=sys.stderr, max_rounds: int | None = None, target_se: float | None = None) -> dict:
+    """Time every folder's configuration against the reference's, over ``rounds`` rounds
+    (and on to ``max_rounds`` until every ratio's SE is at most ``target_se`` of it): the
+    JSON report (vocabulary.Timed). Sets the folders' Mitsuba variant and ``threads``."""
+    stats, plan, scene, variant = prepare(reference, folders, rounds, render_spp, threads, max_rounds, target_se)
+    import drjit as dr
+
+    def enough(measured) -> bool:
+        return all(error <= target_se * ratio for _, (_, values) in ratios(plan, measured, reference)[1].items()
+                   for ratio, error in [median_and_error(values)])
+
+    load, start = os.getloadavg(), time.perf_counter()
+    measured, wall = clock(scene, [(series, render_spp) for series in plan], rounds, log,
+                           enough if target_se else None, max_rounds)
+    stage = time.perf_counter() - start
+    per_pass, timed = ratios(plan, measured, reference)
+    report = {}
+    for (i, k), (T, values) in timed.items():
+        ratio, se = median_and_error(values)
+        entry = {Timed.RATIO: ratio, Timed.RATIO_SE: se, Timed.SECONDS: statistics.median(T),
+                 Timed.ROUND_RATIOS: values, Timed.ROUND_SECONDS: T, Timed.WALL: statistics.median(wall[i]),
+                 Timed.PER_PASS: per_pass[i],
+                 Timed.RENDER_SPP_TIMED: render_spp_timed(replace(plan[i].config, iterations=k), render_spp)}
+        for name in plan[i].folders[k]:
+            report[name] = entry
+    return {Timed.REFERENCE: reference, Timed.ROUNDS: len(wall[0]), Timed.MIN_ROUNDS: rounds,
+            Timed.MAX_ROUNDS: max_rounds or rounds, Timed.TARGET_SE: target_se, Timed.RENDER_SPP: render_spp,
             Timed.STANDARD_ERROR: STANDARD_ERROR, Timed.ORDER: ORDER,
             "variant": variant, "threads": dr.thread_count(), "machine": machine(),
             "load_average_before": list(load), "load_average_after": list(os.getloadavg()),

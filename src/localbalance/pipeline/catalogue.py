@@ -174,6 +174,10 @@ def check_budget(name: str, budget: dict) -> None:
         if F % films["lattice"]:
             raise ValueError(f"budgets.{name}.film_study.films: {F} is not a multiple of the lattice "
                              f"{films['lattice']}; allowed: films of lattice x stride pixels")
+    timing = budget["timing"]
+    if timing.get("max_rounds", timing["rounds"]) < timing["rounds"]:
+        raise ValueError(f"budgets.{name}.timing.max_rounds: {timing['max_rounds']} is below rounds "
+                         f"({timing['rounds']}); allowed: at least rounds")
 
 
 def check_config(config: dict) -> None:

@@ -90,7 +90,7 @@ def jobs(config: dict, budget: str) -> list[Job]:
         spp = b["film_study"].get("groundtruth_spp", b["groundtruth_spp"])
         out.append(Job("groundtruth_film", "groundtruth_film (path)", f"{scene}/f{film}", spp * lattice, lattice))
     render_spp = b["timing"].get("render_spp")
-    rounds = b["timing"]["rounds"]
+    rounds = b["timing"].get("max_rounds", b["timing"]["rounds"])   # a job's limit: its most rounds
     timed: dict[tuple[str, str], int] = {}   # (scene, unit) -> samples per pixel of its timing job
     for key, names in plan.timings.items():
         for series in dict.fromkeys(catalogue.parse(n).series for n in names):
