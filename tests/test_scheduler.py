@@ -61,20 +61,25 @@ rule late_cpu:
 """
 
 
-@pytest.mark.parametrize("workaround", [True, False])
-def test_a_jobs_benchmark_counts_its_late_cpu_time_with_the_workaround(tmp_path, workaround):
+def test_a_jobs_benchmark_counts_its_late_cpu_time_with_the_workaround(tmp_path):
     """The job's own CPU time (2 s, after 16 s asleep) against its benchmark file's: with
     scheduler.smk, at most the last second of sampling is lost; without, everything after
     Snakemake's fast sampling stopped (the upstream behaviour: where that case fails, a
-    release has fixed it and the workaround can go)."""
-    include = f"include: {str(ROOT / 'workflow/rules/scheduler.smk')!r}" if workaround else ""
-    (tmp_path / "Snakefile").write_text(LATE_CPU.format(include=include, sleep=16, spin=2.0, python=sys.executable))
-    subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--quiet"], cwd=tmp_path, check=True,
-                   capture_output=True, timeout=120)
-    own = float((tmp_path / "own_cpu.txt").read_text())
-    with open(tmp_path / "late_cpu.tsv") as f:
-        counted = float(next(csv.DictReader(f, delimiter="\t"))["cpu_time"])
-    if workaround:
-        assert counted >= own - 1.0, (counted, own)
-    else:
-        assert counted < own / 2, (counted, own)
+    release has fixed it and the workaround can go). The two runs go at once: they sleep."""
+    runs = {}
+    for workaround in (True, False):
+        folder = tmp_path / str(workaround)
+        folder.mkdir()
+        include = f"include: {str(ROOT / 'workflow/rules/scheduler.smk')!r}" if workaround else ""
+        (folder / "Snakefile").write_text(LATE_CPU.format(include=include, sleep=16, spin=2.0, python=sys.executable))
+        runs[workaround] = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "1", "--quiet"],
+                                            cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    counted, own = {}, {}
+    for workaround, proc in runs.items():
+        assert proc.wait(timeout=120) == 0
+        folder = tmp_path / str(workaround)
+        own[workaround] = float((folder / "own_cpu.txt").read_text())
+        with open(folder / "late_cpu.tsv") as f:
+            counted[workaround] = float(next(csv.DictReader(f, delimiter="\t"))["cpu_time"])
+    assert counted[True] >= own[True] - 1.0, (counted, own)
+    assert counted[False] < own[False] / 2, (counted, own)
