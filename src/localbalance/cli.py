@@ -1,4 +1,6 @@
-"""``localbalance``: render one configuration, or a ground truth with Mitsuba's ``path``.
+"""``localbalance``: render one configuration (``render``), a ground truth with Mitsuba's
+``path`` (``groundtruth``), several series of one scene in one process (``batch``), or
+time render folders against their reference side by side (``time``).
 
 Bad input ends with one line on stderr naming the option and what it allows, exit
 status 2, and nothing written.

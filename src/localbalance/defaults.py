@@ -10,7 +10,6 @@ STRATEGY_COUNT = 2       # strategies at the primary hit: light and BRDF (vocabu
 SPP = 64                 # a render's total samples per pixel N, learning included
 GROUNDTRUTH_SPP = 1024   # a ground truth's samples per pixel
 SEED = 0
-RR_DEPTH = 5             # depth from which Russian roulette may end paths
 MAX_WAVEFRONT = 1 << 24  # most samples in one pass (a kernel launch, between progress reports)
 MAX_LANES = 1 << 18      # most lanes of one pass, each looping over its samples: its memory
 STRIDE = 1               # the lattice of the film that is rendered: every S-th pixel each way

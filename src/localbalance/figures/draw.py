@@ -1,4 +1,4 @@
-"""The supplemental's figures (and fig11–fig13 beyond it), drawn with matplotlib.
+"""The supplemental's figures (and fig11–fig15 beyond it), drawn with matplotlib.
 
 Each function takes already measured numbers (rows of the figure's table, see
 ``tables.read_table``) and render folders (``outputs.RenderFolder``), returns a

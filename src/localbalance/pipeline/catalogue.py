@@ -672,8 +672,3 @@ def display_name(name: str) -> str:
 
 def plan(config: dict) -> Plan:
     return Plan(config)
-
-
-def renders(config: dict) -> list[tuple[str, int, str]]:
-    """Every (scene, seed, render name) the figures measure, once each."""
-    return Plan(config).renders
