@@ -9,7 +9,8 @@ default run and the same workdir's timing jobs run again::
     .venv/bin/python benchmarks/timing_compare.py /tmp/first results/default/timing [--json out.json]
 
 Every JSON file (`localbalance time`'s report) under the first folder is matched by its path
-under the second. It prints one line per folder and the largest |second/first − 1| and
+under the second; a report that is the same in both (a unit that was not run again, e.g.
+a hard-linked copy) is left out. It prints one line per folder and the largest |second/first − 1| and
 relative SE (issue 26: within 5 %, each SE at most 3 %).
 """
 
@@ -31,6 +32,8 @@ def compare(first: Path, second: Path) -> list[dict]:
         other = second / path.relative_to(first)
         if not other.is_file():
             continue
+        if path.read_bytes() == other.read_bytes():
+            continue   # not timed again
         a, b = (json.loads(p.read_text()) for p in (path, other))
         for folder, x in a[Timed.FOLDERS].items():
             y = b[Timed.FOLDERS][folder]
