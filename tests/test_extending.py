@@ -6,16 +6,14 @@ runs to its own figures, its renders agreeing with their ground truth."""
 from __future__ import annotations
 
 import csv
-import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
 from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
+from snakemake_run import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
@@ -57,15 +55,6 @@ def scene_xml() -> str:
     </shape>
 </scene>
 """
-
-
-def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
-    """Snakemake in ``workdir`` with this checkout's package (src/ is linked there)."""
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(workdir / "src"), os.environ.get("PYTHONPATH", "")])}
-    proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
-                          capture_output=True, text=True, timeout=900)
-    assert proc.returncode == 0, f"snakemake {' '.join(args)}:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}"
-    return proc
 
 
 @pytest.fixture(scope="module")

@@ -27,6 +27,7 @@ from snakemake.utils import update_config, validate
 
 from localbalance.pipeline import catalogue
 from localbalance.vocabulary import FIGURE_KINDS
+from snakemake_run import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGETS = ("smoke", "default", "paper")
@@ -49,21 +50,6 @@ def _copy_workflow(dest: Path, copy_src: bool = False) -> Path:
     for folder in ("scenes",) + (() if copy_src else ("src",)):
         (dest / folder).symlink_to(ROOT / folder)
     return dest
-
-
-def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run snakemake in ``workdir`` with the package of ``workdir/src``; as `.venv/bin/snakemake`
-    does, without the environment's bin folder on PATH (the rules run the CLI through
-    Snakemake's own interpreter)."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), env.get("PYTHONPATH", "")])
-    env["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
-                                  if p != os.path.dirname(sys.executable))
-    proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
-                          capture_output=True, text=True, timeout=600)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
-    return proc
 
 
 def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
