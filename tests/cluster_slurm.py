@@ -239,6 +239,27 @@ def test_the_script_refuses_without_root():
         shutil.rmtree(top)
 
 
+def test_the_script_refuses_a_second_slurm_while_one_runs():
+    """While `make slurm`'s SLURM runs, a second `start` says in one line that one runs and
+    how to stop it, with exit status 2; it writes nothing and leaves the running one's
+    /etc/slurm/slurm.conf as it was. (A link to a SLURM that no longer runs, left by a killed
+    run, is replaced instead: the script's `stale_link`.)
+    Caught: `stale_link` taking every link of the script's as stale (the second start went on,
+    relinked /etc/slurm/slurm.conf and refused only at munged's socket)."""
+    system_conf = Path("/etc/slurm/slurm.conf")
+    link = os.readlink(system_conf)
+    top = Path(tempfile.mkdtemp())
+    try:
+        proc = subprocess.run([str(ROOT / "tools/slurm-local.sh"), "start", str(top / "slurm")],
+                              capture_output=True, text=True, timeout=60)
+        assert (proc.returncode, proc.stdout) == (2, "")
+        assert proc.stderr.count("\n") == 1 and "that runs; stop it first" in proc.stderr, proc.stderr
+        assert not any((top / "slurm").iterdir())
+        assert os.readlink(system_conf) == link
+    finally:
+        shutil.rmtree(top)
+
+
 def test_the_site_profile_and_the_doc_are_the_scripts():
     """profiles/slurm/config.yaml's runtime and mem_mb of every render rule, and
     docs/pipeline.md's table of the paper budget, are what `python -m

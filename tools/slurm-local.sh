@@ -138,14 +138,43 @@ need_root() {
     [ "$(id -u)" -eq 0 ] || refuse "needs root (to install the packages, and slurmd runs each job as its user); run it as root"
 }
 
+# stale_link: SYSTEM_CONF is a link of this tool's to a SLURM whose slurmctld is not running
+# (a run killed before it could stop, its folder kept or removed)
+stale_link() {
+    local target old_dir pid
+    [ -L "$SYSTEM_CONF" ] || return 1
+    target=$(readlink "$SYSTEM_CONF")
+    old_dir=${target%/etc/slurm.conf}
+    [ "$old_dir" != "$target" ] || return 1
+    [ -e "$target" ] || return 0
+    head -n 1 "$target" | grep -q "written by tools/$PROG" || return 1
+    pid=$(cat "$old_dir/run/slurmctld.pid" 2>/dev/null) || return 0
+    # the pid may since be another process's
+    [ "$(cat "/proc/$pid/comm" 2>/dev/null)" != slurmctld ]
+}
+
+# claim_system_conf: refuse a SLURM of the machine's own, or one of this tool's that runs;
+# take over a stale link
+claim_system_conf() {
+    [ -e "$SYSTEM_CONF" ] || [ -L "$SYSTEM_CONF" ] || return 0
+    [ "$(readlink "$SYSTEM_CONF")" != "$DIR/etc/slurm.conf" ] || return 0
+    if stale_link; then
+        log "$SYSTEM_CONF links to $(readlink "$SYSTEM_CONF"), a SLURM of $PROG that no longer runs; replacing the link"
+        rm -f "$SYSTEM_CONF"
+        return 0
+    fi
+    if [ -L "$SYSTEM_CONF" ] && head -n 1 "$SYSTEM_CONF" 2>/dev/null | grep -q "written by tools/$PROG"; then
+        local target; target=$(readlink "$SYSTEM_CONF")
+        refuse "$SYSTEM_CONF links to $target, a SLURM of $PROG that runs; stop it first ($PROG stop ${target%/etc/slurm.conf})"
+    fi
+    refuse "$SYSTEM_CONF exists: this machine has a SLURM of its own; use it, or move the file away"
+}
+
 start() {
     need_root
     [ -z "$(ls -A "$DIR")" ] || refuse "$DIR holds files (a SLURM of $PROG, running or stopped?); allowed: an empty or new folder"
     install_missing
-    if [ -e "$SYSTEM_CONF" ] || [ -L "$SYSTEM_CONF" ]; then
-        [ "$(readlink "$SYSTEM_CONF")" = "$DIR/etc/slurm.conf" ] \
-            || refuse "$SYSTEM_CONF exists: this machine has a SLURM of its own; use it, or move the file away"
-    fi
+    claim_system_conf
     trap stop_all EXIT   # from here on, a start that fails stops what it started
     write_config
     mkdir -p "$(dirname "$SYSTEM_CONF")"
