@@ -30,7 +30,7 @@ test-packaging: $(STAMP)
 
 # the SLURM's folder is kept where the tests fail (its logs), removed where they pass
 slurm: $(STAMP)
-	d=$$(mktemp -d) && tools/slurm-local.sh run $$d $(BIN)/pytest -q tests/cluster_slurm.py && rm -rf $$d
+	d=$$(mktemp -d) && tools/slurm-local.sh run $$d $(BIN)/pytest -q tests/workflow/cluster_slurm.py && rm -rf $$d
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/throughput.py

@@ -1,6 +1,11 @@
 """Two timing stages of the same render folders, side by side: per timed folder, the second
 stage's time ratio over the first's and each ratio's relative standard error.
 
+A tool, not a study: it checks issue 26's repeatable clocks, that two runs of the
+pipeline's timing stage on the same render folders agree (each time ratio within 5 % of
+the other's). It came with the timing rounds to a target (63ef346); no run of it is
+recorded in a commit message or doc.
+
 The two stages are the `timing` jobs of two pipeline runs on the same folders, e.g. a
 default run and the same workdir's timing jobs run again::
 

@@ -81,6 +81,27 @@ def envmap_scene(path, size=16):
     })
 
 
+def sky_scene(size=16):
+    """Diffuse and rough-metal spheres on a diffuse ground under a constant sky, filling the
+    view: light comes from every direction, so the uniform strategy's density matters in
+    every sample."""
+    return mi.load_dict({
+        "type": "scene",
+        "sensor": {"type": "perspective", "fov": 40,
+                   "to_world": mi.ScalarTransform4f().look_at([0, 3, 2.5], [0, 0.3, 0], [0, 1, 0]),
+                   "sampler": {"type": "independent"},
+                   "film": {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": "box"}}},
+        "sky": {"type": "constant", "radiance": {"type": "rgb", "value": [1.0, 0.9, 0.8]}},
+        "ground": {"type": "rectangle", "to_world": mi.ScalarTransform4f().rotate([1, 0, 0], -90).scale(10),
+                   "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.5, 0.5, 0.5]}}},
+        "ball": {"type": "sphere", "center": [-0.6, 0.5, 0], "radius": 0.5,
+                 "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.7, 0.3, 0.2]}}},
+        "metal": {"type": "sphere", "center": [0.6, 0.5, 0], "radius": 0.5,
+                  "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.3, "material": "Al"}},
+    })
+
+
+
 @pytest.fixture(scope="session")
 def envmap_path(tmp_path_factory):
     path = str(tmp_path_factory.mktemp("env") / "sky.exr")
@@ -111,10 +132,10 @@ def mitsuba_path(scenes):
 @pytest.fixture(scope="session")
 def smoke(tmp_path_factory):
     """A copy of the workflow in which `snakemake figures --cores 2` (smoke) has run, once
-    per session for tests/test_pipeline.py and tests/test_claims.py (a fixture of a test
+    per session for tests/workflow/test_pipeline.py and tests/pipeline/test_claims.py (a fixture of a test
     module would run once per module that imports it)."""
-    from test_pipeline import _copy_workflow, snakemake
+    from snakemake_run import copy_workflow, snakemake
 
-    wd = _copy_workflow(tmp_path_factory.mktemp("smoke") / "wf", copy_src=True)
+    wd = copy_workflow(tmp_path_factory.mktemp("smoke") / "wf", copy_src=True)
     snakemake(wd, "figures", "--cores", "2", "--config", "budget=smoke")
     return wd

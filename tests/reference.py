@@ -103,7 +103,7 @@ def from_replicates(images) -> PixelMeans:
 
 def of_render(result) -> PixelMeans:
     """One render.run result: its pixel means and their variance from its own per-pixel
-    variances (metrics.variance_of_mean; tests/test_core_render.py checks them against the
+    variances (metrics.variance_of_mean; tests/method/test_render.py checks them against the
     spread of independent renders), with the degrees of freedom of its N/2 pairs."""
     N = result.stats["spp_image"]
     return PixelMeans(metrics.luminance(result.image).ravel(),

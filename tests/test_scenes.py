@@ -4,7 +4,7 @@ scenes/generate.py builds) are reproduced byte for byte, show every Table 1 mate
 between them, and keep the properties their figures rely on; the validation errors.
 
 Nothing here names a configured scene: a scene folder plus a config entry is tested as it
-is (tests/test_extending.py)."""
+is (tests/workflow/test_extending.py)."""
 
 import shutil
 import subprocess
@@ -196,7 +196,7 @@ def test_generators_reproduce_committed_assets(generated):
 
     Caught: a generated file edited by hand (the statue's scene.xml with one value changed);
     and the former version failed a scene added by hand with its config entry (tried with
-    tests/test_extending.py's made-up scene, as test_material_id_map did with its
+    tests/workflow/test_extending.py's made-up scene, as test_material_id_map did with its
     EXPECTED_IDS; this module passes with it)."""
     folders = sorted(p.name for p in generated.iterdir() if p.is_dir())
     assert folders, "the generator builds no scene"

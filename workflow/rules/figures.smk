@@ -6,6 +6,9 @@
 # takes the content stamps of the package modules its script imports, so that a change
 # of drawing code reruns the plots and never a render.
 
+from snakemake.exceptions import WorkflowError
+
+from localbalance.figures import plots
 
 for _fig in CATALOGUE:
 
@@ -61,6 +64,32 @@ def figure_output(kind):
     }
 
 
+# Every parameter a plot may take; a plotting rule passes those its plot names
+# (localbalance.figures.plots.parameters).
+PLOT_PARAMETERS = {
+    "shown": lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
+    "pictures": lambda w: pictures(w.fig),
+    "scenes": SCENES,
+    "exposure": {s: config["scene_settings"][s]["exposure"] for s in SCENES},
+    "groundtruths": PICTURE_GROUNDTRUTHS,
+    "material_ids": PICTURE_IDS,
+    "ceiling": lambda w: CATALOGUE[w.fig].ceiling,
+    "films": lambda w: CATALOGUE[w.fig].films,
+}
+
+
+def plot_parameters(kind):
+    """The params of the plotting rule of ``kind``: the parameters its plot takes."""
+    names = plots.parameters(kind)
+    unknown = [n for n in names if n not in PLOT_PARAMETERS]
+    if unknown:
+        raise WorkflowError(
+            f"the plot of {kind} takes {', '.join(unknown)}, which figures.smk does not "
+            f"provide; provided: {', '.join(PLOT_PARAMETERS)}"
+        )
+    return {n: PLOT_PARAMETERS[n] for n in names}
+
+
 for _kind, _what in FIGURE_KINDS.items():
 
     rule:
@@ -80,16 +109,7 @@ for _kind, _what in FIGURE_KINDS.items():
         conda:
             CONDA
         params:
-            shown=lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
-            pictures=lambda w: pictures(w.fig),
-            scenes=SCENES,
-            exposure={
-                s: config["scene_settings"][s].get("exposure", 0.0) for s in SCENES
-            },
-            groundtruths=PICTURE_GROUNDTRUTHS,
-            material_ids=PICTURE_IDS,
-            ceiling=lambda w: CATALOGUE[w.fig].ceiling,
-            films=lambda w: CATALOGUE[w.fig].films,
+            **plot_parameters(_kind),
         message:
             f"Plot {{wildcards.fig}}: {_what}"
         script:

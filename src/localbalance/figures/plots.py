@@ -5,6 +5,7 @@ matplotlib: a plot job loads neither Mitsuba nor Dr.Jit."""
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -29,7 +30,7 @@ def _render(shown: Mapping[str, str], row: dict) -> RenderFolder:
 
 
 def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float],
-           groundtruths: Mapping[str, Mapping[str, str]], material_ids: Mapping[str, str], **_) -> None:
+           groundtruths: Mapping[str, Mapping[str, str]], material_ids: Mapping[str, str]) -> None:
     """Fig. 1: material maps, direct and global illumination of every scene
     (``groundtruths[scene][kind]`` folders, ``material_ids[scene]`` maps)."""
     for s in scenes:
@@ -40,18 +41,18 @@ def scenes(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float]
     draw.save(draw.scenes_figure(scenes, ids, direct, full, exposure), outputs["pdf"], outputs["png"])
 
 
-def colormap(inputs, outputs, **_) -> None:
+def colormap(inputs, outputs) -> None:
     """Fig. 5: the colour map of the weights."""
     draw.save(draw.colormap_figure(), outputs["pdf"], outputs["png"])
 
 
-def curves(inputs, outputs, **_) -> None:
+def curves(inputs, outputs) -> None:
     """Figs. 2-4 (and the bathroom's): relative efficiency per iteration over the seeds."""
     rows, reference = _table(inputs)
     draw.save(draw.curves_figure(rows, reference[Row.SCENE]), outputs["pdf"], outputs["png"])
 
 
-def comparison(inputs, outputs, pictures: Mapping[str, str], exposure: Mapping[str, float], **_) -> None:
+def comparison(inputs, outputs, pictures: Mapping[str, str], exposure: Mapping[str, float]) -> None:
     """Figs. 6-10: the reference and the learned renders of one scene, with weight maps
     (images: the display renders, ``pictures``; numbers: the table's)."""
     rows, reference = _table(inputs)
@@ -60,11 +61,11 @@ def comparison(inputs, outputs, pictures: Mapping[str, str], exposure: Mapping[s
     M = max(r[Row.M] for r in rows)
     title = (f"{scene}, {reference[Row.STRATEGIES]} strategies, M = {M}\n"
              f"{draw.sources(renders[reference[Row.NAME]], reference)}")
-    fig = draw.comparison_figure(rows, renders, reference["name"], exposure[scene], title)
+    fig = draw.comparison_figure(rows, renders, reference[Row.NAME], exposure[scene], title)
     draw.save(fig, outputs["pdf"], outputs["png"])
 
 
-def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
+def convergence(inputs, outputs, shown: Mapping[str, str]) -> None:
     """Fig. 11: convergence of global learning from every α₀, plot and animated GIF."""
     rows, reference = _table(inputs)
     longest = {}  # α₀ -> the row with the most iterations: its history has them all
@@ -77,7 +78,7 @@ def convergence(inputs, outputs, shown: Mapping[str, str], **_) -> None:
     draw.convergence_gif(histories, outputs["gif"])
 
 
-def maps(inputs, outputs, pictures: Mapping[str, str], **_) -> None:
+def maps(inputs, outputs, pictures: Mapping[str, str]) -> None:
     """Fig. 12: per-pixel relative efficiency maps of every scene (the display renders)."""
     rows = read_table(inputs["table"])
     renders = {(r[Row.SCENE], r[Row.NAME]): _render(pictures, r) for r in rows}
@@ -87,7 +88,7 @@ def maps(inputs, outputs, pictures: Mapping[str, str], **_) -> None:
     draw.save(fig, outputs["pdf"], outputs["png"])
 
 
-def decomposition(inputs, outputs, shown: Mapping[str, str], films: Mapping[str, list[str]], **_) -> None:
+def decomposition(inputs, outputs, shown: Mapping[str, str], films: Mapping[str, list[str]]) -> None:
     """Fig. 14: eq. 2's variance against the jittered image's, what it does to ε_rel, and
     ε_rel against the film resolution (``films``: the film study's renders per scene)."""
     rows = read_table(inputs["table"])
@@ -98,7 +99,7 @@ def decomposition(inputs, outputs, shown: Mapping[str, str], films: Mapping[str,
     draw.save(draw.decomposition_figure(rows, references, films), outputs["pdf"], outputs["png"])
 
 
-def learners(inputs, outputs, pictures: Mapping[str, str], ceiling: Mapping[str, str], **_) -> None:
+def learners(inputs, outputs, pictures: Mapping[str, str], ceiling: Mapping[str, str]) -> None:
     """Fig. 15: the learners against Newton and the converged ceiling (``ceiling``: its render
     per scene), the efficiency objective, and the weight maps of Newton and of the best learner
     (the display renders, ``pictures``)."""
@@ -110,3 +111,10 @@ def learners(inputs, outputs, pictures: Mapping[str, str], ceiling: Mapping[str,
 
 PLOTS = {f.__name__: f for f in (scenes, colormap, curves, comparison, convergence, maps, decomposition,
                                  learners)}
+
+
+def parameters(kind: str) -> tuple[str, ...]:
+    """The parameters that the plot of ``kind`` takes besides its inputs and outputs: those
+    its plotting rule passes (workflow/rules/figures.smk), so that a parameter the plot does
+    not name, or one misspelt, fails the DAG build."""
+    return tuple(inspect.signature(PLOTS[kind]).parameters)[2:]

@@ -81,7 +81,7 @@ def newton_three(weights: np.ndarray, sums: dict[str, np.ndarray], M,
     ``region="project"``: the model's minimum, then the Euclidean projection onto the
     region, as the supplemental writes it (docs/method.md §2). They agree where the minimum is inside; on the
     boundary, where direct lighting puts every pixel's optimum (w_U = 0.1), a nearly
-    singular H makes the projection give up the light weight (tests/test_core_review.py
+    singular H makes the projection give up the light weight (tests/learning/test_newton.py
     measures it), so the model's minimum is the default.
     """
     grad, H = gradient_hessian(sums, M, efficiency)

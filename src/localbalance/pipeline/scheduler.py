@@ -30,7 +30,7 @@ def keep_one_reevaluation_timer() -> None:
 
     Where this Snakemake has no method by that name, it warns and changes nothing: the
     results do not depend on it, only the run's speed (see whether that release fixed
-    the timer chains; tests/test_scheduler.py says).
+    the timer chains; tests/pipeline/test_scheduler.py says).
     """
     from snakemake.scheduling.job_scheduler import JobScheduler
 

@@ -5,7 +5,7 @@ tests of CI).
 The smoke DAG runs once per session in a copy of the workflow (Snakefile,
 environment.yml, workflow/, config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
 the tests of targets and reruns reuse it (the `smoke` fixture of conftest.py, which
-tests/test_claims.py shares).
+tests/pipeline/test_claims.py shares).
 """
 
 from __future__ import annotations
@@ -27,9 +27,9 @@ from snakemake.utils import update_config, validate
 
 from localbalance.pipeline import catalogue
 from localbalance.vocabulary import FIGURE_KINDS
-from snakemake_run import snakemake
+from snakemake_run import copy_workflow, planned, snakemake
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BUDGETS = ("smoke", "default", "paper")
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
@@ -38,34 +38,6 @@ TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
 RENDERS = {"render", "render_batch", "groundtruth", "groundtruth_film", "timing"}  # the jobs of the CLI
 # every figure of the smoke budget, from the catalogue of the configured scenes
 FIGURE_FILES = tuple(f.stem for f in SMOKE.figures.values())
-
-
-def _copy_workflow(dest: Path, copy_src: bool = False) -> Path:
-    """The workflow's files copied into ``dest``; scenes/ (and src/, unless ``copy_src``) linked."""
-    dest.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "environment.yml"):
-        shutil.copy(ROOT / name, dest)
-    for folder in ("workflow", "config", "profiles") + (("src",) if copy_src else ()):
-        shutil.copytree(ROOT / folder, dest / folder, ignore=shutil.ignore_patterns("__pycache__"))
-    for folder in ("scenes",) + (() if copy_src else ("src",)):
-        (dest / folder).symlink_to(ROOT / folder)
-    return dest
-
-
-def planned(proc: subprocess.CompletedProcess) -> dict[str, int]:
-    """The job counts of a dry run's 'Job stats' table ({} when nothing is to be done)."""
-    text = proc.stdout + proc.stderr
-    if "Job stats:" not in text:
-        return {}
-    table = text.split("Job stats:", 1)[1].splitlines()[3:]
-    jobs = {}
-    for line in table:
-        m = re.fullmatch(r"\s*(\S+)\s+(\d+)\s*", line)
-        if not m:
-            break
-        jobs[m[1]] = int(m[2])
-    jobs.pop("total", None)
-    return jobs
 
 
 def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
@@ -99,7 +71,7 @@ def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
 @pytest.fixture(scope="session")
 def workdir(tmp_path_factory) -> Path:
     """A copy of the workflow with no results."""
-    return _copy_workflow(tmp_path_factory.mktemp("pipeline") / "wf")
+    return copy_workflow(tmp_path_factory.mktemp("pipeline") / "wf")
 
 
 # --- dry runs, lint, format -------------------------------------------------------------
@@ -293,6 +265,23 @@ def test_bad_config_stops_before_any_job(workdir, tmp_path, case):
     for text in expected:
         assert text in message, (text, message[-2000:])
     assert not (workdir / "results").exists() and not (workdir / "figures").exists()
+
+
+def test_a_plot_parameter_no_rule_provides_stops_the_dag_build(tmp_path):
+    """A plot that names a parameter figures.smk does not provide stops the DAG build in
+    one line naming the kind, the parameter and the parameters provided, before any job.
+    Caught: a plot's parameter taken from figures.smk's table unchecked (a KeyError naming
+    only the parameter)."""
+    wd = copy_workflow(tmp_path / "wf", copy_src=True)
+    plots = wd / "src/localbalance/figures/plots.py"
+    text = plots.read_text()
+    assert "def curves(inputs, outputs) -> None:" in text
+    plots.write_text(text.replace("def curves(inputs, outputs) -> None:", "def curves(inputs, outputs, smoothing) -> None:"))
+    proc = snakemake(wd, "-n", "--config", "budget=smoke", check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    assert "the plot of curves takes smoothing, which figures.smk does not provide; provided: shown, " in message, \
+        message[-2000:]
 
 
 # --- the smoke budget end to end -------------------------------------------------------
@@ -523,7 +512,7 @@ def test_spp_change_reruns_the_renders(smoke, tmp_path):
 def test_failed_render_leaves_no_output(tmp_path):
     """A scene that Mitsuba cannot load: the render job and the batch job fail, and neither
     leaves its folder (nor a part of it) behind."""
-    wd = _copy_workflow(tmp_path / "wf")
+    wd = copy_workflow(tmp_path / "wf")
     (wd / "scenes").unlink()
     broken = wd / "scenes/broken/scene.xml"
     broken.parent.mkdir(parents=True)

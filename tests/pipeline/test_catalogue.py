@@ -9,7 +9,7 @@ import yaml
 from localbalance.pipeline import catalogue
 from localbalance.pipeline import provenance
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 
 

@@ -2,7 +2,7 @@
 (⌊S/2⌋, ⌊S/2⌋) of each S×S block is rendered and measured, each over its own film pixel.
 
 Per-pixel comparisons with Mitsuba's own ``path`` (run by ``mi.render``, box filter) use
-the Welch test of test_core_review (standard errors from independent replicate renders of
+the Welch test of test_against_path.py (standard errors from independent replicate renders of
 each side, Bonferroni over the pixels).
 """
 
@@ -14,10 +14,10 @@ import mitsuba as mi
 import numpy as np
 import pytest
 
-from conftest import CORNELL, load_cornell
+from conftest import CORNELL, load_cornell, sky_scene
 from localbalance import cli
 from localbalance.method import run as render
-from test_core_review import Z, compare, from_replicates, sky_scene
+from reference import Z, compare, from_replicates
 
 FILM, STRIDE = 32, 4                 # a 32² film, its 8² lattice
 LATTICE = FILM // STRIDE

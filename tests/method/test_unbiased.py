@@ -37,7 +37,7 @@ def test_fixed_weights_match_path(scenes, mitsuba_path, scene_name, depth, strat
     """Fixed weights, both strategy counts, direct and global illumination, α = 0.1 … 0.9.
 
     Caught: p_U = 1.1/(2π) in integrator._sample_paths, on the Cornell box at max_depth 6
-    (z = −4.05; the environment-lit scene passed it: test_core_review's per-pixel test under
+    (z = −4.05; the environment-lit scene passed it: test_against_path.py's per-pixel test under
     a constant sky is the one that resolves it everywhere)."""
     for α in (0.1, 0.5, 0.9):
         config = render.Configuration(strategies=strategies, weights0=weights_for(strategies, α),
@@ -151,7 +151,7 @@ def test_scene_files_can_name_the_integrator(scenes, mitsuba_path):
     assert image.shape == (SIZE, SIZE, 3) and abs(z) < Z_MAX
 
 
-ROOT = os.path.join(os.path.dirname(__file__), "..")
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 SCENES = os.path.join(ROOT, "scenes")
 CONFIGURED = yaml.safe_load(open(os.path.join(ROOT, "config", "config.yaml"), encoding="utf-8"))["scenes"]
 # (resolution, spp) of the scenes that need more than (24, 8192) to resolve what they test
@@ -173,7 +173,7 @@ def test_project_scenes_match_path(name):
     Caught, against mi.render(path): p_U = 1.1/(2π) (cornell-box's three-strategy image mean
     at z = −4.7). Failed light samples counted (``produced`` dropped) pass here, as these
     scenes' emitters are black behind; tests/data/cornell.xml's two-sided light catches it
-    (test_core_review)."""
+    (test_against_path.py)."""
     size, spp = COUNTS.get(name, (24, 8192))
     scene = load_scene(os.path.join(SCENES, name, "scene.xml"), (size, size))
     path = path_replicates(scene, 6, R_PATH, spp // R_PATH, seed=21000)

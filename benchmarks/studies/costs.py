@@ -1,8 +1,18 @@
 """Where a sample's time goes: the cost of each kind of ray, and the rest (issue 13, the clock).
 
-In the indirect Cornell box the efficiency objective (grid-reuse-pooled) cut the rays per
-sample by about 32 % while the time per sample fell about 8 %. This measures, on the
-scene's own distributions of rays:
+Question: in the indirect Cornell box the efficiency objective (grid-reuse-pooled) cut the
+rays per sample by about 32 % while the time per sample fell about 8 % (the premise as
+the script's first commit, ece9968, states it): what does a sample's time consist of,
+and do the rays saved predict the time saved?
+
+Answer: no recorded answer. No commit message or committed doc quotes a run of this
+script (it was drafted in ece9968, "timing (not yet run)", and extended in f5def3e,
+e0ca5d3 and d642e23 without a result).
+
+    .venv/bin/python benchmarks/studies/costs.py [--resolution 64] [--learn-spp 128] [--iterations 8]
+        [--spp 3072] [--rounds 5] [--repeats 7]
+
+It measures, on the scene's own distributions of rays:
 
 1. the cost of each kind of ray, by kernels that trace only that kind over rays stored
    beforehand, less a kernel that reads the same rays and traces none: camera rays
@@ -20,9 +30,6 @@ scene's own distributions of rays:
    time per sample predicted with the reference's c₀, against the measured one; and with
    c₀ split into a cost per sample and one per path vertex (from the reference and the
    variance objective), the efficiency objective's predicted.
-
-    python benchmarks/costs.py [--resolution 64] [--learn-spp 128] [--iterations 8]
-        [--spp 3072] [--rounds 5] [--repeats 7]
 """
 
 from __future__ import annotations
@@ -32,10 +39,12 @@ import os
 import statistics
 import sys
 import time
+from pathlib import Path
 
-import common
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/, for common
+import common  # noqa: E402
 
-from localbalance.host import machine
+from localbalance.host import machine  # noqa: E402
 
 KINDS = ("camera", "emitter_scene", "shadow", "closest_hit")
 FRACTIONS = (1.0, 0.5, 0.1)   # the lanes active in a kernel

@@ -15,7 +15,7 @@ import pytest
 from localbalance.files import outputs
 from localbalance.vocabulary import Stat
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENE = str(ROOT / "tests/data/cornell.xml")
 # stats that are clocks (or follow from them): the only ones a batch may change
 CLOCKS = {Stat.JOB_CLOCK, Stat.T_LEARN, Stat.T_LEARN_ITERATIONS, Stat.T_RENDER, Stat.T_COMPILE,

@@ -15,7 +15,7 @@ from localbalance.measure import metrics
 from localbalance.method import run as render
 
 Z = 4.0
-SCENES = os.path.join(os.path.dirname(__file__), "..", "scenes")
+SCENES = os.path.join(os.path.dirname(__file__), "..", "..", "scenes")
 
 
 def emitter_edge_scene(size=16):

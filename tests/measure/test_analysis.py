@@ -248,7 +248,7 @@ def test_plot_and_table_jobs_load_neither_mitsuba_nor_drjit():
 
     from localbalance.pipeline import provenance
 
-    scripts = Path(__file__).resolve().parents[1] / "workflow/scripts"
+    scripts = Path(__file__).resolve().parents[2] / "workflow/scripts"
     modules = provenance.closure(scripts / "plot.py", scripts / "figure_table.py", scripts / "table_materials.py")
     names = ["localbalance" + ("" if m == "__init__" else f".{m}") for m in modules]
     code = ("import importlib, sys\n"

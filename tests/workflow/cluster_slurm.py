@@ -5,7 +5,7 @@ the end, with nothing half-written taken as done.
 
 Not part of `make test` (its name is not test_*.py): `make slurm` runs it inside the one-node
 SLURM of tools/slurm-local.sh (SLURM_CONF set), and CI runs that after the suite. Every run
-is in its own copy of the workflow (tests/test_pipeline.py's), so the checkout's results/
+is in its own copy of the workflow (tests/workflow/test_pipeline.py's), so the checkout's results/
 stay untouched; the local run is conftest.py's `smoke`.
 """
 
@@ -28,7 +28,8 @@ from localbalance.files.exr import read_exr
 from localbalance.files.outputs import RenderFolder
 from localbalance.vocabulary import Row
 
-from test_pipeline import RENDERS, ROOT, SMOKE as SMOKE_PLAN, _copy_workflow, expected_jobs
+from snakemake_run import ROOT, copy_workflow
+from test_pipeline import RENDERS, SMOKE as SMOKE_PLAN, expected_jobs
 
 PROFILE = ("--workflow-profile", "profiles/slurm-local")
 SMOKE = ("--config", "budget=smoke")
@@ -57,7 +58,7 @@ pytestmark = pytest.mark.skipif("SLURM_CONF" not in os.environ,
 
 
 def start(workdir: Path, *args: str) -> tuple[subprocess.Popen, Path]:
-    """`snakemake ARGS` in ``workdir`` in the background, as tests/test_pipeline.py's
+    """`snakemake ARGS` in ``workdir`` in the background, as tests/workflow/test_pipeline.py's
     snakemake() runs it (the package of workdir/src); its output goes to workdir/run-N.log."""
     log = workdir / f"run-{len(list(workdir.glob('run-*.log')))}.log"
     env = dict(os.environ)
@@ -135,7 +136,7 @@ def same_arrays(a: Path, b: Path) -> list[str]:
 def cluster(tmp_path_factory) -> tuple[Path, str]:
     """A copy of the workflow in which `snakemake figures` (smoke) ran through the SLURM
     profile, and its output."""
-    wd = _copy_workflow(tmp_path_factory.mktemp("slurm") / "wf", copy_src=True)
+    wd = copy_workflow(tmp_path_factory.mktemp("slurm") / "wf", copy_src=True)
     return wd, run(wd, "figures", *PROFILE, *SMOKE)
 
 
@@ -182,7 +183,7 @@ def test_a_job_cancelled_mid_run_is_retried(tmp_path, smoke):
     Caught: `retries: 0` in the profile (the run stops at the cancelled job); and, found,
     the plugin's default status command, sacct, with which the run waited for the
     cancelled job forever (its state "CANCELLED by 0")."""
-    wd = _copy_workflow(tmp_path / "wf", copy_src=True)
+    wd = copy_workflow(tmp_path / "wf", copy_src=True)
     args = (CANCELLED, *PROFILE, *SMOKE)
     proc, log = start(wd, *args)
     deadline = time.monotonic() + 600
@@ -207,7 +208,7 @@ def test_a_job_over_its_time_limit_is_retried(tmp_path):
     it leaves is whole, at the count asked; the same command then has nothing to do.
     Caught: `OverTimeLimit=5` in the slurm.conf of tools/slurm-local.sh (the first attempt
     ran 3.5 minutes past its 1-minute limit and completed)."""
-    wd = _copy_workflow(tmp_path / "wf", copy_src=True)
+    wd = copy_workflow(tmp_path / "wf", copy_src=True)
     (wd / "slow.yaml").write_text(SLOW_CONFIG)
     args = (SLOW, *PROFILE, *SMOKE, "--configfile", "profiles/slurm-local/cluster.yaml", "slow.yaml",
             "--set-resources", SLOW_LIMIT)

@@ -1,8 +1,22 @@
 """`localbalance time` run twice on the same folders, across seeds, and what its rounds cost.
 
-Renders one scene's timed configurations at the default budget's sizes with `localbalance
-render` (real jobs; --folders reuses those of an earlier run), then runs `localbalance time`
-twice on each of the pipeline's two timings of a scene, as its timing stage does:
+Question: does `localbalance time` give the same time ratios when run again on the same
+folders (issue 13: within 5 %), does a configuration's time ratio depend on the seed (can
+the timing stage time one seed for all), and what does a round cost?
+
+Answer: no recorded answer. No commit message or committed doc quotes a run of this
+script (drafted in ece9968, "timing (not yet run)"; f5def3e, e0ca5d3 and 5d5c80f changed
+it without a result). The pipeline times each unit on the first seed (docs/pipeline.md,
+"The timing stage"); the repeatability of its timing stage is what
+benchmarks/timing_compare.py checks (issue 26).
+
+    .venv/bin/python benchmarks/studies/timing_repeat.py [--scene scenes/cornell-indirect/scene.xml] [--rounds 5]
+        [--render-spp 256] [--seeds 1 2 3] [--resolution 512 --stride 16] [--folders DIR]
+
+It renders one scene's timed configurations with `localbalance render` (real jobs;
+--folders reuses those of an earlier run), then runs `localbalance time` twice on each of
+two timings of a scene, as the pipeline's timing stage had them when this was written
+(f5def3e):
 
 - the curves' (Figs. 2-4, 6-9, 13): the reference and newton with global and direct
   learning at M = 32 and 128, K = 1, 2, 4, 8, 16, N = 8192; with, for the seed question,
@@ -12,16 +26,13 @@ twice on each of the pipeline's two timings of a scene, as its timing stage does
 
 It reports:
 
-- repeatability: per folder the second run's ratio over the first's (issue 13: within 5 %);
+- repeatability: per folder the second run's ratio over the first's;
 - seed dependence: the ratios of one configuration at every seed, all against the first
   seed's reference, their spread, and χ² per degree of freedom from their standard errors
   (about 1 where the ratio does not depend on the seed); and, machine-independent, the
   spread over the seeds of its rays per sample (stats.json);
 - cost: each run's wall seconds per round and the stage's seconds per round (the model
   from which the pipeline chooses R), and the largest relative standard error.
-
-    python benchmarks/timing_repeat.py [--scene scenes/cornell-indirect/scene.xml] [--rounds 5]
-        [--render-spp 256] [--seeds 1 2 3] [--resolution 512 --stride 16] [--folders DIR]
 """
 
 from __future__ import annotations
@@ -36,6 +47,7 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))   # the repository (this file: benchmarks/studies/)
 NEWTON_KS, LEARNER_KS = (1, 2, 4, 8, 16), (1, 8, 16)
 
 
@@ -71,7 +83,7 @@ def folders_of(root: str, name: str, options: list[str]) -> list[str]:
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scene", default=os.path.join(HERE, "..", "scenes", "cornell-indirect", "scene.xml"))
+    p.add_argument("--scene", default=os.path.join(ROOT, "scenes", "cornell-indirect", "scene.xml"))
     p.add_argument("--resolution", type=int, default=32, help="the film's")
     p.add_argument("--stride", type=int, help="render the lattice of every S-th film pixel")
     p.add_argument("--spp", type=int, default=8192)
@@ -145,7 +157,7 @@ def main():
                 rays.append(json.load(stats)["rays_per_sample"])
         seeds[kind]["rays_per_sample"] = {"per_seed": rays, "spread": max(rays) / min(rays) - 1}
     first = runs["curves"][0]
-    report = {"scene": os.path.relpath(args.scene, os.path.join(HERE, "..")), "resolution": args.resolution,
+    report = {"scene": os.path.relpath(args.scene, ROOT), "resolution": args.resolution,
               "stride": args.stride, "spp": args.spp, "rounds": args.rounds, "seeds": args.seeds,
               "threads": first["threads"], "machine": first["machine"],
               "load_average": {t: [r["load_average_before"] + r["load_average_after"] for r in v]

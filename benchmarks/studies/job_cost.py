@@ -1,5 +1,16 @@
 """The fixed cost of a pipeline job, part by part (issue 15, "The rest of a job").
 
+Question: what does a pipeline job cost besides its samples (the interpreter, the imports,
+the scene's load, the kernels' compilation with a warm and a cold Dr.Jit kernel cache,
+the folder written), for a render job and for a plot job, and does a plot job stay clear
+of Dr.Jit?
+
+Answer: no recorded answer. No commit message or committed doc quotes a run of this
+script (drafted in ece9968, "timing (not yet run)"; f5def3e and eac5a23 changed it
+without a result).
+
+    .venv/bin/python benchmarks/studies/job_cost.py [--repeats 5] [--scene scenes/cornell-box/scene.xml]
+
 A render job: the interpreter's start, ``import localbalance``, Mitsuba's import and
 variant, the scene's load, the kernels' compilation (with Dr.Jit's on-disk kernel cache,
 ``$HOME/.drjit``, warm and cold), a 16², 4 spp render and its folder written; and
@@ -10,8 +21,6 @@ process's wall time from outside. The kinds of job are interleaved over the repe
 (medians and spreads; this machine may be shared). A cold cache is an empty ``HOME``;
 the warm one is another private ``HOME``, filled by a first job (the user's own
 ``~/.drjit`` is neither read nor written).
-
-    python benchmarks/job_cost.py [--repeats 5] [--scene scenes/cornell-box/scene.xml]
 """
 
 from __future__ import annotations
@@ -27,7 +36,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SCENE = os.path.join(HERE, "..", "scenes", "cornell-box", "scene.xml")
+ROOT = os.path.dirname(os.path.dirname(HERE))   # the repository (this file: benchmarks/studies/)
+SCENE = os.path.join(ROOT, "scenes", "cornell-box", "scene.xml")
 
 
 def render_job(scene: str, out: str) -> dict:
@@ -149,7 +159,7 @@ def main():
             return any(values)
         return {"median": statistics.median(values), "min": min(values), "max": max(values)}
 
-    report = {"repeats": args.repeats, "scene": os.path.relpath(args.scene, os.path.join(HERE, "..")),
+    report = {"repeats": args.repeats, "scene": os.path.relpath(args.scene, ROOT),
               "cores": os.cpu_count(), "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
               "jobs": {name: {"wall": summary(walls[name]), **{k: summary(v) for k, v in parts[name].items()}}
                        for name in jobs}}

@@ -1,12 +1,25 @@
 """Why the rebuilt indirect Cornell box gains less than the supplemental's: one change at a time.
 
-Global learning's ε_rel per sample, 1/(V·N) with eq. 2's V, over the reference (α = 0.5) of
-the same seed, mean ± standard error over seeds, for the scene as built and with one thing
-changed: deeper vertices without next-event estimation (BSDF sampling only), or the light's
-area scaled (its radiance scaled inversely, so that its power stays). Prints a JSON report.
+Question: global learning's ε_rel per sample on the rebuilt indirect Cornell box was
+149–153 % against the supplemental's 201–206 % (README.md of b7f7e51); which difference
+moves it: next-event estimation at the deeper vertices, or the size of the reversed light?
 
-    python benchmarks/indirect_cornell.py [--resolution 64] [--spp 2048] [--learn-spp 128]
+Answer, recorded in README.md by b7f7e51 ("Measured"; its code is that of 49e153d, as
+b7f7e51 changed only READMEs), measured on "this project's 2-core x86-64 development
+machine (llvm_ad_rgb, 2 threads), whose cores other jobs shared at times", at 32²,
+N = 8192, M = 128, K = 8, 2 seeds: the light's area ×¼ at the same power gives 216 ± 1 %,
+×4 gives 129 %; BSDF sampling alone at the deeper vertices gives 108 ± 4 %. "The rebuilt
+light's size is the measured lever." No later run is recorded (0853758 took the numbers out
+of the README); the light's height is benchmarks/studies/indirect_light/study.py's question.
+
+    .venv/bin/python benchmarks/studies/indirect_cornell.py [--resolution 64] [--spp 2048] [--learn-spp 128]
         [--iterations 8] [--seeds 1 2] [--max-depth 6]
+
+(the answer above: --resolution 32 --spp 8192). It reports global learning's ε_rel per
+sample, 1/(V·N) with eq. 2's V, over the reference (α = 0.5) of the same seed, mean ±
+standard error over seeds, for the scene as built and with one thing changed: deeper
+vertices without next-event estimation (BSDF sampling only), or the light's area scaled
+(its radiance scaled inversely, so that its power stays). Prints a JSON report.
 """
 
 import json
@@ -14,8 +27,10 @@ import os
 import re
 import sys
 import tempfile
+from pathlib import Path
 
-import common
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/, for common
+import common  # noqa: E402
 
 SCENE = common.scene_path("cornell-indirect")
 

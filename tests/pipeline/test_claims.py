@@ -4,7 +4,7 @@ quantities (measure/masks.py) and the results doc (pipeline/results_doc.py).
 The verdicts are tested on made-up tables written and read as the pipeline writes and
 reads them; the claims file against the supplemental's own numbers; the quantities on
 made-up render folders with known answers; and the whole of it on the smoke run of
-tests/test_pipeline.py (the session's `smoke` fixture, shared through conftest.py).
+tests/workflow/test_pipeline.py (the session's `smoke` fixture, shared through conftest.py).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from localbalance import supplemental
 from localbalance.pipeline import catalogue, claims, results_doc
 from localbalance.pipeline.tables import SUMMARY_COLUMNS, VALIDATION_COLUMNS, read_table, write_table
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 SPEC = claims.load()
 
@@ -418,7 +418,7 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
 def test_the_report_opens_on_the_claims(smoke):
     """The report's front page is the claims table, each row linking to its figure.
     Caught: the front page's include of the table lost (the report opened on the text alone)."""
-    from test_pipeline import snakemake
+    from snakemake_run import snakemake
 
     snakemake(smoke, "--report", "claims-report.html", "--config", "budget=smoke")
     html = (smoke / "claims-report.html").read_text()
@@ -433,7 +433,7 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     """`snakemake results_doc` (smoke) copies the run's files into docs/results/ and writes
     docs/results.md from those copies alone; the record has every job of the run.
     Caught: the doc read from figures/ instead of the copies (differs once they differ)."""
-    from test_pipeline import snakemake
+    from snakemake_run import snakemake
 
     wd = tmp_path / "wf"
     shutil.copytree(smoke, wd, symlinks=True)
@@ -466,9 +466,9 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
 def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
     """`snakemake claims` plans the claims, the tables and renders they read, and no
     drawing. Caught: the claims target left out of the Snakefile (no rule `claims`)."""
-    from test_pipeline import _copy_workflow, planned, snakemake
+    from snakemake_run import copy_workflow, planned, snakemake
 
-    wd = _copy_workflow(tmp_path / "wf")
+    wd = copy_workflow(tmp_path / "wf")
     jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
     assert {"claim_quantities", "claim_table", "figure_table", "groundtruth", "material_ids"} <= set(jobs)
     assert jobs["claim_table"] == jobs["claim_quantities"] == 1

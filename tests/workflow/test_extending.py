@@ -15,7 +15,7 @@ import yaml
 from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
 from snakemake_run import snakemake
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
 SETTINGS = {"exposure": 0.5, "curves": "fig16", "renders": "fig17"}
 SLUG = NAME.replace("-", "_")

@@ -279,7 +279,7 @@ def test_passes_bound_the_wavefront():
 
 def test_one_thread_with_an_environment_map(tmp_path):
     """Mitsuba deadlocks loading an EXR with a one-thread pool; the CLI sets threads after loading."""
-    statue = os.path.join(os.path.dirname(__file__), "..", "scenes", "statue", "scene.xml")
+    statue = os.path.join(os.path.dirname(__file__), "..", "..", "scenes", "statue", "scene.xml")
     proc = subprocess.run([sys.executable, "-m", "localbalance.cli", "render", statue, "--out", str(tmp_path / "o"),
                            "--threads", "1", "--resolution", "8", "--spp", "4"],
                           capture_output=True, text=True, timeout=120)
