@@ -66,7 +66,7 @@ def test_the_claims_file_covers_the_supplemental():
     """Every claim the issue lists is in the file, once per configured scene where it says
     so; ε_rel claims come as a timed and a per-sample row. Caught: only the timed row of each
     ε_rel claim kept."""
-    rows = claims.resolve(config_for("default"), SPEC)
+    rows = claims.resolve(catalogue.plan(config_for("default")), SPEC)
     text = [c.claim for c in rows]
     assert len(text) == len(set(text))
     groups = {c.group for c in rows}
@@ -97,7 +97,7 @@ def test_the_supplementals_own_numbers_reproduce_its_claims():
     Caught: `below` for "global learning above direct learning" (16 rows), and the
     per-sample value taken as V / V_ref instead of V_ref / V."""
     decided = 0
-    for claim in claims.resolve(config_for("default"), SPEC):
+    for claim in claims.resolve(catalogue.plan(config_for("default")), SPEC):
         value = claims.supplemental_value(claim, SPEC["printed"])
         if value is None:
             continue
@@ -112,7 +112,7 @@ def test_a_rule_with_a_wrong_direction_fails_its_test():
     spec = copy.deepcopy(SPEC)
     entry = next(e for e in spec["claims"] if e["claim"].startswith("{scene}: global learning above direct"))
     entry["rule"] = "below"
-    wrong = [c for c in claims.resolve(config_for("default"), spec) if "above direct" in c.claim]
+    wrong = [c for c in claims.resolve(catalogue.plan(config_for("default")), spec) if "above direct" in c.claim]
     for claim in wrong:
         value = claims.supplemental_value(claim, spec["printed"])
         kind, low, high, _ = claims.bounds(claim, value, spec["decision"])
@@ -149,7 +149,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
     cat = plan.figures
     paths, per_seed = {}, {}
     ratios = ("epsilon_rel", "epsilon_rel_per_sample", claims.AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays")
-    for stem in claims.figure_tables(config, claims.resolve(config, SPEC)):
+    for stem in claims.figure_tables(plan, claims.resolve(plan, SPEC)):
         fig = next(f for f in cat.values() if f.stem == stem)
         rows = []
         for scene, name in fig.rows():
@@ -169,7 +169,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
                                           ("scene", "name", "seed", "epsilon_rel_per_sample", claims.AT_STATED_N)],
                 folder / claims.VALIDATION_STEM)
     paths[claims.VALIDATION_STEM] = folder / f"{claims.VALIDATION_STEM}.csv"
-    plan = claims.quantity_plan(config, "R")
+    plan = claims.quantity_plan(catalogue.plan(config), "R")
     rows = [{"scene": s, "name": "groundtruth", "direct_light_share": 0.5, "direct_light_share_se": 0.01,
              "direct_pixel_share": 0.5, "direct_pixel_share_se": 0.01, **{f"pixels_{m}": 10 for m in masks.MASKS}}
             for s in config["scenes"]]
@@ -398,15 +398,16 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
     config = config_for("smoke")
     folder = smoke / "figures/smoke"
     rows = read_table(folder / "claims.csv")
-    resolved = claims.resolve(config, SPEC)
+    plan = catalogue.plan(config)
+    resolved = claims.resolve(plan, SPEC)
     assert [r["claim"] for r in rows] == [c.claim for c in resolved]
     assert {r["verdict"] for r in rows} <= set(claims.VERDICTS)
     tables = {p.stem: read_table(p) for p in folder.glob("*.csv")}
-    cat = catalogue.figures(config)
+    cat = plan.figures
     for claim in resolved:
         for q in (claim.quantity, claim.than):
             if isinstance(q, claims.Quantity):
-                claims.read(q, tables, config, claim.claim, cat)   # raises on a missing row or key
+                claims.read(q, tables, config, cat, claim.claim)   # raises on a missing row or key
     quantities = read_table(folder / f"{claims.QUANTITIES_STEM}.csv")
     assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in quantities if r["name"] != "groundtruth")
     for key in ("direct_light_share", "direct_pixel_share"):
@@ -472,7 +473,7 @@ def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
     jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
     assert {"claim_quantities", "claim_table", "figure_table", "groundtruth", "material_ids"} <= set(jobs)
     assert jobs["claim_table"] == jobs["claim_quantities"] == 1
-    assert jobs["figure_table"] == len(claims.figure_tables(config_for("smoke"), claims.resolve(config_for("smoke"))))
+    assert jobs["figure_table"] == len(claims.figure_tables(smoke_plan := catalogue.plan(config_for("smoke")), claims.resolve(smoke_plan)))
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 

@@ -98,6 +98,41 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
     assert not (workdir / "results").exists()
 
 
+# Snakemake's own CLI in this process, with the plan's and the figure catalogue's
+# constructions counted: what one DAG build makes of them
+COUNT_PLANS = """
+import json, sys
+from localbalance.pipeline import catalogue
+counts = {"Plan": 0, "figures": 0}
+init, figures = catalogue.Plan.__init__, catalogue.figures
+def counted_init(self, *args):
+    counts["Plan"] += 1
+    init(self, *args)
+def counted_figures(*args):
+    counts["figures"] += 1
+    return figures(*args)
+catalogue.Plan.__init__, catalogue.figures = counted_init, counted_figures
+from snakemake.cli import main
+sys.argv = ["snakemake", "-n", "-q", "--config", "budget=smoke"]
+try:
+    main()
+except SystemExit as e:
+    print(json.dumps({**counts, "status": e.code}))
+"""
+
+
+def test_one_dag_build_builds_the_plan_once(workdir):
+    """A DAG build (a dry run of every figure and claim) constructs the plan and its figure
+    catalogue once: common.smk's PLAN, which the claims' rules are handed.
+    Caught: claims.quantity_plan building its own plan from the configuration (2 plans, as
+    before it took PLAN), and resolve building its own catalogue (2 catalogues)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(workdir / "src"), os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run([sys.executable, "-c", COUNT_PLANS], cwd=workdir, env=env, capture_output=True,
+                          text=True, timeout=300)
+    counts = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert counts == {"Plan": 1, "figures": 1, "status": 0}, (counts, proc.stderr[-2000:])
+
+
 def figure_needs(plan: catalogue.Plan, fig: str, results: str) -> dict[str, set[str]]:
     """rule -> the outputs of the render, ground-truth and timing jobs that one figure needs,
     from what it shows: every seed of each render it measures and of its reference, the
@@ -238,7 +273,7 @@ def _checked(override: dict) -> None:
     config = copy.deepcopy(CONFIG)
     update_config(config, {"budget": "smoke", **override})
     validate(config, str(ROOT / "workflow/schemas/config.schema.yaml"))
-    catalogue.check_config(config)
+    catalogue.plan(config)
 
 
 @pytest.mark.parametrize("case", BAD)

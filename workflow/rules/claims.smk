@@ -19,15 +19,15 @@ localrules:
 # claims.yaml, as MATERIALS: relative to the working directory where the package lies in it
 CLAIMS_YAML = claimbook.package_path("data/claims.yaml")
 CLAIMS_SPEC = claimbook.load(CLAIMS_YAML)
-CLAIMS = claimbook.resolve(config, CLAIMS_SPEC)
-CLAIM_TABLES = claimbook.figure_tables(config, CLAIMS)
+CLAIMS = claimbook.resolve(PLAN, CLAIMS_SPEC)
+CLAIM_TABLES = claimbook.figure_tables(PLAN, CLAIMS)
 # the committed studies' tables (benchmarks/studies/), read for the claims of their scenes
-STUDY_TABLES = claimbook.study_tables(CLAIMS_SPEC, config, CLAIMS)
+STUDY_TABLES = claimbook.study_tables(CLAIMS_SPEC, PLAN, CLAIMS)
 # the results doc also shows the film study's table (ε_rel against the film resolution)
 RESULTS_TABLES = CLAIM_TABLES + [
     f.stem for f in CATALOGUE.values() if f.kind == "decomposition" and f.renders
 ]
-QUANTITY_PLAN = claimbook.quantity_plan(config, RESULTS)
+QUANTITY_PLAN = claimbook.quantity_plan(PLAN, RESULTS)
 CLAIM_FILES = [
     f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")
 ]

@@ -19,11 +19,10 @@ from localbalance.vocabulary import FIGURE_KINDS
 min_version("9.0")
 
 validate(config, "../schemas/config.schema.yaml")
-catalogue.check_config(config)
+PLAN = catalogue.plan(config)  # checks the configuration; the one plan of the DAG build
 
 BUDGET_NAME = config["budget"]
 BUDGET = config["budgets"][BUDGET_NAME]
-PLAN = catalogue.plan(config)  # once per DAG build
 CATALOGUE = PLAN.figures
 SCENES = config["scenes"]
 # the timing stage times the first seed's renders

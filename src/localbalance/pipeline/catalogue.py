@@ -180,17 +180,6 @@ def check_budget(name: str, budget: dict) -> None:
                          f"({timing['rounds']}); allowed: at least rounds")
 
 
-def check_config(config: dict) -> None:
-    """The checks of a schema-valid configuration before any job: every budget's
-    (check_budget) and the figures' (figures); ValueError naming the key."""
-    for name, budget in config["budgets"].items():
-        try:
-            check_budget(name, budget)
-        except ValueError as e:
-            raise ValueError(f"config {e}") from None
-    figures(config)
-
-
 def shown_learn_spp(budget: dict, scene: str) -> int:
     """M of the figures that show renders (Figs. 6-12, 14): the budget's per-scene value."""
     return budget["shown_learn_spp"].get(scene, budget["shown_learn_spp"]["default"])
@@ -671,4 +660,12 @@ def display_name(name: str) -> str:
 
 
 def plan(config: dict) -> Plan:
+    """The plan of a schema-valid configuration, after the checks of every budget
+    (check_budget) and of the figures (figures); ValueError naming the key. A DAG builds
+    it once (workflow/rules/common.smk's PLAN) and hands it to the claims."""
+    for name, budget in config["budgets"].items():
+        try:
+            check_budget(name, budget)
+        except ValueError as e:
+            raise ValueError(f"config {e}") from None
     return Plan(config)

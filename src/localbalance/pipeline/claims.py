@@ -281,11 +281,11 @@ def paper_figure(name: str) -> str:
     return f"Fig. {int(name[3:])}"
 
 
-def resolve(config: dict, spec: dict | None = None, cat: Mapping | None = None) -> list[Claim]:
-    """Every claim of the configured scenes, in the file's order: ``each`` expanded, ε_rel
+def resolve(plan: catalogue.Plan, spec: dict | None = None) -> list[Claim]:
+    """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
     claims split into their timed and per-sample rows."""
     spec = spec if spec is not None else load()
-    cat = cat if cat is not None else catalogue.figures(config)
+    config, cat = plan.config, plan.figures
     out = []
     for entry in spec["claims"]:
         for values in _each(config, entry, spec["printed"], cat):
@@ -331,19 +331,19 @@ def table_stem(catalogue_figures: Mapping, config: dict, table: str, scene: str)
     return catalogue_figures[figure_name(catalogue_figures, config, table, scene)].stem
 
 
-def figure_tables(config: dict, claims: Sequence[Claim], cat: Mapping | None = None) -> list[str]:
+def figure_tables(plan: catalogue.Plan, claims: Sequence[Claim]) -> list[str]:
     """The stems of the figure tables the claims read, in catalogue order."""
-    cat = cat if cat is not None else catalogue.figures(config)
+    config, cat = plan.config, plan.figures
     stems = {table_stem(cat, config, q.table, s) for c in claims
              for q in (c.quantity, c.than) if isinstance(q, Quantity) and q.table != "quantities"
              for s in q.scenes}
     return [f.stem for f in cat.values() if f.stem in stems]
 
 
-def study_tables(spec: dict, config: dict, claims: Sequence[Claim], cat: Mapping | None = None) -> dict[str, str]:
+def study_tables(spec: dict, plan: catalogue.Plan, claims: Sequence[Claim]) -> dict[str, str]:
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
     the claims of their configured scenes read (the same stems as the run's own tables)."""
-    cat = cat if cat is not None else catalogue.figures(config)
+    config, cat = plan.config, plan.figures
     out = {}
     for name, study in spec["studies"].items():
         stems = {table_stem(cat, config, q.table, s) for c in claims
@@ -367,7 +367,7 @@ def _configuration(scene: str, name: str) -> dict:
             "learn_spp": r.M, "iterations": r.K}
 
 
-def quantity_plan(config: dict, root: str) -> dict:
+def quantity_plan(plan: catalogue.Plan, root: str) -> dict:
     """What the claims' own quantities table reads (render folders under ``root``):
 
     - ``renders``: per series of the figures the claims read (curves, renders, three
@@ -378,8 +378,7 @@ def quantity_plan(config: dict, root: str) -> dict:
       seeds every α₀ has: its configuration (at α₀ = 0.5) and ``folders: {α₀: [...]}``;
     - ``jobs``: the series folders (job outputs) of all of them.
     """
-    budget = config["budgets"][config["budget"]]
-    plan = catalogue.plan(config)
+    config, budget = plan.config, plan.budget
     tables = {config["scene_settings"][s].get(k) for s in config["scenes"] for k in FIGURE_TABLES}
     figs = [f for name, f in plan.figures.items() if name in tables or f.kind == "convergence"]
     largest: dict[tuple[str, str], str] = {}
@@ -536,13 +535,13 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
     return Reading(mean, se, row, q.K, df=len(rest) - 1, chosen=chosen)
 
 
-def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, claim: str = "",
-         cat: Mapping | None = None, shown_M: Mapping[str, int] | None = None) -> Reading:
+def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, cat: Mapping, claim: str = "",
+         shown_M: Mapping[str, int] | None = None) -> Reading:
     """Read a quantity from the tables ({stem: rows of read_table}, a best also the
     validation table's per-seed rows): ClaimError when its rows or its key are missing, or
     when it names more than one row without ``best``. ``shown_M``: per scene the M that
-    an unnamed learned render has (the budget's shown M by default)."""
-    cat = cat if cat is not None else catalogue.figures(config)
+    an unnamed learned render has (the budget's shown M by default); ``cat``: the plan's
+    figures."""
     budget = config["budgets"][config["budget"]]
     shown_M = shown_M or {s: catalogue.shown_learn_spp(budget, s) for s in config["scenes"]}
     rows = _select(q, _rows(q, tables, cat, config), cat, config, shown_M)
@@ -794,8 +793,8 @@ class Decision:
 
 def _decide(claim: Claim, tables: Mapping, config: dict, decision: dict, supplemental_: float | None,
             cat: Mapping, shown_M: Mapping | None = None) -> Decision:
-    left = read(claim.quantity, tables, config, claim.claim, cat, shown_M)
-    right = read(claim.than, tables, config, claim.claim, cat, shown_M) if isinstance(claim.than, Quantity) else None
+    left = read(claim.quantity, tables, config, cat, claim.claim, shown_M)
+    right = read(claim.than, tables, config, cat, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
     x, se, df = _combine(claim, left, right)
     unit = _row_unit(claim)
     kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
@@ -828,11 +827,10 @@ def _in_study(claim: Claim, study: dict) -> bool:
         and (study["names"] is None or q.name in study["names"]) for q in qs)
 
 
-def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: dict,
-           cat: Mapping | None = None, studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> dict:
-    """The claims table's row of one claim (``studies``: {study: its tables}, read for the
-    claims of their scenes)."""
-    cat = cat if cat is not None else catalogue.figures(config)
+def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: dict, cat: Mapping,
+           studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> dict:
+    """The claims table's row of one claim (``cat``: the plan's figures; ``studies``:
+    {study: its tables}, read for the claims of their scenes)."""
     decision = spec["decision"]
     supplemental_ = supplemental_value(claim, spec["printed"])
     d = _decide(claim, tables, config, decision, supplemental_, cat)
@@ -918,7 +916,7 @@ def _cause(row: dict, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
     return UNEXPLAINED + "".join(f"; {verdict} {what}" for what, verdict in tried)
 
 
-def evaluate(config: dict, tables: Mapping[str, list[dict]], spec: dict | None = None,
+def evaluate(plan: catalogue.Plan, tables: Mapping[str, list[dict]], spec: dict | None = None,
              studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> list[dict]:
     """Every claim's row, decided on ``tables`` ({stem: rows of read_table}), numbered
     (``id``); a row that re-reads an earlier row's measurement names it (``same_as``) and
@@ -927,10 +925,9 @@ def evaluate(config: dict, tables: Mapping[str, list[dict]], spec: dict | None =
     if studies is not None and set(studies) != set(spec["studies"]):
         raise ClaimError(f"the studies' tables given ({', '.join(sorted(studies)) or 'none'}) are not those of "
                          f"claims.yaml ({', '.join(sorted(spec['studies']))})")
-    cat = catalogue.figures(config)
     rows, first = [], {}
-    for i, c in enumerate(resolve(config, spec, cat), 1):
-        row = decide(c, tables, config, spec, cat, studies)
+    for i, c in enumerate(resolve(plan, spec), 1):
+        row = decide(c, tables, plan.config, spec, plan.figures, studies)
         row["id"] = i
         row["same_as"] = first.get(_reading_key(c))
         first.setdefault(_reading_key(c), i)
@@ -1116,7 +1113,7 @@ def write_claims(config: dict, table_paths: Mapping[str, str | os.PathLike], ste
     spec = load(spec_path)
     studies = None if study_paths is None else {name: {s: read_table(p) for s, p in paths.items()}
                                                 for name, paths in study_paths.items()}
-    rows = evaluate(config, {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
+    rows = evaluate(catalogue.plan(config), {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
     write_table(rows, CLAIM_COLUMNS, stem, caption(config, spec))
     write_text(f"{os.fspath(stem)}.rst", report_page(rows, config, spec))
     return rows
