@@ -15,12 +15,12 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from localbalance import backend, defaults
+from localbalance.pipeline import catalogue
 
-ROOT = Path(__file__).resolve().parents[1]
-CONFIG = ROOT / "config" / "config.yaml"
+ROOT = catalogue.ROOT
+CONFIG = catalogue.CONFIG
 CORNELL = "cornell-box"   # the default scene of the benchmarks that time one scene
 
 
@@ -32,9 +32,9 @@ def scene_path(name: str) -> str:
 def configured_scenes() -> dict[str, int]:
     """{scene: strategy count of its renders in the learners' figure} of config/config.yaml,
     in its order: the scenes of the pipeline, so that a scene added there is benchmarked too."""
-    config = yaml.safe_load(CONFIG.read_text(encoding="utf-8"))
+    config = catalogue.read_config(CONFIG)
     settings = config["scene_settings"]
-    return {name: settings[name].get("learner_strategies", defaults.STRATEGY_COUNT) for name in config["scenes"]}
+    return {name: settings[name]["learner_strategies"] for name in config["scenes"]}
 
 
 def parser(description: str, scene: str | None = scene_path(CORNELL), resolution: int = 64,

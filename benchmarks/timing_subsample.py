@@ -67,7 +67,7 @@ def main():
 
     configs = configurations(args.spp, args.max_depth, args.seed, tuple(args.iterations),
                              **({"stride": args.stride} if args.stride else {}))
-    plan = {name: timing.Series(config, {k: (name,) for k in ks}) for name, (config, ks) in configs.items()}
+    plan = {name: timing.TimedRun(config, {k: (name,) for k in ks}) for name, (config, ks) in configs.items()}
     modes = [None, *args.render_spp]                     # None: the whole render
     runs = [(mode, name) for name in plan for mode in modes]   # a configuration's modes side by side
     load, start = os.getloadavg(), time.perf_counter()

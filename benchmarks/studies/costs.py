@@ -193,7 +193,7 @@ def main():
         if "rays_per_sample_by_type" not in stats:
             raise SystemExit("stats.json has no rays_per_sample_by_type (the integrator's ray counts)")
         rays[name] = stats["rays_per_sample_by_type"]
-    plan = [timing.Series(config, {config.iterations: (name,)}) for name, config in configs.items()]
+    plan = [timing.TimedRun(config, {config.iterations: (name,)}) for name, config in configs.items()]
     seconds, _ = timing.clock(scene, [(series, None) for series in plan], args.rounds)
     P = (args.resolution // (args.stride or 1)) ** 2
     per_sample = {name: [c.seconds(0.0) / (args.spp * P) for c in seconds[i][config.iterations]]

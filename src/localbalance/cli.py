@@ -18,7 +18,7 @@ from . import defaults
 from .defaults import W_MIN
 from .files.scenes import SceneLoadError, load_scene, parse_resolution
 from .learning.learners import LEARNERS
-from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, reference_weights
+from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, Stat, reference_weights
 
 EXIT_USAGE = 2
 
@@ -260,7 +260,7 @@ def _main(argv) -> None:
         raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
     except SceneLoadError as e:
         raise UsageError(str(e)) from None
-    outputs.write(results, out_dirs, {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
+    outputs.write(results, out_dirs, {**versions(), Stat.VARIANT: variant, Stat.SCENE: os.path.abspath(args.scene)})
 
 
 # ----------------------------------------------------------------------- batch
@@ -348,7 +348,7 @@ def _batch(args) -> None:
     except SeriesError as e:
         raise in_series(e.index, f"{_option(renders[e.index], e.error.parameter)}: {e.error.message}") from None
     outputs.write([r for rs in results for r in rs], out_dirs,
-                  {**versions(), "variant": variant, "scene": os.path.abspath(args.scene)})
+                  {**versions(), Stat.VARIANT: variant, Stat.SCENE: os.path.abspath(args.scene)})
 
 
 def main(argv=None) -> int:

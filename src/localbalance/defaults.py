@@ -33,6 +33,13 @@ def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
                          f"M*K = {learn_spp}*{iterations} = {learn_spp * iterations}")
 
 
+def check_max_rounds(max_rounds: int, rounds: int) -> None:
+    """ValueError unless the timing stage's most rounds are at least its first R rounds
+    (the CLI's --max-rounds and --rounds, a budget's timing.max_rounds and rounds)."""
+    if max_rounds < rounds:
+        raise ValueError(f"must be at least rounds ({rounds}), got {max_rounds}")
+
+
 def check_weights(weights: tuple[float, ...]) -> None:
     """ValueError unless ``weights`` sum to 1 and each is ≥ W_MIN (the clamp region)."""
     if abs(sum(weights) - 1.0) > 1e-6:

@@ -148,7 +148,7 @@ class Timed:
 
     FOLDERS = "folders"                 # folder -> its measurements, below
     RATIO = "time_ratio"                # median over the rounds of T / T_ref, same round
-    RATIO_SE = "time_ratio_se"          # its standard error (STANDARD_ERROR says how)
+    RATIO_SE = "time_ratio_se"          # its standard error (STANDARD_ERROR says how: method.timing.SE_DEFINITION)
     SECONDS = "seconds"                 # the folder's whole-run T, median over the rounds
     ROUND_RATIOS = "round_ratios"       # T / T_ref of every round
     ROUND_SECONDS = "round_seconds"     # T of every round

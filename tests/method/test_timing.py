@@ -120,7 +120,7 @@ def test_a_round_renders_the_reduced_count_in_the_whole_runs_passes():
     scene = load_scene(CORNELL, (8, 8))
     config = render.Configuration(learning="global", iterations=2, learn_spp=M, spp=N, seed=1,
                                   max_wavefront=8 * 8 * 16)
-    series = timing.Series(config, {1: ("a",), 2: ("b",)})
+    series = timing.TimedRun(config, {1: ("a",), 2: ("b",)})
     clocked = timing.time_series(scene, series, 16, render.make_integrator(config))
     for k, c in clocked.items():
         assert (c.rendered, c.full, c.passes_rendered) == (16, N - k * M, 1)

@@ -1,20 +1,22 @@
 """The catalogue (render names, seeds, figures) and the content stamps, as pure functions."""
 
+import copy
 import os
 from pathlib import Path
 
 import pytest
-import yaml
 
 from localbalance.pipeline import catalogue
 from localbalance.pipeline import provenance
 
 ROOT = Path(__file__).resolve().parents[2]
-CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+CONFIG = catalogue.read_config()
 
 
 def config_for(budget, **changes):
-    return {**CONFIG, "budget": budget, **changes}
+    """The checkout's configuration with a budget and top-level changes, validated (the
+    schema's defaults filled in, as the workflow's rules see it)."""
+    return catalogue.validated(copy.deepcopy({**CONFIG, "budget": budget, **changes}))
 
 
 def study_N(counts: dict, M: int) -> int:
@@ -145,7 +147,7 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     jobs = set(catalogue.plan(config_for("default")).jobs)   # the series rendered alone
     N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
-        S = CONFIG["scene_settings"][scene].get("learner_strategies", 2)
+        S = CONFIG["scene_settings"][scene]["learner_strategies"]
         ceiling = catalogue.parse(fig.ceiling[scene])
         assert (ceiling.M, ceiling.K, ceiling.learner, ceiling.strategies, ceiling.spp) == (
             counts["ceiling"]["learn_spp"], counts["ceiling"]["iterations"], "newton", S, None)

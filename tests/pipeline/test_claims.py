@@ -26,9 +26,10 @@ from localbalance.measure import masks
 from localbalance import supplemental
 from localbalance.pipeline import catalogue, claims, results_doc
 from localbalance.pipeline.tables import SUMMARY_COLUMNS, VALIDATION_COLUMNS, read_table, write_table
+from localbalance.vocabulary import Row
 
 ROOT = Path(__file__).resolve().parents[2]
-CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+CONFIG = catalogue.read_config()
 SPEC = claims.load()
 
 
@@ -174,7 +175,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
              "direct_pixel_share": 0.5, "direct_pixel_share_se": 0.01, **{f"pixels_{m}": 10 for m in masks.MASKS}}
             for s in config["scenes"]]
     for entry in plan["renders"]:
-        rows.append({**{k: entry[k] for k in ("scene", "name", *masks.CONFIGURATION)},
+        rows.append({**{k: entry[k] for k in (Row.SCENE, Row.NAME, *masks.RENDER_CONFIGURATION)},
                      "seeds": len(entry["folders"]), "weight_min": 0.1,
                      **{f"alpha_{m}": 0.5 for m in masks.MASKS}, **{f"alpha_{m}_se": 0.01 for m in masks.MASKS},
                      "clamp_distance_direct": 0.0, "clamp_distance_direct_se": 0.01,

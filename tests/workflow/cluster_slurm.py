@@ -272,7 +272,7 @@ def test_the_site_profile_and_the_doc_are_the_scripts():
 
     from localbalance.pipeline import cluster
 
-    config = yaml.safe_load(cluster.CONFIG.read_text())
+    config = cluster.catalogue.read_config()
     record = json.loads(cluster.RECORD.read_text())
     sizes = json.loads(cluster.SIZES.read_text()) if cluster.SIZES.exists() else None
     est = cluster.estimate(config, "paper", record, sizes)

@@ -31,7 +31,7 @@ from snakemake_run import copy_workflow, planned, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 BUDGETS = ("smoke", "default", "paper")
-CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+CONFIG = catalogue.read_config()
 PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
 SMOKE = PLANS["smoke"]
 TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
@@ -253,6 +253,8 @@ BAD = {
     "misspelt top key": ({"exposur": {"statue": 1}}, ["exposur", "not allowed"]),
     "alpha0 outside the clamp": ({"budgets": {"smoke": {"alpha0": [0.5, 0.95]}}},
                                  ["budgets.smoke.alpha0", "0.95", "at least 0.1"]),
+    "alpha0 without the reference": ({"budgets": {"smoke": {"alpha0": [0.1, 0.9]}}},
+                                     ["alpha0", "[0.1, 0.9]", "does not contain items"]),
     "taken figure": ({"scene_settings": {"statue": {"curves": "fig02"}}}, ["statue", "fig02", "allowed"]),
     "stride not a divisor": ({"budgets": {"smoke": {"stride": 3}}}, ["budgets.smoke.stride", "got 3", "divisor"]),
     "zero stride": ({"budgets": {"smoke": {"stride": 0}}}, ["stride", "minimum of 1"]),
@@ -262,7 +264,7 @@ BAD = {
     "misspelt timing key": ({"budgets": {"smoke": {"timing": {"rounds": 2, "render_sp": 8}}}},
                             ["render_sp", "not allowed"]),
     "fewer most rounds than rounds": ({"budgets": {"smoke": {"timing": {"rounds": 5, "max_rounds": 3}}}},
-                                      ["budgets.smoke.timing.max_rounds", "3", "below rounds (5)"]),
+                                      ["budgets.smoke.timing.max_rounds", "at least rounds (5)", "got 3"]),
     "a target SE of 0": ({"budgets": {"smoke": {"timing": {"target_se": 0}}}}, ["target_se", "0"]),
 }
 

@@ -29,7 +29,7 @@ $defs:
     type: object
     additionalProperties: false
     required: [resolution, spp, groundtruth_spp, learn_spp, iterations, shown_learn_spp, shown_iterations,
-               learner_comparison, film_study, timing]
+               alpha0, learner_comparison, film_study, timing]
     properties:
       resolution:
         description: film size, a width in pixels (the scene's aspect ratio) or WIDTHxHEIGHT

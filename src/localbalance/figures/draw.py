@@ -135,9 +135,15 @@ def colormap_figure(n: int = 301) -> plt.Figure:
 
 
 def _percent(row: dict, key: str) -> tuple[float, float]:
-    """100 × a row's mean of ``key`` and its standard error over seeds (0 for one seed)."""
+    """100 × a row's mean of ``key`` and its standard error over seeds (NaN for one seed:
+    no band, no error bar, no ± is drawn, never one of 0)."""
     se = row[key + Row.SE]
-    return 100 * row[key], 0.0 if se is None or not np.isfinite(se) else 100 * se
+    return 100 * row[key], np.nan if se is None else 100 * se
+
+
+def _pm(se: float) -> str:
+    """`` ± se`` where a row has a standard error, else nothing."""
+    return f" ± {se:.1f}" if np.isfinite(se) else ""
 
 
 def curves_figure(rows: Sequence[dict], scene: str) -> plt.Figure:
@@ -181,8 +187,8 @@ def _caption(row: dict, reference: bool) -> str:
         return f"V: {row[Row.V]:.3g}\nT_job: {row[Row.T_JOB_CLOCK]:.2f} s"
     mean, se = _percent(row, Row.EPSILON_REL)
     per_sample, ps_se = _percent(row, Row.EPSILON_REL_PER_SAMPLE)
-    return (f"ε_rel = {mean:.1f}{f' ± {se:.1f}' if se else ''} % (timed)\n"
-            f"{per_sample:.1f}{f' ± {ps_se:.1f}' if ps_se else ''} % per sample\n"
+    return (f"ε_rel = {mean:.1f}{_pm(se)} % (timed)\n"
+            f"{per_sample:.1f}{_pm(ps_se)} % per sample\n"
             f"V: {row[Row.V]:.3g}, T/T_ref: {row[Row.TIME_RATIO]:.3f}")
 
 
@@ -412,7 +418,8 @@ def learners_figure(rows: Sequence[dict], renders: Mapping[tuple, RenderFolder],
         top, top_se = _percent(ceiling, Row.EPSILON_REL_WEIGHTS)
         ax.axhline(top, color="k", lw=1.2, label=f"ceiling: {ceiling[Row.LEARNER]}, M = {ceiling[Row.M]}, "
                                                 f"K = {ceiling[Row.K]}")
-        ax.axhspan(top - top_se, top + top_se, color="k", alpha=0.1, lw=0)
+        if np.isfinite(top_se):
+            ax.axhspan(top - top_se, top + top_se, color="k", alpha=0.1, lw=0)
         ax.axhline(100, color="0.5", lw=0.8, ls="--")
         ax.set_ylabel(f"{scene}, {ceiling[Row.STRATEGIES]} strategies\nε_rel per sample, weights alone (%)")
         ax.set_xlabel("iterations K")

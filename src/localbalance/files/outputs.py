@@ -32,7 +32,7 @@ from .exr import read_exr, read_rgb, write_exr, write_rgb
 
 FILES = IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",
                                                    "weights_history.npz", "stats.json")
-V_EQ2, V_IMAGE = "Y", "image"          # the channels of variance.exr
+CHANNEL_V_EQ2, CHANNEL_V_IMAGE = "Y", "image"          # the channels of variance.exr
 
 
 @dataclass
@@ -129,7 +129,7 @@ def _make_parents(folder: str) -> list[str]:
 
 def _write_folder(result: Result, folder: str, extra_stats: dict | None) -> None:
     write_rgb(os.path.join(folder, IMAGE), result.image)
-    write_exr(os.path.join(folder, VARIANCE), {V_EQ2: result.variance, V_IMAGE: result.variance_image})
+    write_exr(os.path.join(folder, VARIANCE), {CHANNEL_V_EQ2: result.variance, CHANNEL_V_IMAGE: result.variance_image})
     if result.strategies:
         write_exr(os.path.join(folder, WEIGHTS),
                   {name: result.weights[..., i] for i, name in enumerate(result.strategies)})
@@ -164,12 +164,12 @@ class RenderFolder:
     @property
     def variance(self) -> np.ndarray:
         """(H, W) eq. 2's per-sample variance of the luminance, at a fixed primary hit."""
-        return self._variances[V_EQ2]
+        return self._variances[CHANNEL_V_EQ2]
 
     @property
     def variance_image(self) -> np.ndarray:
         """(H, W) the jittered image's per-sample variance of the luminance."""
-        return self._variances[V_IMAGE]
+        return self._variances[CHANNEL_V_IMAGE]
 
     @cached_property
     def weights(self) -> np.ndarray | None:

@@ -30,11 +30,12 @@ import numpy as np
 
 from ..defaults import W_MIN
 from ..files.outputs import RenderFolder
-from ..vocabulary import STRATEGIES
+from ..vocabulary import STRATEGIES, Row
 from .metrics import luminance, variance_of_mean
 
 MASKS = ("unlit", "indirect", "direct")
-CONFIGURATION = ("strategies", "learning", "learn_spp", "iterations")   # of a render's row
+# the configuration of a render's row (pipeline.claims.quantity_plan's entries have it)
+RENDER_CONFIGURATION = (Row.STRATEGIES, Row.LEARNING, Row.M, Row.K)
 BRDF = STRATEGIES[2].index("brdf")
 
 
@@ -143,23 +144,23 @@ def quantity_rows(plan: Mapping, scenes: Mapping[str, Mapping[str, str]]) -> lis
         scene_masks[scene] = m
         light, light_se = direct_share(direct, global_, m["lit"])
         pixels, pixels_se = pixel_share(m["direct"], m["lit"])
-        rows[scene, "groundtruth"] = {"scene": scene, "name": "groundtruth",
+        rows[scene, "groundtruth"] = {Row.SCENE: scene, Row.NAME: "groundtruth",
                                       "direct_light_share": light, "direct_light_share_se": light_se,
                                       "direct_pixel_share": pixels, "direct_pixel_share_se": pixels_se,
                                       **{f"pixels_{k}": int(v.sum()) for k, v in m.items()}}
 
     def render_row(entry, folders):
-        return rows.setdefault((entry["scene"], entry["name"]), {
-            **{k: entry[k] for k in ("scene", "name", *CONFIGURATION)}, "seeds": len(folders)})
+        return rows.setdefault((entry[Row.SCENE], entry[Row.NAME]), {
+            **{k: entry[k] for k in (Row.SCENE, Row.NAME, *RENDER_CONFIGURATION)}, Row.SEEDS: len(folders)})
 
     for entry in plan["renders"]:
         renders = [RenderFolder(f) for f in entry["folders"]]
         row = render_row(entry, entry["folders"])
         row["weight_min"] = weight_min(renders)
         if entry["masks"]:
-            row.update(alpha_statistics(renders, scene_masks[entry["scene"]]))
+            row.update(alpha_statistics(renders, scene_masks[entry[Row.SCENE]]))
     conv = plan["convergence"]
     runs = {float(a0): [RenderFolder(f) for f in folders] for a0, folders in conv["folders"].items()}
     row = render_row(conv, next(iter(conv["folders"].values())))
-    row["alpha0_spread"], row["alpha0_spread_se"] = alpha0_spread(runs, scene_masks[conv["scene"]]["lit"])
+    row["alpha0_spread"], row["alpha0_spread_se"] = alpha0_spread(runs, scene_masks[conv[Row.SCENE]]["lit"])
     return list(rows.values())

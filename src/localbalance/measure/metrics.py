@@ -64,8 +64,11 @@ def variance_of_mean(V_eq2: np.ndarray, V_image: np.ndarray) -> np.ndarray:
 
 
 def efficiency(V: float, T: float) -> float:
-    """ε = 1 / (V · T)."""
-    return float(1.0 / (V * T)) if V > 0 and T > 0 else float("inf")
+    """ε = 1 / (V · T), T a time or a sample count; inf where V is 0 (nothing varies).
+    ValueError for T ≤ 0: a clock that read no time is a fault, not an infinite efficiency."""
+    if not T > 0:
+        raise ValueError(f"efficiency 1/(V·T) needs T > 0, got T = {T}")
+    return float(1.0 / (V * T)) if V > 0 else float("inf")
 
 
 def standard_error_of_mean(variance: np.ndarray, spp: int) -> float:

@@ -172,12 +172,12 @@ def result_of(phases: list[dict], counts: list[int], N: int, T: float, size: tup
         Stat.EFFICIENCY_PER_SAMPLE: metrics.efficiency(V, N),
         Stat.EFFICIENCY_IMAGE_JOB_CLOCK: metrics.efficiency(V_img, T),
         Stat.EFFICIENCY_IMAGE_PER_SAMPLE: metrics.efficiency(V_img, N),
-        Stat.RESOLUTION: [width, height], "samples_per_camera_ray": PAIR,
-        "samples_per_second": N * V_eq2.size / T if T > 0 else None,
-        "mean_luminance": float(metrics.luminance(image).mean()),
-        "standard_error": metrics.standard_error_of_mean(
+        Stat.RESOLUTION: [width, height], Stat.SAMPLES_PER_CAMERA_RAY: PAIR,
+        Stat.SAMPLES_PER_SECOND: N * V_eq2.size / T if T > 0 else None,
+        Stat.MEAN_LUMINANCE: float(metrics.luminance(image).mean()),
+        Stat.STANDARD_ERROR: metrics.standard_error_of_mean(
             metrics.variance_of_mean(V_eq2, V_image), N_image),
-        "invalid_samples": int(sum(p["invalid"].sum() for p in phases)),
+        Stat.INVALID: int(sum(p["invalid"].sum() for p in phases)),
         Stat.STRATEGIES: list(strategies), **stats,
     }
     S = len(strategies)
@@ -340,4 +340,4 @@ def groundtruth(scene: mi.Scene, spp: int, max_depth: int, seed: int = 0,
 
 def versions() -> dict:
     """Versions and variant, for stats.json."""
-    return {"mitsuba": mi.__version__, "drjit": dr.__version__, "variant": mi.variant()}
+    return {Stat.MITSUBA: mi.__version__, Stat.DRJIT: dr.__version__, Stat.VARIANT: mi.variant()}

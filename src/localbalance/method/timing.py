@@ -40,17 +40,17 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from .. import defaults
-from ..defaults import MIN_SPP
+from ..defaults import MIN_SPP, check_max_rounds
 from ..files.outputs import STATS, RenderFolder
 from ..host import machine
 from ..vocabulary import Stat, Timed
 
 MEDIAN_SE = math.sqrt(math.pi / 2)   # SE(median) = 1.2533·σ/√R for normal data
-STANDARD_ERROR = f"{MEDIAN_SE:.4f}·σ/√R, σ the standard deviation of the rounds' ratios"
+SE_DEFINITION = f"{MEDIAN_SE:.4f}·σ/√R, σ the standard deviation of the rounds' ratios"
 ORDER = "a warm-up round (every run at its first K), then R rounds alternating A B C … and … C B A"
 
 # stats.json keys a render folder's configuration is read from
-CONFIGURATION = (Stat.SCENE, Stat.FILM_RESOLUTION, Stat.STRIDE, Stat.N, Stat.MAX_DEPTH, Stat.STRATEGIES, Stat.LEARNING,
+CONFIGURATION_STATS = (Stat.SCENE, Stat.FILM_RESOLUTION, Stat.STRIDE, Stat.N, Stat.MAX_DEPTH, Stat.STRATEGIES, Stat.LEARNING,
                  Stat.M, Stat.K, Stat.WEIGHTS0, Stat.SEED, Stat.LEARNER, Stat.OBJECTIVE,
                  Stat.LEARNING_IN_IMAGE, Stat.PIXEL_JITTER, Stat.VARIANT)
 # ... and those every folder must share with the reference
@@ -65,7 +65,7 @@ class TimingError(ValueError):
 
 
 def read_stats(folder: str) -> dict:
-    """The stats of a render folder of `localbalance render`, with every CONFIGURATION key."""
+    """The stats of a render folder of `localbalance render`, with every CONFIGURATION_STATS key."""
     if not os.path.isfile(os.path.join(folder, STATS)):
         raise TimingError(f"{folder}: not a render folder (no {STATS})")
     try:
@@ -75,7 +75,7 @@ def read_stats(folder: str) -> dict:
     if stats.get(Stat.INTEGRATOR) == "path":
         raise TimingError(f"{folder}: a ground truth of Mitsuba's path; only folders of "
                           "`localbalance render` are timed")
-    missing = [key for key in CONFIGURATION if key not in stats]
+    missing = [key for key in CONFIGURATION_STATS if key not in stats]
     if missing:
         raise TimingError(f"{folder}: {STATS} lacks {', '.join(missing)} (not a folder of `localbalance render`)")
     return stats
@@ -95,7 +95,7 @@ def configuration(stats: dict):
 
 
 @dataclass(frozen=True)
-class Series:
+class TimedRun:
     """One run to time per round: a configuration (its K the largest) and, per K, its folders."""
 
     config: object                          # method.run.Configuration
@@ -125,13 +125,13 @@ def check_folders(reference: str, folders: Sequence[str]) -> dict[str, dict]:
     return stats
 
 
-def group(stats: dict[str, dict]) -> list[Series]:
+def group(stats: dict[str, dict]) -> list[TimedRun]:
     """The runs to time: folders of one configuration but K share one (first-seen order)."""
     series: dict[object, dict[int, list[str]]] = {}
     for folder, s in stats.items():
         config = configuration(s)
         series.setdefault(replace(config, iterations=0), {}).setdefault(config.iterations, []).append(folder)
-    return [Series(replace(config, iterations=max(ks)), {k: tuple(f) for k, f in ks.items()})
+    return [TimedRun(replace(config, iterations=max(ks)), {k: tuple(f) for k, f in ks.items()})
             for config, ks in series.items()]
 
 
@@ -205,7 +205,7 @@ def fixed_costs(configs: Sequence, measured: Sequence[dict[int, list[Clocked]]])
     return [cost[key] for key in kernels]
 
 
-def time_series(scene, series: Series, render_spp: int | None, integrator) -> dict[int, Clocked]:
+def time_series(scene, series: TimedRun, render_spp: int | None, integrator) -> dict[int, Clocked]:
     """One round of one run: what was measured of every K."""
     from .passes import pass_sizes
     from .run import run_series
@@ -228,11 +228,11 @@ def time_series(scene, series: Series, render_spp: int | None, integrator) -> di
 
 
 def median_and_error(values: Sequence[float]) -> tuple[float, float]:
-    """The median of the rounds' values and its standard error (STANDARD_ERROR)."""
+    """The median of the rounds' values and its standard error (SE_DEFINITION)."""
     return statistics.median(values), MEDIAN_SE * statistics.stdev(values) / math.sqrt(len(values))
 
 
-def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys.stderr,
+def clock(scene, runs: Sequence[tuple[TimedRun, int | None]], rounds: int, log=sys.stderr,
           enough=None, max_rounds: int | None = None):
     """Time every (series, render_spp) run over ``rounds`` rounds after an untimed warm-up
     round (each at its first K: the same kernels), in alternating order, and then two
@@ -243,7 +243,7 @@ def clock(scene, runs: Sequence[tuple[Series, int | None]], rounds: int, log=sys
     integrators = [make_integrator(series.config) for series, _ in runs]
     measured = [{k: [] for k in series.ks} for series, _ in runs]
     wall = [[] for _ in runs]
-    warm_up = [(Series(replace(s.config, iterations=s.ks[0]), {s.ks[0]: s.folders[s.ks[0]]}), n) for s, n in runs]
+    warm_up = [(TimedRun(replace(s.config, iterations=s.ks[0]), {s.ks[0]: s.folders[s.ks[0]]}), n) for s, n in runs]
     last = max_rounds or rounds
     for r in itertools.count():   # round 0 compiles (each run at its first K): not kept
         t0 = time.perf_counter()
@@ -267,8 +267,11 @@ def check_rounds(rounds: int, max_rounds: int | None = None, target_se: float | 
         raise TimingError(f"--rounds: must be at least 2 (a standard error needs two rounds), got {rounds}")
     if (max_rounds is None) != (target_se is None):
         raise TimingError("--max-rounds and --target-se: give both (rounds go on to a target) or neither")
-    if max_rounds is not None and max_rounds < rounds:
-        raise TimingError(f"--max-rounds: must be at least --rounds ({rounds}), got {max_rounds}")
+    if max_rounds is not None:
+        try:
+            check_max_rounds(max_rounds, rounds)
+        except ValueError as e:
+            raise TimingError(f"--max-rounds: {e}") from None
     if target_se is not None and not target_se > 0:
         raise TimingError(f"--target-se: must be a positive relative standard error, got {target_se:g}")
 
@@ -309,7 +312,7 @@ def prepare(reference: str, folders: Sequence[str], rounds: int, render_spp: int
     return stats, plan, scene, variant
 
 
-def ratios(plan: Sequence[Series], measured, reference: str) -> tuple[list[float], dict[tuple[int, int], tuple]]:
+def ratios(plan: Sequence[TimedRun], measured, reference: str) -> tuple[list[float], dict[tuple[int, int], tuple]]:
     """Each run's fixed cost per pass, and per (run, K) the rounds' whole-run T and their
     ratios to the reference's T of the same round."""
     per_pass = fixed_costs([series.config for series in plan], measured)
@@ -333,8 +336,9 @@ def time_folders(reference: str, folders: Sequence[str], rounds: int,
     import drjit as dr
 
     def enough(measured) -> bool:
-        return all(error <= target_se * ratio for _, (_, values) in ratios(plan, measured, reference)[1].items()
-                   for ratio, error in [median_and_error(values)])
+        """Whether every time ratio's standard error is at most target_se of the ratio."""
+        errors = (median_and_error(values) for _, values in ratios(plan, measured, reference)[1].values())
+        return all(error <= target_se * ratio for ratio, error in errors)
 
     load, start = os.getloadavg(), time.perf_counter()
     measured, wall = clock(scene, [(series, render_spp) for series in plan], rounds, log,
@@ -352,7 +356,7 @@ def time_folders(reference: str, folders: Sequence[str], rounds: int,
             report[name] = entry
     return {Timed.REFERENCE: reference, Timed.ROUNDS: len(wall[0]), Timed.MIN_ROUNDS: rounds,
             Timed.MAX_ROUNDS: max_rounds or rounds, Timed.TARGET_SE: target_se, Timed.RENDER_SPP: render_spp,
-            Timed.STANDARD_ERROR: STANDARD_ERROR, Timed.ORDER: ORDER,
+            Timed.STANDARD_ERROR: SE_DEFINITION, Timed.ORDER: ORDER,
             "variant": variant, "threads": dr.thread_count(), "machine": machine(),
             "load_average_before": list(load), "load_average_after": list(os.getloadavg()),
             "stage_seconds": stage, Timed.FOLDERS: {f: report[f] for f in stats}}

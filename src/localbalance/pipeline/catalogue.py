@@ -17,8 +17,9 @@
   the timing stage times (in units, one job each, so that a figure times only what it
   shows), and the renders of the pictures on the budget's display lattice.
 
-``config`` is the validated pipeline configuration (config/config.yaml); a budget is
-one entry of its ``budgets``.
+``config`` is the validated pipeline configuration (config/config.yaml, the schema's
+defaults applied: what Snakemake's rules see, and what ``read_config`` and ``validated``
+give outside them); a budget is one entry of its ``budgets``.
 """
 
 from __future__ import annotations
@@ -26,13 +27,21 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from pathlib import Path
+
+import yaml
 
 from ..defaults import check_budget as check_learning_budget
-from ..defaults import check_stride, check_weights
+from ..defaults import check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
 from ..vocabulary import (FIGURE_KINDS, LEARNED_MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES,
                           reference_weights)
+
+# the checkout's configuration and its schema (the workflow's files, not the package's data)
+ROOT = Path(__file__).resolve().parents[3]
+CONFIG = ROOT / "config" / "config.yaml"
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 ALPHA_REF = reference_weights(2)[1]
 NEWTON, VARIANCE = PAPER_LEARNER, PAPER_OBJECTIVE   # left out of the names
@@ -159,7 +168,7 @@ def check_budget(name: str, budget: dict) -> None:
         except ValueError as e:
             raise ValueError(f"budgets.{name}: {e}; allowed: M*K <= N (lower {keys}, "
                              f"or raise {spp_key})") from None
-    for alpha0 in budget.get("alpha0", ()):
+    for alpha0 in budget["alpha0"]:
         try:
             check_weights((1 - alpha0, alpha0))
         except ValueError as e:
@@ -175,9 +184,11 @@ def check_budget(name: str, budget: dict) -> None:
             raise ValueError(f"budgets.{name}.film_study.films: {F} is not a multiple of the lattice "
                              f"{films['lattice']}; allowed: films of lattice x stride pixels")
     timing = budget["timing"]
-    if timing.get("max_rounds", timing["rounds"]) < timing["rounds"]:
-        raise ValueError(f"budgets.{name}.timing.max_rounds: {timing['max_rounds']} is below rounds "
-                         f"({timing['rounds']}); allowed: at least rounds")
+    if "max_rounds" in timing:   # optional: rounds to a target (the schema asks for target_se with it)
+        try:
+            check_max_rounds(timing["max_rounds"], timing["rounds"])
+        except ValueError as e:
+            raise ValueError(f"budgets.{name}.timing.max_rounds: {e}") from None
 
 
 def shown_learn_spp(budget: dict, scene: str) -> int:
@@ -294,7 +305,7 @@ def _learners(config, budget, scene):
     ceiling (Newton at a large M), the efficiency objective of one learner (its timed
     panel, with the variance objective of the same learner); and the ceiling's name."""
     comparison, counts = config["learner_comparison"], budget["learner_comparison"]
-    S = config["scene_settings"][scene].get("learner_strategies", 2)
+    S = config["scene_settings"][scene]["learner_strategies"]   # the schema's default applied
     K_max, M_timed = max(counts["iterations"]), max(counts["learn_spp"])
     # Newton at the shown M is a series the other figures render on every seed at the
     # budget's N (the maps' with two strategies, the three-strategy figure's with three):
@@ -657,6 +668,20 @@ class Plan:
 def display_name(name: str) -> str:
     """A render's name on the display lattice: without its N part (the display has one N)."""
     return str(replace(parse(name), spp=None))
+
+
+def validated(config: dict) -> dict:
+    """``config`` checked against the workflow's schema, which fills in its defaults, as
+    common.smk's validate does; returned for chaining."""
+    from snakemake.utils import validate   # the workflow's own check (a render job never needs it)
+
+    validate(config, str(SCHEMA))
+    return config
+
+
+def read_config(path: str | Path = CONFIG) -> dict:
+    """A configuration file as the workflow's rules see it (``validated``)."""
+    return validated(yaml.safe_load(Path(path).read_text(encoding="utf-8")))
 
 
 def plan(config: dict) -> Plan:

@@ -26,7 +26,7 @@ from .. import supplemental
 from ..files.atomic import write_text
 from ..vocabulary import Row
 from . import catalogue
-from .tables import Column, read_table, write_table
+from .tables import Column, missing, read_table, write_table
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
 CLAIMS_STEM, QUANTITIES_STEM, VALIDATION_STEM = "claims", "claim_quantities", "validation"
@@ -94,9 +94,9 @@ def _check_entry(entry: dict) -> None:
     def fail(what):
         raise ClaimError(f"claim {name!r}: {what}")
 
-    for missing in ("claim", "group", "source", "quantity", "rule"):
-        if missing not in entry:
-            fail(f"needs '{missing}'")
+    for key in ("claim", "group", "source", "quantity", "rule"):
+        if key not in entry:
+            fail(f"needs '{key}'")
     if set(entry) - _CLAIM_KEYS:
         fail(f"unknown keys {sorted(set(entry) - _CLAIM_KEYS)}; allowed: {sorted(_CLAIM_KEYS)}")
     rule = entry["rule"]
@@ -363,8 +363,8 @@ def package_path(relative: str) -> str:
 
 def _configuration(scene: str, name: str) -> dict:
     r = catalogue.parse(name)
-    return {"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
-            "learn_spp": r.M, "iterations": r.K}
+    return {Row.SCENE: scene, Row.NAME: name, Row.STRATEGIES: r.strategies, Row.LEARNING: r.learning,
+            Row.M: r.M, Row.K: r.K}
 
 
 def quantity_plan(plan: catalogue.Plan, root: str) -> dict:
@@ -441,7 +441,7 @@ def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, config: d
         stem = table_stem(cat, config, q.table, scene)
         if stem not in tables:
             raise ClaimError(f"table {stem} is not among the tables given ({', '.join(sorted(tables))})")
-        rows += [r for r in tables[stem] if r["scene"] == scene]
+        rows += [r for r in tables[stem] if r[Row.SCENE] == scene]
     return rows
 
 
@@ -454,46 +454,46 @@ def _papers(name: str) -> bool:
 def _nearest_K(rows: list[dict], K: int) -> list[dict]:
     """Per scene, the rows of the largest K not above ``K`` (the smallest K when all are above)."""
     out = []
-    for scene in dict.fromkeys(r["scene"] for r in rows):
-        ks = sorted({r["iterations"] for r in rows if r["scene"] == scene})
+    for scene in dict.fromkeys(r[Row.SCENE] for r in rows):
+        ks = sorted({r[Row.K] for r in rows if r[Row.SCENE] == scene})
         k = max([k for k in ks if k <= K] or ks[:1])
-        out += [r for r in rows if r["scene"] == scene and r["iterations"] == k]
+        out += [r for r in rows if r[Row.SCENE] == scene and r[Row.K] == k]
     return out
 
 
 def _extreme(rows: list[dict], column: str, which: str) -> list[dict]:
     """Per scene, the rows of the smallest or largest value of a column."""
     pick = EXTREMES[which]
-    return [r for r in rows if r[column] == pick(x[column] for x in rows if x["scene"] == r["scene"])]
+    return [r for r in rows if r[column] == pick(x[column] for x in rows if x[Row.SCENE] == r[Row.SCENE])]
 
 
 def _select(q: Quantity, rows: list[dict], cat: Mapping, config: dict, shown_M: Mapping[str, int]) -> list[dict]:
     """The rows of a quantity's render (see Quantity)."""
     if q.name is not None:
-        return [r for r in rows if r["name"] == q.name]
+        return [r for r in rows if r[Row.NAME] == q.name]
     if q.ceiling:
         ceiling = _kind_figure(cat, "learners").ceiling
-        return [r for r in rows if r["name"] == ceiling[r["scene"]]]
+        return [r for r in rows if r[Row.NAME] == ceiling[r[Row.SCENE]]]
     if q.table == "decomposition":   # the film study's renders of each scene
         films = _kind_figure(cat, "decomposition").films
-        rows = [r for r in rows if r["name"] in films.get(r["scene"], ())]
+        rows = [r for r in rows if r[Row.NAME] in films.get(r[Row.SCENE], ())]
         if q.film is not None:
             rows = _extreme(rows, "film_resolution", q.film)
-    rows = [r for r in rows if r.get("strategies") in q.strategies]
+    rows = [r for r in rows if r.get(Row.STRATEGIES) in q.strategies]
     if q.learner is None and q.objective is None:
-        rows = [r for r in rows if _papers(r["name"])]
+        rows = [r for r in rows if _papers(r[Row.NAME])]
     else:
-        rows = [r for r in rows if catalogue.parse(r["name"]).learner == (q.learner or catalogue.NEWTON)
-                and catalogue.parse(r["name"]).objective == (q.objective or catalogue.VARIANCE)]
+        rows = [r for r in rows if catalogue.parse(r[Row.NAME]).learner == (q.learner or catalogue.NEWTON)
+                and catalogue.parse(r[Row.NAME]).objective == (q.objective or catalogue.VARIANCE)]
     if q.learning is not None:
-        rows = [r for r in rows if r["learning"] == q.learning]
+        rows = [r for r in rows if r[Row.LEARNING] == q.learning]
     if q.learning in ("direct", "global"):
         if q.M in EXTREMES:
             rows = _extreme(rows, "learn_spp", q.M)
         elif q.M is not None:
-            rows = [r for r in rows if r["learn_spp"] == q.M]
+            rows = [r for r in rows if r[Row.M] == q.M]
         elif q.best is None:
-            rows = [r for r in rows if r["learn_spp"] == shown_M[r["scene"]]]
+            rows = [r for r in rows if r[Row.M] == shown_M[r[Row.SCENE]]]
     if q.K is not None and rows:
         rows = _nearest_K(rows, q.K)
     return rows
@@ -510,19 +510,19 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
         raise ClaimError(f"a best reads ε_rel (timed, per sample or at the supplemental's N), not {q.key!r}")
     seeds: dict[tuple, dict[int, float]] = {}
     for r in per_seed:
-        seeds.setdefault((r["scene"], r["name"]), {})[int(r["seed"])] = _number(r[base])
-    most = max(len(seeds.get((r["scene"], r["name"]), {})) for r in rows)
-    rows = [r for r in rows if len(seeds.get((r["scene"], r["name"]), {})) == most
-            and (not timed or not math.isnan(_number(r["time_ratio"])))]
+        seeds.setdefault((r[Row.SCENE], r[Row.NAME]), {})[int(r[Row.SEED])] = _number(r[base])
+    most = max(len(seeds.get((r[Row.SCENE], r[Row.NAME]), {})) for r in rows)
+    rows = [r for r in rows if len(seeds.get((r[Row.SCENE], r[Row.NAME]), {})) == most
+            and (not timed or not math.isnan(_number(r[Row.TIME_RATIO])))]
     if not rows:
         return Reading(math.nan, math.nan, {}, q.K)
 
     def ratio(r):
-        return _number(r["time_ratio"]) if timed else 1.0
+        return _number(r[Row.TIME_RATIO]) if timed else 1.0
 
     first = min(seeds[rows[0]["scene"], rows[0]["name"]])
-    row = BEST[q.best](rows, key=lambda r: seeds[r["scene"], r["name"]][first] / ratio(r))
-    rest = [v for s, v in sorted(seeds[row["scene"], row["name"]].items()) if s != first]
+    row = BEST[q.best](rows, key=lambda r: seeds[r[Row.SCENE], r[Row.NAME]][first] / ratio(r))
+    rest = [v for s, v in sorted(seeds[row[Row.SCENE], row[Row.NAME]].items()) if s != first]
     chosen = f"chosen on seed {first}, reported on {len(rest)} other seed{'s' * (len(rest) != 1)}"
     if not rest:
         return Reading(math.nan, math.nan, row, q.K, chosen=chosen + ": none left")
@@ -530,7 +530,7 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
     se = (math.sqrt(sum((v - mean) ** 2 for v in rest) / (len(rest) - 1) / len(rest))
           if len(rest) > 1 else math.nan)
     if timed:
-        t, t_se = ratio(row), _number(row["time_ratio_se"])
+        t, t_se = ratio(row), _number(row[Row.TIME_RATIO + Row.SE])
         mean, se = mean / t, mean / t * math.hypot(se / mean, t_se / t)
     return Reading(mean, se, row, q.K, df=len(rest) - 1, chosen=chosen)
 
@@ -559,33 +559,33 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, cat: Mappi
         return Reading(_number(row[q.key]), None, row, q.K)
     if len(rows) != 1:
         raise ClaimError(f"claim {claim!r}: {len(rows)} rows match {q} "
-                         f"({', '.join(r['name'] for r in rows)}); name one, or take the best")
+                         f"({', '.join(r[Row.NAME] for r in rows)}); name one, or take the best")
     row = rows[0]
-    seeds = row.get("seeds")
+    seeds = row.get(Row.SEEDS)
     df = math.inf if q.table == "quantities" or not seeds else seeds - 1
     return Reading(_number(row[q.key]), _number(row[se_key]) if se_key in row else None, row, q.K, df)
 
 
 # ----------------------------------------------------------------------- the supplemental's values
 
-def _printed_value(key: str, entry: dict, reference: dict) -> float | None:
+def _printed_value(key: str, entry: dict, printed_ref: dict) -> float | None:
     """A printed column's value of a key: ε_rel as printed; per sample ε_rel·T/T_ref (its
     3–4 printed digits, where V_ref/V has 2); V as printed."""
     if key == TIMED_KEY:
-        return entry["epsilon_rel"] / 100.0 if entry is not reference else 1.0
+        return entry["epsilon_rel"] / 100.0 if entry is not printed_ref else 1.0
     if key in (PER_SAMPLE_KEY, AT_STATED_N):
-        return entry["epsilon_rel"] / 100.0 * entry["T"] / reference["T"] if entry is not reference else 1.0
+        return entry["epsilon_rel"] / 100.0 * entry["T"] / printed_ref["T"] if entry is not printed_ref else 1.0
     if key == "V":
         return entry["V"]
     return None
 
 
-def printed_disagreement(entry: dict, reference: dict) -> float | None:
+def printed_disagreement(entry: dict, printed_ref: dict) -> float | None:
     """ε_rel = V_ref·T_ref / (V·T) of a printed column's V and T where it disagrees with
     the printed ε_rel beyond the rounding of the printed digits (V to 0.01, T to 1 s),
     else None."""
-    from_VT = reference["V"] * reference["T"] / (entry["V"] * entry["T"])
-    rounding = 0.005 / entry["V"] + 0.005 / reference["V"] + 0.5 / entry["T"] + 0.5 / reference["T"]
+    from_VT = printed_ref["V"] * printed_ref["T"] / (entry["V"] * entry["T"])
+    rounding = 0.005 / entry["V"] + 0.005 / printed_ref["V"] + 0.5 / entry["T"] + 0.5 / printed_ref["T"]
     return from_VT if abs(from_VT / (entry["epsilon_rel"] / 100.0) - 1.0) > rounding else None
 
 
@@ -688,13 +688,9 @@ def _unit(key: str) -> str:
     return UNITS[key]
 
 
-def _missing(value) -> bool:
-    return value is None or (isinstance(value, float) and math.isnan(value))
-
-
 def _format(value, unit: str, sign: bool = False) -> str:
     """A value in its unit: % and pp (of a fraction), g (3 digits), α (3 decimals)."""
-    if _missing(value):
+    if missing(value):
         return "–"
     plus = "+" if sign else ""
     if unit in ("%", "pp"):
@@ -708,7 +704,7 @@ def _format_se(se, unit: str) -> str:
 
 def _measured(x, se, unit) -> str:
     text = _format(x, unit, sign=unit == "pp")
-    if _missing(se) or text == "–":
+    if missing(se) or text == "–":
         return text
     if unit in ("%", "pp"):
         return f"{text.removesuffix(' ' + unit)} ± {_format_se(se, unit)} {unit}"
@@ -725,18 +721,18 @@ def _budget_note(q: Quantity, reading: Reading, config: dict) -> list[str]:
     """Where the budget renders a quantity's row otherwise than the supplemental states."""
     budget = config["budgets"][config["budget"]]
     row, notes = reading.row, []
-    learned = row.get("learning") in ("direct", "global")
+    learned = row.get(Row.LEARNING) in ("direct", "global")
     on_renders = q.table in FIGURE_TABLES and bool(row)
     pairs = [("N", budget["spp"], supplemental.N)] if on_renders else []
     if on_renders and learned and q.best is None:
-        pairs.append(("M", row["learn_spp"], stated_M(row["scene"])))
-    if reading.K is not None and row.get("iterations") is not None and on_renders:
-        pairs.append(("K", row["iterations"], reading.K))
+        pairs.append(("M", row[Row.M], stated_M(row[Row.SCENE])))
+    if reading.K is not None and row.get(Row.K) is not None and on_renders:
+        pairs.append(("K", row[Row.K], reading.K))
     notes += [f"{name} = {b} (supplemental: {p})" for name, b, p in pairs if b != p]
     if q.table == "learners" and learned:
-        notes.append(f"render {row['name']}")
+        notes.append(f"render {row[Row.NAME]}")
     if q.best is not None and learned:
-        notes.append(f"best: {row['scene']} M = {row['learn_spp']}, K = {row['iterations']}"
+        notes.append(f"best: {row[Row.SCENE]} M = {row[Row.M]}, K = {row[Row.K]}"
                      + (f", {reading.chosen}" if reading.chosen else ""))
     return notes
 
@@ -849,7 +845,7 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: d
         notes.append(f"no pixel of the scene is {mask} (an empty mask)")
     elif math.isnan(d.x):
         notes.append("no value (not measured)")
-    elif result == INCONCLUSIVE and _missing(d.se) and claim.rule != "at_least":
+    elif result == INCONCLUSIVE and missing(d.se) and claim.rule != "at_least":
         notes.append("no standard error (a single seed)")
     if claim.status is not None:
         result = claim.status
@@ -943,7 +939,7 @@ def evaluate(plan: catalogue.Plan, tables: Mapping[str, list[dict]], spec: dict 
 def tally(rows: Sequence[dict]) -> dict[str, int]:
     """The decided verdicts of the distinct claims: rows re-reading another's measurement,
     and those not comparable, not applicable or by construction, are left out."""
-    counted = [r for r in rows if r["verdict"] in DECIDED and _missing(r.get("same_as"))]
+    counted = [r for r in rows if r["verdict"] in DECIDED and missing(r.get("same_as"))]
     return {v: sum(r["verdict"] == v for r in counted) for v in DECIDED}
 
 
@@ -961,10 +957,10 @@ class _Cell(Column):
 
     def cell(self, row: dict) -> str:
         value = row.get(self.key)
-        if _missing(value):
+        if missing(value):
             return "–"
         se = row.get(f"{self.key}_se") if self.se else None
-        return self.fmt(value) if _missing(se) else f"{self.fmt(value)} ± {self.fmt(se)}"
+        return self.fmt(value) if missing(se) else f"{self.fmt(value)} ± {self.fmt(se)}"
 
 
 class _Value(_Cell):
@@ -988,7 +984,7 @@ class _Link(_Cell):
     """The id of the row whose measurement this one re-reads, as "#n"."""
 
     def cell(self, row: dict) -> str:
-        return "–" if _missing(row.get(self.key)) else f"#{int(row[self.key])}"
+        return "–" if missing(row.get(self.key)) else f"#{int(row[self.key])}"
 
 
 CLAIM_COLUMNS = (
@@ -1029,7 +1025,7 @@ QUANTITY_COLUMNS = (
     *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in ("unlit", "indirect", "direct")),
     _Cell("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
     _Cell("alpha0_spread", "spread of α over α₀", _in("α"), se=True),
-    _Cell("weight_min", "smallest weight", lambda v: "–" if _missing(v) else f"{v:.4f}"),
+    _Cell("weight_min", "smallest weight", lambda v: "–" if missing(v) else f"{v:.4f}"),
 )
 
 QUANTITY_CAPTION = (

@@ -17,13 +17,11 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
 
 from ..files.scenes import parse_resolution
 from . import catalogue
 
-ROOT = Path(__file__).resolve().parents[3]
-CONFIG = ROOT / "config/config.yaml"
+ROOT = catalogue.ROOT
 RECORD = ROOT / "docs/results/run.json"        # the run whose throughput sizes the jobs
 SIZES = ROOT / "profiles/slurm/job_sizes.json"  # benchmarks/job_size.py's measurements
 PROFILE = ROOT / "profiles/slurm/config.yaml"
@@ -245,7 +243,7 @@ def main(argv=None) -> int:
                    help=f"write the runtimes and memory into {PROFILE.relative_to(ROOT)} and the table into "
                         f"{DOC.relative_to(ROOT)}")
     args = p.parse_args(argv)
-    config = yaml.safe_load(CONFIG.read_text())
+    config = catalogue.read_config()
     if args.budget not in config["budgets"]:
         print(f"cluster: unknown budget {args.budget!r}; allowed: {', '.join(config['budgets'])}", file=sys.stderr)
         return 2

@@ -26,6 +26,7 @@ from pathlib import Path
 from ..files.atomic import write_text
 from ..host import machine
 from .claims import CLAIM_COLUMNS, CLAIMS_STEM, DECIDED, OWN_GROUP, QUANTITIES_STEM, load, rule_statement, tally
+from ..vocabulary import Row, Stat
 from .tables import SUMMARY_COLUMNS, read_table
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
@@ -112,9 +113,9 @@ def run_record(config: dict, entries: Sequence[dict], software: dict, validation
         "span_s": round(last - first, 1), "busy_s": round(busy_seconds(entries), 1),
         "jobs": len(entries), "by_rule": dict(sorted(by_rule.items(), key=lambda kv: -kv[1]["seconds"])),
         "commit": commit(workdir), "machine": machine(),
-        "software": {k: software[k] for k in ("variant", "mitsuba", "drjit")},
-        "validation": {"renders": len(validation), "agree": sum(bool(r["valid"]) for r in validation),
-                       "largest_abs_z": max(abs(float(r["z"])) for r in validation)},
+        "software": {k: software[k] for k in (Stat.VARIANT, Stat.MITSUBA, Stat.DRJIT)},
+        "validation": {"renders": len(validation), "agree": sum(bool(r[Row.VALID]) for r in validation),
+                       "largest_abs_z": max(abs(float(r[Row.Z])) for r in validation)},
     }
 
 
@@ -229,7 +230,7 @@ def render(folder: str | os.PathLike) -> tuple[str, str]:
     lines += ["## The figures' tables", "",
               "Mean ± standard error over the seeds (ε_rel over the reference of the same seed).", ""]
     for stem, rows in tables.items():
-        keys = SHOWN if len({r["scene"] for r in rows}) == 1 else ("scene", *SHOWN)   # the film study's scenes
+        keys = SHOWN if len({r[Row.SCENE] for r in rows}) == 1 else (Row.SCENE, *SHOWN)   # the film study's scenes
         shown = [c for c in SUMMARY_COLUMNS if c.key in keys and c.key in rows[0]]
         lines += [f"### {stem}", ""] + _md_table(rows, shown) + [""]
     return "\n".join(lines).rstrip() + "\n", brief

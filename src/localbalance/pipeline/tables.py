@@ -56,25 +56,25 @@ class Column:
             return self.absent
         text = self.fmt(value)
         se = row[self.key + Row.SE] if self.se else None
-        return text if _missing(se) else f"{text} ± {self.fmt(se)}"
+        return text if missing(se) else f"{text} ± {self.fmt(se)}"
 
     def without_se(self) -> Column:
         return replace(self, se=False)
 
 
-def _missing(value: object) -> bool:
+def missing(value: object) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
-def _number(spec: str) -> Callable[[object], str]:
+def _formatter(spec: str) -> Callable[[object], str]:
     def fmt(value: object) -> str:
-        return "n/a" if _missing(value) else format(value, spec)
+        return "n/a" if missing(value) else format(value, spec)
 
     return fmt
 
 
 def _percent(value: object) -> str:
-    return "n/a" if _missing(value) else f"{100.0 * float(value):.1f} %"
+    return "n/a" if missing(value) else f"{100.0 * float(value):.1f} %"
 
 
 def _yes(value: object) -> str:
@@ -87,14 +87,14 @@ def _vector(value: object) -> str:
     return str(value)
 
 
-CONFIGURATION = (
+CONFIGURATION_COLUMNS = (
     Column(Row.SCENE, "scene"),
     Column(Row.NAME, "configuration"),
     Column(Row.STRATEGIES, "strategies"),
     Column(Row.LEARNING, "learning"),
     Column(Row.M, "M"),
     Column(Row.K, "K"),
-    Column(Row.ALPHA0, "α₀", _number("g")),
+    Column(Row.ALPHA0, "α₀", _formatter("g")),
     Column(Row.LEARNER, "learner"),
     Column(Row.OBJECTIVE, "objective"),
     Column(Row.N, "N"),
@@ -114,30 +114,30 @@ MEASURED = (
            _percent, se=True),
     Column(Row.EPSILON_REL_RAYS, "ε_rel, rays as the cost", _percent, se=True),
     Column(Row.EPSILON_REL_JOB_CLOCK, "ε_rel (the job's own clock)", _percent, se=True),
-    Column(Row.TIME_RATIO, "T/T_ref (timing stage)", _number(".3f"), se=True, absent=NOT_TIMED),
-    Column(Row.V, "V (eq. 2)", _number(".3g"), se=True),
-    Column(Row.V_IMAGE, "V (image)", _number(".3g"), se=True),
-    Column(Row.RAYS, "rays per sample", _number(".3f"), se=True),
-    Column(Row.T_JOB_CLOCK, "T, the job's own clock (s)", _number(".2f"), se=True),
+    Column(Row.TIME_RATIO, "T/T_ref (timing stage)", _formatter(".3f"), se=True, absent=NOT_TIMED),
+    Column(Row.V, "V (eq. 2)", _formatter(".3g"), se=True),
+    Column(Row.V_IMAGE, "V (image)", _formatter(".3g"), se=True),
+    Column(Row.RAYS, "rays per sample", _formatter(".3f"), se=True),
+    Column(Row.T_JOB_CLOCK, "T, the job's own clock (s)", _formatter(".2f"), se=True),
 )
 
 # One render and seed (the validation table): no timing stage, no standard errors
 VALIDATION_COLUMNS = (
-    *CONFIGURATION,
+    *CONFIGURATION_COLUMNS,
     Column(Row.SEED, "seed"),
     *(c.without_se() for c in MEASURED if c.absent is None),
-    Column(Row.Z, "z vs ground truth", _number("+.2f")),
+    Column(Row.Z, "z vs ground truth", _formatter("+.2f")),
     Column(Row.VALID, "agrees", _yes),
 )
 
 # One render over its seeds (the figures' tables): mean ± standard error
 SUMMARY_COLUMNS = (
-    *CONFIGURATION,
+    *CONFIGURATION_COLUMNS,
     Column(Row.REFERENCE, "reference", lambda v: "yes" if v else ""),
     Column(Row.SEEDS, "seeds"),
     Column(Row.TIMED, "timed", lambda v: "yes" if v else NOT_TIMED),
     *MEASURED,
-    Column(Row.Z_MAX, "largest |z|", _number("+.2f")),
+    Column(Row.Z_MAX, "largest |z|", _formatter("+.2f")),
     Column(Row.VALID, "agrees", _yes),
 )
 
