@@ -12,6 +12,9 @@ from __future__ import annotations
 # direct-lighting integrand (Lu et al. 2013, Sbert et al. 2019) or on the full one (the paper's).
 MODES = ("none", "direct", "global")
 LEARNED_MODES = MODES[1:]
+# a ground truth's illumination: direct lighting (max_depth 2), or every bounce; the
+# learning modes' words for the same two integrands
+ILLUMINATIONS = LEARNED_MODES
 
 # The strategies at the primary hit, by count, in the order of every weight array.
 STRATEGIES = {2: ("light", "brdf"), 3: ("light", "brdf", "uniform")}

@@ -14,7 +14,7 @@ from snakemake_interface_executor_plugins.settings import DeploymentMethod
 from localbalance.pipeline import catalogue
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
-from localbalance.vocabulary import FIGURE_KINDS
+from localbalance.vocabulary import FIGURE_KINDS, ILLUMINATIONS
 
 min_version("9.0")
 

@@ -36,9 +36,9 @@ def plot_inputs(w):
     return inputs
 
 
-GROUNDTRUTHS = {s: {k: groundtruth(s, k) for k in ("direct", "global")} for s in SCENES}
+GROUNDTRUTHS = {s: {k: groundtruth(s, k) for k in ILLUMINATIONS} for s in SCENES}
 PICTURE_GROUNDTRUTHS = {
-    s: {k: groundtruth(s, k, display=True) for k in ("direct", "global")}
+    s: {k: groundtruth(s, k, display=True) for k in ILLUMINATIONS}
     for s in SCENES
 }
 

@@ -13,7 +13,7 @@ wildcard_constraints:
     tree="renders|display",
     series=catalogue.SERIES_NAME,
     group="|".join(catalogue.BATCH_GROUPS),
-    illumination="direct|global",
+    illumination="|".join(ILLUMINATIONS),
     film="[0-9]+",
     seed="[0-9]+",
 

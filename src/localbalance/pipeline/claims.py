@@ -24,7 +24,8 @@ from scipy.stats import t as student_t
 
 from .. import supplemental
 from ..files.atomic import write_text
-from ..vocabulary import Row
+from ..measure.masks import MASKS
+from ..vocabulary import LEARNED_MODES, Row
 from . import catalogue
 from .tables import Column, missing, read_table, write_table
 
@@ -487,7 +488,7 @@ def _select(q: Quantity, rows: list[dict], cat: Mapping, config: dict, shown_M: 
                 and catalogue.parse(r[Row.NAME]).objective == (q.objective or catalogue.VARIANCE)]
     if q.learning is not None:
         rows = [r for r in rows if r[Row.LEARNING] == q.learning]
-    if q.learning in ("direct", "global"):
+    if q.learning in LEARNED_MODES:
         if q.M in EXTREMES:
             rows = _extreme(rows, "learn_spp", q.M)
         elif q.M is not None:
@@ -721,7 +722,7 @@ def _budget_note(q: Quantity, reading: Reading, config: dict) -> list[str]:
     """Where the budget renders a quantity's row otherwise than the supplemental states."""
     budget = config["budgets"][config["budget"]]
     row, notes = reading.row, []
-    learned = row.get(Row.LEARNING) in ("direct", "global")
+    learned = row.get(Row.LEARNING) in LEARNED_MODES
     on_renders = q.table in FIGURE_TABLES and bool(row)
     pairs = [("N", budget["spp"], supplemental.N)] if on_renders else []
     if on_renders and learned and q.best is None:
@@ -1021,8 +1022,8 @@ QUANTITY_COLUMNS = (
     _Cell("seeds", "seeds"),
     _Cell("direct_light_share", "direct share of the light", _in("%"), se=True),
     _Cell("direct_pixel_share", "share of the pixels lit mainly directly", _in("%"), se=True),
-    *(_Cell(f"pixels_{m}", f"pixels {m}") for m in ("lit", "unlit", "indirect", "direct")),
-    *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in ("unlit", "indirect", "direct")),
+    *(_Cell(f"pixels_{m}", f"pixels {m}") for m in ("lit", *MASKS)),
+    *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in MASKS),
     _Cell("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
     _Cell("alpha0_spread", "spread of α over α₀", _in("α"), se=True),
     _Cell("weight_min", "smallest weight", lambda v: "–" if missing(v) else f"{v:.4f}"),

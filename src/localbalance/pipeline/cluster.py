@@ -19,6 +19,7 @@ from pathlib import Path
 
 
 from ..files.scenes import parse_resolution
+from ..vocabulary import ILLUMINATIONS
 from . import catalogue
 
 ROOT = catalogue.ROOT
@@ -77,7 +78,7 @@ def jobs(config: dict, budget: str) -> list[Job]:
         out.append(Job("render_batch", f"render_batch: display {group}", f"{scene}/display/{group}",
                        sum(plan.display_samples(s) for s in series), display_pixels(plan, w, h)))
     for scene in config["scenes"]:
-        for illumination in ("direct", "global"):
+        for illumination in ILLUMINATIONS:
             out.append(Job("groundtruth", "groundtruth (path)", f"{scene}/{illumination}", b["groundtruth_spp"] * pixels, pixels))
             if plan.display is not None:
                 shown = display_pixels(plan, w, h)

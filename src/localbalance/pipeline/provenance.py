@@ -41,7 +41,7 @@ def module_name(path: Path) -> str:
     return ".".join(parts) or INIT
 
 
-def _package_of(path: Path) -> list[str]:
+def _package_of(path: Path) -> list[str] | None:
     """The package (as parts below the top) that relative imports in ``path`` start from;
     None for a file outside the package (a workflow script)."""
     try:

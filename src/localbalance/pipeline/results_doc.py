@@ -27,7 +27,7 @@ from ..files.atomic import write_text
 from ..host import machine
 from .claims import CLAIM_COLUMNS, CLAIMS_STEM, DECIDED, OWN_GROUP, QUANTITIES_STEM, load, rule_statement, tally
 from ..vocabulary import Row, Stat
-from .tables import SUMMARY_COLUMNS, read_table
+from .tables import SUMMARY_COLUMNS, markdown_table, read_table
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
 # the README quotes docs/summary.md between these lines (readme_with_summary)
@@ -142,11 +142,6 @@ def _duration(seconds: float) -> str:
     return (f"{hours} h " if hours else "") + f"{minutes} min {s} s"
 
 
-def _md_table(rows: Sequence[dict], columns) -> list[str]:
-    lines = ["| " + " | ".join(c.title for c in columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
-    return lines + ["| " + " | ".join(c.cell(r).replace("|", "\\|") for c in columns) + " |" for r in rows]
-
-
 def _counted(counts: dict[str, int]) -> str:
     """"a of n reproduced, b not reproduced, c inconclusive" (the verdicts that occur)."""
     n = sum(counts.values())
@@ -226,13 +221,13 @@ def render(folder: str | os.PathLike) -> tuple[str, str]:
     columns = [c for c in CLAIM_COLUMNS if c.key not in ("group", "figure", "kind", "df")]
     for group in dict.fromkeys(r["group"] for r in claims):
         lines += [f"### {group}", ""]
-        lines += _md_table([r for r in claims if r["group"] == group], columns) + [""]
+        lines += markdown_table([r for r in claims if r["group"] == group], columns) + [""]
     lines += ["## The figures' tables", "",
               "Mean ± standard error over the seeds (ε_rel over the reference of the same seed).", ""]
     for stem, rows in tables.items():
         keys = SHOWN if len({r[Row.SCENE] for r in rows}) == 1 else (Row.SCENE, *SHOWN)   # the film study's scenes
         shown = [c for c in SUMMARY_COLUMNS if c.key in keys and c.key in rows[0]]
-        lines += [f"### {stem}", ""] + _md_table(rows, shown) + [""]
+        lines += [f"### {stem}", ""] + markdown_table(rows, shown) + [""]
     return "\n".join(lines).rstrip() + "\n", brief
 
 

@@ -142,6 +142,13 @@ SUMMARY_COLUMNS = (
 )
 
 
+def markdown_table(rows: Sequence[dict], columns: Sequence) -> list[str]:
+    """The lines of a Markdown table of ``rows``: a header of the columns' titles, then a
+    line a row of their cells (``column.cell(row)``), a cell's "|" escaped."""
+    lines = ["| " + " | ".join(c.title for c in columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
+    return lines + ["| " + " | ".join(c.cell(r).replace("|", "\\|") for c in columns) + " |" for r in rows]
+
+
 def write_table(rows: Sequence[dict], columns: Sequence[Column], stem: str | os.PathLike,
                 caption: str = "") -> None:
     """Write ``stem``.csv, .md and .tex, each atomically, once all three are made."""
@@ -152,9 +159,7 @@ def write_table(rows: Sequence[dict], columns: Sequence[Column], stem: str | os.
     writer.writerows([[_csv_value(v) for c in columns for v in c.values(row)] for row in rows])
 
     cells = [[c.cell(row) for c in columns] for row in rows]
-    md = ["| " + " | ".join(c.title for c in columns) + " |",
-          "|" + "|".join("---" for _ in columns) + "|"]
-    md += ["| " + " | ".join(r) + " |" for r in cells]
+    md = markdown_table(rows, columns)
 
     tex = [r"\begin{tabular}{" + "l" * len(columns) + "}", r"\hline",
            " & ".join(_latex(c.title) for c in columns) + r" \\", r"\hline"]
