@@ -1,19 +1,30 @@
-"""docs/extending.md's checklist for a scene, followed for a scene made up here: a folder
-scenes/<name>/ and an entry in config/config.yaml, in a copy of the workflow, and no other
-edit. The smoke DAG plans its jobs and figures, and the smoke pipeline of that scene alone
-runs to its own figures, its renders agreeing with their ground truth."""
+"""docs/extending.md's checklists, each followed in a copy of the workflow and no other edit:
+
+- a scene made up here (a folder scenes/<name>/ and an entry in config/config.yaml): the
+  smoke DAG plans its jobs and figures, and the smoke pipeline of that scene alone runs to
+  its own figures, its renders agreeing with their ground truth;
+- a learner made up here (an entry of LEARNERS, its name in the schema's enum, and in
+  learner_comparison.learners to draw it): `localbalance render --learner` runs it, and
+  the smoke DAG renders it for the learners' figure;
+- a stat made up here (a name in Stat, written by method/run.py): a render's stats.json
+  holds it under that name.
+"""
 
 from __future__ import annotations
 
 import csv
+import json
+import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
 from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
-from snakemake_run import snakemake
+from snakemake_run import copy_workflow, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
@@ -128,3 +139,85 @@ def test_the_smoke_pipeline_of_a_made_up_scene_runs_to_its_figures(workflow, tmp
     assert claims and not any(s in r["claim"] for r in claims for s in ("cornell", "statue", "bathroom"))
     assert any("above the reference" in r["claim"] for r in claims)
     assert not any(r["kind"].startswith("size") for r in claims)
+
+
+# --- a learner -----------------------------------------------------------------------------
+
+LEARNER = "grid-made-up"   # a learner made up here: the grid's estimate, pooled
+LEARNER_SPEC = f'    "{LEARNER}": Spec("grid", pooled=True, summary="made up by tests/workflow/test_extending.py"),\n'
+SCHEMA_ENUM = "enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam]"
+# a stat made up here, and where method/run.py's measure writes it
+STAT_NAME, STAT_KEY = "MADE_UP", "made_up_stat"
+STAT_WRITTEN = "        Stat.V: V, Stat.V_IMAGE: V_img, Stat.V_RENDER: V_render,\n"
+
+
+def edit(path: Path, old: str, new: str) -> None:
+    """Replace the one ``old`` of ``path`` (a checklist's step), failing where the file no
+    longer has it: the checklist then names a place that moved."""
+    text = path.read_text(encoding="utf-8")
+    assert text.count(old) == 1, f"{path}: the checklist's place {old!r} is not there once"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def extended(tmp_path_factory) -> Path:
+    """A copy of the workflow and the package with the learner's and the stat's checklists
+    followed."""
+    wd = copy_workflow(tmp_path_factory.mktemp("extended") / "wf", copy_src=True)
+    src = wd / "src" / "localbalance"
+    # the learner: 1. an entry of LEARNERS; 2. its name in the schema's enum; to draw it,
+    # learner_comparison.learners
+    edit(src / "learning/learners.py", '    "adam": Spec(', LEARNER_SPEC + '    "adam": Spec(')
+    edit(wd / "workflow/schemas/config.schema.yaml", SCHEMA_ENUM, SCHEMA_ENUM[:-1] + f", {LEARNER}]")
+    config_path = wd / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    config["learner_comparison"]["learners"].append(LEARNER)
+    config_path.write_text(yaml.safe_dump(config, sort_keys=False))
+    # the stat: 1. a name in Stat; 2. method/run.py's measure writes it
+    edit(src / "vocabulary.py", '    V = "variance"  ', f'    {STAT_NAME} = "{STAT_KEY}"   # made up by the tests\n    V = "variance"  ')
+    edit(src / "method/run.py", STAT_WRITTEN, STAT_WRITTEN.rstrip("\n") + f" Stat.{STAT_NAME}: float(N),\n")
+    return wd
+
+
+def localbalance(wd: Path, *args: str) -> subprocess.CompletedProcess:
+    """`python -m localbalance ARGS` with the copy's package."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(wd / "src"), os.environ.get("PYTHONPATH", "")])}
+    return subprocess.run([sys.executable, "-m", "localbalance", *args], cwd=wd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_a_made_up_learner_renders_and_the_learners_figure_plans_it(extended, tmp_path):
+    """`localbalance render --learner` lists and runs the learner (its weights learned, in
+    the region), and a dry run of the learners' figure renders it at every M and K.
+    Caught: the enum step left out of the checklist (the configuration that draws it is
+    refused by the schema)."""
+    help_text = localbalance(extended, "render", "--help").stdout
+    assert LEARNER in help_text
+    out = tmp_path / "out"
+    proc = localbalance(extended, "render", str(ROOT / "tests/data/cornell.xml"), "--out", str(out),
+                        "--resolution", "8", "--spp", "16", "--learning", "global", "--iterations", "2",
+                        "--learn-spp", "4", "--learner", LEARNER)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    stats = json.loads((out / "stats.json").read_text())
+    assert stats["learner"] == LEARNER
+    proc = snakemake(extended, "-n", "-p", "fig15", "--config", "budget=smoke")   # -p: the batches' series
+    text = proc.stdout + proc.stderr
+    comparison = yaml.safe_load((extended / "config/config.yaml").read_text())["budgets"]["smoke"]["learner_comparison"]
+    for M in comparison["learn_spp"]:
+        assert f"s2-global-M{M}-{LEARNER}" in text and f"--learner {LEARNER} " in text, \
+            f"M = {M}: the learner's series is not planned"
+
+
+def test_a_made_up_stat_is_written_under_its_name(extended, tmp_path):
+    """A render's stats.json holds the stat under its name, and the copy's Stat names it.
+    Caught: the checklist without its first step (no name in Stat: the render stops at
+    Stat.MADE_UP)."""
+    out = tmp_path / "out"
+    proc = localbalance(extended, "render", str(ROOT / "tests/data/cornell.xml"), "--out", str(out),
+                        "--resolution", "4", "--spp", "8")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert json.loads((out / "stats.json").read_text())[STAT_KEY] == 8.0
+    env = {**os.environ, "PYTHONPATH": str(extended / "src")}
+    names = subprocess.run([sys.executable, "-c", "from localbalance.vocabulary import STAT_KEYS; print(sorted(STAT_KEYS))"],
+                           env=env, capture_output=True, text=True, timeout=120).stdout
+    assert STAT_KEY in names
