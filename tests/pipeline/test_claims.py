@@ -474,7 +474,8 @@ def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
     jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
     assert {"claim_quantities", "claim_table", "figure_table", "groundtruth", "material_ids"} <= set(jobs)
     assert jobs["claim_table"] == jobs["claim_quantities"] == 1
-    assert jobs["figure_table"] == len(claims.figure_tables(smoke_plan := catalogue.plan(config_for("smoke")), claims.resolve(smoke_plan)))
+    smoke_plan = catalogue.plan(config_for("smoke"))
+    assert jobs["figure_table"] == len(claims.figure_tables(smoke_plan, claims.resolve(smoke_plan)))
     assert not any(rule.startswith("plot_") for rule in jobs)
 
 

@@ -38,8 +38,7 @@ def plot_inputs(w):
 
 GROUNDTRUTHS = {s: {k: groundtruth(s, k) for k in ILLUMINATIONS} for s in SCENES}
 PICTURE_GROUNDTRUTHS = {
-    s: {k: groundtruth(s, k, display=True) for k in ILLUMINATIONS}
-    for s in SCENES
+    s: {k: groundtruth(s, k, display=True) for k in ILLUMINATIONS} for s in SCENES
 }
 
 
@@ -79,7 +78,7 @@ PLOT_PARAMETERS = {
 
 
 def plot_parameters(kind):
-    """The params of the plotting rule of ``kind``: the parameters its plot takes."""
+    """The params of the plotting rule of ``kind``, the parameters its plot takes."""
     names = plots.parameters(kind)
     unknown = [n for n in names if n not in PLOT_PARAMETERS]
     if unknown:
