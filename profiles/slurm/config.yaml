@@ -50,6 +50,6 @@ set-resources:
   timing:
     slurm_partition: gpu
     gpu: 1
-    runtime: 112685
+    runtime: 158725
     mem_mb: 1000
     slurm_extra: "'--exclusive'"
