@@ -245,8 +245,9 @@ def test_the_script_refuses_a_second_slurm_while_one_runs():
     how to stop it, with exit status 2; it writes nothing and leaves the running one's
     /etc/slurm/slurm.conf as it was. (A link to a SLURM that no longer runs, left by a killed
     run, is replaced instead: the script's `stale_link`.)
-    Caught: `stale_link` taking every link of the script's as stale (the second start went on,
-    relinked /etc/slurm/slurm.conf and refused only at munged's socket)."""
+    Meant to catch `stale_link` taking every link of the script's as stale (a second start
+    would relink /etc/slurm/slurm.conf under the running SLURM); that bug was not tried, as
+    it needs a second SLURM started beside the one the test runs in."""
     system_conf = Path("/etc/slurm/slurm.conf")
     link = os.readlink(system_conf)
     top = Path(tempfile.mkdtemp())
