@@ -102,6 +102,25 @@ def sky_scene(size=16):
 
 
 
+def thin_lens_scene(size=16, rfilter="box"):
+    """Two spheres under an area light through a wide-aperture thin lens focused on the near
+    one (the far one is blurred), on a film of ``size``² with reconstruction filter ``rfilter``."""
+    return mi.load_dict({
+        "type": "scene",
+        "sensor": {"type": "thinlens", "fov": 40, "aperture_radius": 0.25, "focus_distance": 3.0,
+                   "to_world": mi.ScalarTransform4f().look_at([0, 0.5, 4], [0, 0.3, 0], [0, 1, 0]),
+                   "film": {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": rfilter}}},
+        "light": {"type": "rectangle",
+                  "to_world": mi.ScalarTransform4f().translate([0, 3, 1]).rotate([1, 0, 0], 90).scale(0.8),
+                  "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [8.0, 8.0, 8.0]}}},
+        "floor": {"type": "rectangle", "to_world": mi.ScalarTransform4f().rotate([1, 0, 0], -90).scale(4),
+                  "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.6, 0.6]}}},
+        "near": {"type": "sphere", "center": [-0.5, 0.4, 1.0], "radius": 0.4,
+                 "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.2, 0.2]}}},
+        "far": {"type": "sphere", "center": [0.8, 0.6, -2.0], "radius": 0.6,
+                "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "Au"}},
+    })
+
 @pytest.fixture(scope="session")
 def envmap_path(tmp_path_factory):
     path = str(tmp_path_factory.mktemp("env") / "sky.exr")

@@ -13,7 +13,7 @@ import mitsuba as mi
 import numpy as np
 import pytest
 
-from conftest import load_cornell, sky_scene
+from conftest import load_cornell, sky_scene, thin_lens_scene
 from localbalance.method import run as render
 from reference import assert_agrees, compare, of_render, path_replicates, run_replicates
 
@@ -122,28 +122,7 @@ def test_failed_light_samples_and_uniform_density_pixel_by_pixel(cornell, cornel
         f"resolves {np.median(c.resolvable()):.3f} at the median pixel, {c.resolvable().max():.3f} in the worst"
 
 
-
 # ------------------------------------------------ 4. cameras: rays from the sensor itself
-
-def thin_lens_scene():
-    """Two spheres under an area light, seen through a wide-aperture thin lens focused on the
-    near one: the far one is blurred, so a render that ignores the aperture sample differs."""
-    return mi.load_dict({
-        "type": "scene",
-        "sensor": {"type": "thinlens", "fov": 40, "aperture_radius": 0.25, "focus_distance": 3.0,
-                   "to_world": mi.ScalarTransform4f().look_at([0, 0.5, 4], [0, 0.3, 0], [0, 1, 0]),
-                   "film": {"type": "hdrfilm", "width": SIZE, "height": SIZE, "rfilter": {"type": "box"}}},
-        "light": {"type": "rectangle",
-                  "to_world": mi.ScalarTransform4f().translate([0, 3, 1]).rotate([1, 0, 0], 90).scale(0.8),
-                  "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [8.0, 8.0, 8.0]}}},
-        "floor": {"type": "rectangle", "to_world": mi.ScalarTransform4f().rotate([1, 0, 0], -90).scale(4),
-                  "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.6, 0.6]}}},
-        "near": {"type": "sphere", "center": [-0.5, 0.4, 1.0], "radius": 0.4,
-                 "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.2, 0.2]}}},
-        "far": {"type": "sphere", "center": [0.8, 0.6, -2.0], "radius": 0.6,
-                "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "Au"}},
-    })
-
 
 @pytest.mark.slow
 def test_thin_lens_matches_mitsuba_path_pixel_by_pixel():
@@ -152,7 +131,7 @@ def test_thin_lens_matches_mitsuba_path_pixel_by_pixel():
     Caught: the aperture sample fixed at the lens centre (sample3 = 0.5, the pinhole of the
     old sample_pixels), which moves the defocused pixels far beyond their standard errors.
     Power: a bias of 35 % of the value at the median pixel, 4 % of the image mean (asserted)."""
-    scene = thin_lens_scene()
+    scene = thin_lens_scene(SIZE)
     assert scene.sensors()[0].needs_aperture_sample()
     ref = path_replicates(scene, DEPTH, R_PATH, SPP_PATH, seed=5000)
     ours = run_replicates(scene, R_OURS, 6000, spp=SPP_OURS, max_depth=DEPTH)

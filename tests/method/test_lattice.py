@@ -14,7 +14,7 @@ import mitsuba as mi
 import numpy as np
 import pytest
 
-from conftest import CORNELL, load_cornell, sky_scene
+from conftest import CORNELL, load_cornell, sky_scene, thin_lens_scene
 from localbalance import cli
 from localbalance.method import run as render
 from reference import Z, compare, from_replicates
@@ -24,26 +24,6 @@ LATTICE = FILM // STRIDE
 DEPTH = 6
 R, SPP = 32, 128                     # replicates of the lattice renders: 4096 samples per pixel
 R_PATH, SPP_PATH = 16, 2048          # mi.render(path) of the whole film: 32768 samples per pixel
-
-
-def thin_lens_scene(size=FILM, rfilter="box"):
-    """Two spheres under an area light through a wide-aperture thin lens focused on the near
-    one (the far one is blurred), on a film of ``size``² with reconstruction filter ``rfilter``."""
-    return mi.load_dict({
-        "type": "scene",
-        "sensor": {"type": "thinlens", "fov": 40, "aperture_radius": 0.25, "focus_distance": 3.0,
-                   "to_world": mi.ScalarTransform4f().look_at([0, 0.5, 4], [0, 0.3, 0], [0, 1, 0]),
-                   "film": {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": rfilter}}},
-        "light": {"type": "rectangle",
-                  "to_world": mi.ScalarTransform4f().translate([0, 3, 1]).rotate([1, 0, 0], 90).scale(0.8),
-                  "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [8.0, 8.0, 8.0]}}},
-        "floor": {"type": "rectangle", "to_world": mi.ScalarTransform4f().rotate([1, 0, 0], -90).scale(4),
-                  "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.6, 0.6]}}},
-        "near": {"type": "sphere", "center": [-0.5, 0.4, 1.0], "radius": 0.4,
-                 "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.2, 0.2]}}},
-        "far": {"type": "sphere", "center": [0.8, 0.6, -2.0], "radius": 0.6,
-                "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "Au"}},
-    })
 
 
 def at_lattice(image, stride=STRIDE):
@@ -63,7 +43,7 @@ def test_lattice_renders_match_mitsuba_path_at_the_lattice_pixels():
     Caught, by our side's worst pixel: the lattice offset 0 instead of ⌊S/2⌋ (|t| 35 times its
     bound); the camera sample jittered over the S×S block instead of its film pixel (5.5
     times); the aperture sample at the lens centre (5.5 times)."""
-    scene = thin_lens_scene()
+    scene = thin_lens_scene(FILM)
     assert scene.sensors()[0].needs_aperture_sample()
     path = mi.load_dict({"type": "path", "max_depth": DEPTH})
     reference = from_replicates([at_lattice(mi.render(scene, integrator=path, spp=SPP_PATH, seed=7000 + r).numpy())
