@@ -12,15 +12,12 @@ import argparse
 import statistics
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 
 from localbalance import backend, defaults
-from localbalance.pipeline import catalogue
+from localbalance.pipeline.plan import CONFIG, ROOT, read_config  # noqa: F401 (the benchmarks' ROOT and CONFIG)
 
-ROOT = catalogue.ROOT
-CONFIG = catalogue.CONFIG
 CORNELL = "cornell-box"   # the default scene of the benchmarks that time one scene
 
 
@@ -32,7 +29,7 @@ def scene_path(name: str) -> str:
 def configured_scenes() -> dict[str, int]:
     """{scene: strategy count of its renders in the learners' figure} of config/config.yaml,
     in its order: the scenes of the pipeline, so that a scene added there is benchmarked too."""
-    config = catalogue.read_config(CONFIG)
+    config = read_config(CONFIG)
     settings = config["scene_settings"]
     return {name: settings[name]["learner_strategies"] for name in config["scenes"]}
 

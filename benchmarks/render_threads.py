@@ -34,10 +34,10 @@ import common
 def commands(budget: str, scene: str, seed: int, count: int) -> list[tuple[str, list[str]]]:
     """(series, `localbalance render` arguments without --out and --threads) of at most
     ``count`` render jobs of (scene, seed) that render alone, spread over the plan's order."""
-    from localbalance.pipeline import catalogue
+    from localbalance.pipeline.plan import build_plan
 
     config = yaml.safe_load(common.CONFIG.read_text(encoding="utf-8"))
-    plan = catalogue.plan({**config, "budget": budget})
+    plan = build_plan({**config, "budget": budget})
     series = [s for sc, sd, s in plan.jobs if sc == scene and sd == seed]
     if not series:
         raise SystemExit(f"render_threads.py: --scene {scene} --seed {seed} has no render job in budget {budget}")
@@ -49,14 +49,14 @@ def commands(budget: str, scene: str, seed: int, count: int) -> list[tuple[str, 
 def run(jobs: list[tuple[str, list[str]]], threads: int, at_once: int, folder: str) -> tuple[float, float]:
     """(wall seconds, CPU seconds of the children) of every job, ``at_once`` at a time, each
     with ``--threads threads``, into a fresh ``folder``."""
-    from localbalance.pipeline import catalogue
+    from localbalance.pipeline import names
 
     shutil.rmtree(folder, ignore_errors=True)
     before, t0 = os.times(), time.perf_counter()
 
     def one(job):
         series, cmd = job
-        out = catalogue.series_out(os.path.join(folder, series), series)
+        out = names.series_out(os.path.join(folder, series), series)
         subprocess.run(cmd + ["--out", out, "--threads", str(threads)], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 

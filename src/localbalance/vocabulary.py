@@ -108,12 +108,12 @@ FIGURE_KINDS = {
 
 class Row:
     """The keys of a row of the figures' tables and of the validation table
-    (measure.analysis computes them, pipeline.tables formats them, the plots and the
+    (measure.analysis computes them, measure.columns formats them, the plots and the
     claims read them); a summarised value ``k`` has its standard error in ``k + SE``."""
 
     SE = "_se"                                  # suffix: standard error over the seeds
     SCENE = "scene"
-    NAME = "name"                               # the render's name (pipeline.catalogue)
+    NAME = "name"                               # the render's name (pipeline.names)
     STRATEGIES = "strategies"                   # their count
     LEARNING = "learning"
     M = "learn_spp"

@@ -11,8 +11,9 @@ from localbalance.files.outputs import RenderFolder, Result, write
 from localbalance.measure.analysis import (efficiency_map, mean_weights, pooled_variance, summarise, table_row,
                                            table_rows, time_ratio, with_time_ratio, z_score, z_threshold)
 from localbalance.measure.metrics import luminance_weights
-from localbalance.pipeline.tables import (NOT_TIMED, SUMMARY_COLUMNS, VALIDATION_COLUMNS, Column, material_rows,
-                                          read_table, write_table)
+from localbalance.files.materials import material_rows
+from localbalance.files.tables import Column, read_table, write_table
+from localbalance.measure.columns import NOT_TIMED, SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.vocabulary import Row, Stat
 
 

@@ -24,12 +24,15 @@ from localbalance.files import outputs
 from localbalance.files.scenes import parse_resolution
 from localbalance.measure import masks
 from localbalance import supplemental
-from localbalance.pipeline import catalogue, claims, results_doc
-from localbalance.pipeline.tables import SUMMARY_COLUMNS, VALIDATION_COLUMNS, read_table, write_table
+from localbalance.pipeline import claims, results_doc
+from localbalance.pipeline import names
+from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.files.tables import read_table, write_table
+from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.vocabulary import Row
 
 ROOT = Path(__file__).resolve().parents[2]
-CONFIG = catalogue.read_config()
+CONFIG = read_config()
 SPEC = claims.load()
 
 
@@ -67,7 +70,7 @@ def test_the_claims_file_covers_the_supplemental():
     """Every claim the issue lists is in the file, once per configured scene where it says
     so; ε_rel claims come as a timed and a per-sample row. Caught: only the timed row of each
     ε_rel claim kept."""
-    rows = claims.resolve(catalogue.plan(config_for("default")), SPEC)
+    rows = claims.resolve(build_plan(config_for("default")), SPEC)
     text = [c.claim for c in rows]
     assert len(text) == len(set(text))
     groups = {c.group for c in rows}
@@ -98,7 +101,7 @@ def test_the_supplementals_own_numbers_reproduce_its_claims():
     Caught: `below` for "global learning above direct learning" (16 rows), and the
     per-sample value taken as V / V_ref instead of V_ref / V."""
     decided = 0
-    for claim in claims.resolve(catalogue.plan(config_for("default")), SPEC):
+    for claim in claims.resolve(build_plan(config_for("default")), SPEC):
         value = claims.supplemental_value(claim, SPEC["printed"])
         if value is None:
             continue
@@ -113,7 +116,7 @@ def test_a_rule_with_a_wrong_direction_fails_its_test():
     spec = copy.deepcopy(SPEC)
     entry = next(e for e in spec["claims"] if e["claim"].startswith("{scene}: global learning above direct"))
     entry["rule"] = "below"
-    wrong = [c for c in claims.resolve(catalogue.plan(config_for("default")), spec) if "above direct" in c.claim]
+    wrong = [c for c in claims.resolve(build_plan(config_for("default")), spec) if "above direct" in c.claim]
     for claim in wrong:
         value = claims.supplemental_value(claim, spec["printed"])
         kind, low, high, _ = claims.bounds(claim, value, spec["decision"])
@@ -146,7 +149,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
     """Every table the claims read, with made-up numbers (ε_rel 1 ± 0.01, α 0.5 ± 0.01 ...),
     written by the pipeline's own write_table, and the validation table's per-seed rows
     (ε_rel per sample 1 on every seed); {stem: CSV path}."""
-    plan = catalogue.plan(config)
+    plan = build_plan(config)
     cat = plan.figures
     paths, per_seed = {}, {}
     ratios = ("epsilon_rel", "epsilon_rel_per_sample", claims.AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays")
@@ -154,7 +157,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
         fig = next(f for f in cat.values() if f.stem == stem)
         rows = []
         for scene, name in fig.rows():
-            r = catalogue.parse(name)
+            r = names.parse(name)
             seeds = plan.seeds(scene, name)
             rows.append({"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
                          "learn_spp": r.M or 0, "iterations": r.K or 0, "reference": r.learning == "none",
@@ -170,7 +173,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
                                           ("scene", "name", "seed", "epsilon_rel_per_sample", claims.AT_STATED_N)],
                 folder / claims.VALIDATION_STEM)
     paths[claims.VALIDATION_STEM] = folder / f"{claims.VALIDATION_STEM}.csv"
-    plan = claims.quantity_plan(catalogue.plan(config), "R")
+    plan = claims.quantity_plan(build_plan(config), "R")
     rows = [{"scene": s, "name": "groundtruth", "direct_light_share": 0.5, "direct_light_share_se": 0.01,
              "direct_pixel_share": 0.5, "direct_pixel_share_se": 0.01, **{f"pixels_{m}": 10 for m in masks.MASKS}}
             for s in config["scenes"]]
@@ -277,7 +280,7 @@ def test_a_best_is_chosen_on_the_first_seed_and_reported_on_the_others(tmp_path)
         _set(v, None, {"scene": "cornell-box", "name": "s2-global-M128-K8", "seed": seed},
              epsilon_rel_per_sample=value)
     _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M128-K8"}, time_ratio=1.0, time_ratio_se=0.0)
-    grid = next(n for s_, n in catalogue.plan(config).figures["fig15"].rows()
+    grid = next(n for s_, n in build_plan(config).figures["fig15"].rows()
                 if s_ == "cornell-box" and "-grid-" in n)
     _set(v, None, {"scene": "cornell-box", "name": grid}, epsilon_rel_per_sample=9.0)
     rows = _verdicts(config, paths, tmp_path)
@@ -399,7 +402,7 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
     config = config_for("smoke")
     folder = smoke / "figures/smoke"
     rows = read_table(folder / "claims.csv")
-    plan = catalogue.plan(config)
+    plan = build_plan(config)
     resolved = claims.resolve(plan, SPEC)
     assert [r["claim"] for r in rows] == [c.claim for c in resolved]
     assert {r["verdict"] for r in rows} <= set(claims.VERDICTS)
@@ -447,7 +450,7 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     assert (wd / results_doc.DOC).read_text() == doc and (wd / results_doc.SUMMARY).read_text() == summary
     record = yaml.safe_load((folder / results_doc.RUN).read_text())
     config = config_for("smoke")
-    plan = catalogue.plan(config)
+    plan = build_plan(config)
     assert record["by_rule"]["render"]["jobs"] == len(plan.jobs) + len(plan.display_jobs)
     assert record["by_rule"]["render_batch"]["jobs"] == len(plan.batches) + len(plan.display_batches)
     assert record["by_rule"]["groundtruth"]["jobs"] == 2 * len(CONFIG["scenes"]) * (1 + (plan.display is not None))
@@ -474,7 +477,7 @@ def test_the_claims_target_builds_the_claims_and_what_they_need(tmp_path):
     jobs = planned(snakemake(wd, "-n", "claims", "--config", "budget=smoke"))
     assert {"claim_quantities", "claim_table", "figure_table", "groundtruth", "material_ids"} <= set(jobs)
     assert jobs["claim_table"] == jobs["claim_quantities"] == 1
-    smoke_plan = catalogue.plan(config_for("smoke"))
+    smoke_plan = build_plan(config_for("smoke"))
     assert jobs["figure_table"] == len(claims.figure_tables(smoke_plan, claims.resolve(smoke_plan)))
     assert not any(rule.startswith("plot_") for rule in jobs)
 

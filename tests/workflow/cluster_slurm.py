@@ -273,7 +273,7 @@ def test_the_site_profile_and_the_doc_are_the_scripts():
 
     from localbalance.pipeline import cluster
 
-    config = cluster.catalogue.read_config()
+    config = cluster.read_config()
     record = json.loads(cluster.RECORD.read_text())
     sizes = json.loads(cluster.SIZES.read_text()) if cluster.SIZES.exists() else None
     est = cluster.estimate(config, "paper", record, sizes)

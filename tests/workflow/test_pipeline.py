@@ -25,14 +25,16 @@ import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config, validate
 
-from localbalance.pipeline import catalogue
+from localbalance.pipeline.names import parse
+
+from localbalance.pipeline.plan import BATCH_GROUPS, Plan, build_plan, read_config
 from localbalance.vocabulary import FIGURE_KINDS
 from snakemake_run import copy_workflow, planned, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 BUDGETS = ("smoke", "default", "paper")
-CONFIG = catalogue.read_config()
-PLANS = {budget: catalogue.plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
+CONFIG = read_config()
+PLANS = {budget: build_plan({**CONFIG, "budget": budget}) for budget in BUDGETS}
 SMOKE = PLANS["smoke"]
 TIMING_SEED = CONFIG["budgets"]["smoke"]["seeds"]["render"][0]
 RENDERS = {"render", "render_batch", "groundtruth", "groundtruth_film", "timing"}  # the jobs of the CLI
@@ -51,7 +53,7 @@ def planned_outputs(workdir: Path, *args: str) -> dict[str, list[str]]:
     return out
 
 
-def expected_jobs(plan: catalogue.Plan) -> dict[str, int]:
+def expected_jobs(plan: Plan) -> dict[str, int]:
     """The job count of every rule of `figures`, from the catalogue's plan (the claims: one
     job for their quantities, one for their table)."""
     figs = plan.figures.values()
@@ -102,16 +104,16 @@ def test_dry_run_resolves_the_whole_dag(workdir, budget):
 # constructions counted: what one DAG build makes of them
 COUNT_PLANS = """
 import json, sys
-from localbalance.pipeline import catalogue
+from localbalance.pipeline import plan
 counts = {"Plan": 0, "figures": 0}
-init, figures = catalogue.Plan.__init__, catalogue.figures
+init, figures = plan.Plan.__init__, plan.figures
 def counted_init(self, *args):
     counts["Plan"] += 1
     init(self, *args)
 def counted_figures(*args):
     counts["figures"] += 1
     return figures(*args)
-catalogue.Plan.__init__, catalogue.figures = counted_init, counted_figures
+plan.Plan.__init__, plan.figures = counted_init, counted_figures
 from snakemake.cli import main
 sys.argv = ["snakemake", "-n", "-q", "--config", "budget=smoke"]
 try:
@@ -133,21 +135,21 @@ def test_one_dag_build_builds_the_plan_once(workdir):
     assert counts == {"Plan": 1, "figures": 1, "status": 0}, (counts, proc.stderr[-2000:])
 
 
-def figure_needs(plan: catalogue.Plan, fig: str, results: str) -> dict[str, set[str]]:
+def figure_needs(plan: Plan, fig: str, results: str) -> dict[str, set[str]]:
     """rule -> the outputs of the render, ground-truth and timing jobs that one figure needs,
     from what it shows: every seed of each render it measures and of its reference, the
     display renders it draws, its scenes' ground truths (Fig. 1: the display's), and timing
     jobs whose renders it all shows timed."""
     f = plan.figures[fig]
     folders = {plan.job_folder(results, scene, seed, n) for scene, name in f.rows()
-               for n in (name, catalogue.parse(name).reference) for seed in plan.seeds(scene, n)}
+               for n in (name, parse(name).reference) for seed in plan.seeds(scene, n)}
     folders |= {plan.display_job_folder(results, scene, name) for scene, names in f.display.items()
                 for name in names}
-    needs = {"render": {p for p in folders if not p.endswith(catalogue.BATCH_GROUPS)},
-             "render_batch": {p for p in folders if p.endswith(catalogue.BATCH_GROUPS)},
+    needs = {"render": {p for p in folders if not p.endswith(BATCH_GROUPS)},
+             "render_batch": {p for p in folders if p.endswith(BATCH_GROUPS)},
              "groundtruth": {f"{results}/groundtruth/{s}/global" for s in f.renders},
-             "groundtruth_film": {f"{results}/groundtruth/{s}/f{catalogue.parse(n).film}/global"
-                                  for s, names in f.films.items() for n in names if catalogue.parse(n).film}}
+             "groundtruth_film": {f"{results}/groundtruth/{s}/f{parse(n).film}/global"
+                                  for s, names in f.films.items() for n in names if parse(n).film}}
     if f.kind == "scenes":
         lattice = "display/" if plan.display else ""
         needs["groundtruth"] = {f"{results}/groundtruth/{s}/{lattice}{i}" for s in f.scenes
@@ -190,7 +192,7 @@ def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
                                     "convergence_scene": "statue"}))
     proc = snakemake(workdir, "-n", "figures", "--configfile", str(path))
     jobs = planned(proc)
-    plan = catalogue.plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "convergence_scene": "statue"})
+    plan = build_plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "convergence_scene": "statue"})
     assert jobs == expected_jobs(plan) and jobs["groundtruth"] == 2 * 2   # and the display's
     assert jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
     assert "fig07_renders_statue" in proc.stdout and "cornell" not in proc.stdout
@@ -275,14 +277,14 @@ def _checked(override: dict) -> None:
     config = copy.deepcopy(CONFIG)
     update_config(config, {"budget": "smoke", **override})
     validate(config, str(ROOT / "workflow/schemas/config.schema.yaml"))
-    catalogue.plan(config)
+    build_plan(config)
 
 
 @pytest.mark.parametrize("case", BAD)
 def test_bad_config_is_refused_naming_the_key(case):
     """Each bad configuration is refused by the checks the workflow runs before any job, in
     one line naming the key and what it allows. Caught: the stride's check left out of
-    catalogue.check_budget (a stride of 3 on a 64² film then passed)."""
+    check_budget (a stride of 3 on a 64² film then passed)."""
     override, expected = BAD[case]
     with pytest.raises((WorkflowError, ValueError)) as error:
         _checked(override)
@@ -491,7 +493,8 @@ RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `f
     "figures/draw": PLOTS,
     "figures/colormap": PLOTS,
     "measure/analysis": PLOTS | {"figure_table", "validate", "validate_display", "claim_table"},
-    "pipeline/tables": PLOTS | {"figure_table", "validate", "validate_display", "table01"} | CLAIMS,
+    # Table 1 (files/materials) is written by it, and the id maps import Table 1
+    "files/tables": PLOTS | {"figure_table", "validate", "validate_display", "table01", "material_ids"} | CLAIMS,
     "files/matid": PLOTS | {"material_ids"} | CLAIMS,   # figures/draw.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
     "method/integrator": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate", "validate_display"}

@@ -1,6 +1,6 @@
 # Configuration checks, paths and input functions shared by every rule file. What is
 # rendered, timed and drawn (render names, seeds, the figure catalogue, which series
-# render together) is localbalance.pipeline.catalogue's plan.
+# render together) is localbalance.pipeline.plan's (render names: pipeline.names).
 
 import functools
 import os
@@ -11,7 +11,9 @@ import sys
 from snakemake.utils import min_version, validate
 from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
-from localbalance.pipeline import catalogue
+from localbalance.pipeline.names import SERIES_NAME, series_out
+from localbalance.pipeline.names import parse as parse_name  # Snakemake has a parse of its own
+from localbalance.pipeline.plan import BATCH_GROUPS, build_plan
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
 from localbalance.vocabulary import FIGURE_KINDS, ILLUMINATIONS
@@ -19,7 +21,7 @@ from localbalance.vocabulary import FIGURE_KINDS, ILLUMINATIONS
 min_version("9.0")
 
 validate(config, "../schemas/config.schema.yaml")
-PLAN = catalogue.plan(config)  # checks the configuration; the one plan of the DAG build
+PLAN = build_plan(config)  # checks the configuration; the one plan of the DAG build
 
 BUDGET_NAME = config["budget"]
 BUDGET = config["budgets"][BUDGET_NAME]
@@ -100,10 +102,10 @@ def measured_rows(fig):
                 "seed": PLAN.display_seed,
                 "render": PLAN.display_folder(RESULTS, scene, name),
                 "reference": PLAN.display_folder(
-                    RESULTS, scene, catalogue.parse(name).reference
+                    RESULTS, scene, parse_name(name).reference
                 ),
                 "equal_weights": [
-                    PLAN.display_folder(RESULTS, scene, catalogue.parse(name).reference)
+                    PLAN.display_folder(RESULTS, scene, parse_name(name).reference)
                 ],
                 "groundtruth": groundtruth(scene, display=True),
                 "timing": None,
@@ -130,13 +132,13 @@ def measured_rows(fig):
                 "seed": seed,
                 "render": PLAN.render_folder(RESULTS, scene, seed, name),
                 "reference": PLAN.render_folder(
-                    RESULTS, scene, seed, catalogue.parse(name).reference
+                    RESULTS, scene, seed, parse_name(name).reference
                 ),
                 "equal_weights": [
                     PLAN.render_folder(RESULTS, scene, seed, ref)
                     for ref in PLAN.equal_weights(scene, seed, name, figure)
                 ],
-                "groundtruth": groundtruth(scene, film=catalogue.parse(name).film),
+                "groundtruth": groundtruth(scene, film=parse_name(name).film),
                 "timing": timed and timing_file(scene, timed),
                 "timed_folder": timed
                 and PLAN.render_folder(RESULTS, scene, TIMING_SEED, name),
@@ -151,7 +153,7 @@ def measured_jobs(fig):
         inputs = {
             PLAN.display_job_folder(RESULTS, scene, n): None
             for scene, name in PLAN.display_renders
-            for n in (name, catalogue.parse(name).reference)
+            for n in (name, parse_name(name).reference)
         }
         inputs.update(dict.fromkeys(groundtruth(s, display=True) for s in SCENES))
         return list(inputs)
@@ -160,7 +162,7 @@ def measured_jobs(fig):
         pooled = PLAN.equal_weights(
             row["scene"], row["seed"], row["name"], None if fig == "validation" else fig
         )
-        for name in [row["name"], catalogue.parse(row["name"]).reference, *pooled]:
+        for name in [row["name"], parse_name(row["name"]).reference, *pooled]:
             inputs.setdefault(
                 PLAN.job_folder(RESULTS, row["scene"], row["seed"], name), None
             )
@@ -268,7 +270,7 @@ def batch_series(w):
         shlex.join(
             [
                 "--series",
-                catalogue.series_out(f"{folder}/{s}", s),
+                series_out(f"{folder}/{s}", s),
                 shlex.join(arguments(s)),
             ]
         )

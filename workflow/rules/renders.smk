@@ -1,6 +1,6 @@
 # Renders: the ground truth (Mitsuba's path integrator) and, per scene and seed, every
 # series of `localbalance render`: a reference, or one learning run that renders each K
-# the figures ask of it into K{K}/ (localbalance.pipeline.catalogue). The series of one
+# the figures ask of it into K{K}/ (localbalance.pipeline.names). The series of one
 # batch group (the learners' figure, the film study) render together, per scene and
 # seed, in one `localbalance batch` process into renders/{scene}/seed{seed}/{group}/. The
 # pictures' renders and ground truths are on the budget's display lattice, in display/
@@ -11,8 +11,8 @@
 
 wildcard_constraints:
     tree="renders|display",
-    series=catalogue.SERIES_NAME,
-    group="|".join(catalogue.BATCH_GROUPS),
+    series=SERIES_NAME,
+    group="|".join(BATCH_GROUPS),
     illumination="|".join(ILLUMINATIONS),
     film="[0-9]+",
     seed="[0-9]+",
@@ -98,7 +98,7 @@ rule render:
     params:
         cli=LOCALBALANCE,
         config=series_arguments,
-        out=lambda w: catalogue.series_out(
+        out=lambda w: series_out(
             f"{RESULTS}/{w.tree}/{w.scene}/seed{w.seed}/{w.series}", w.series
         ),
         variant=config["variant"],

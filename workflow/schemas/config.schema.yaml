@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   Configuration of the localbalance pipeline (config/config.yaml). Every object
   rejects unknown keys, so a misspelt key stops the run before any job. Scene names
-  come from scene_settings (checked by localbalance.pipeline.catalogue), not from this file.
+  come from scene_settings (checked by localbalance.pipeline.plan), not from this file.
 type: object
 additionalProperties: false
 $defs:
@@ -40,7 +40,7 @@ $defs:
         description: >-
           the lattice of the film that is rendered: in each SxS block of pixels the one at
           (S//2, S//2), so that every output is (resolution/S)^2 (a divisor of the film's
-          width and height, checked by localbalance.pipeline.catalogue)
+          width and height, checked by localbalance.pipeline.plan)
         type: integer
         minimum: 1
         default: 1
@@ -77,7 +77,7 @@ $defs:
       alpha0:
         description: >-
           initial BRDF weights of Fig. 11's convergence study (must include 0.5; each in
-          the learning's region, checked by localbalance.pipeline.catalogue)
+          the learning's region, checked by localbalance.pipeline.plan)
         type: array
         items: {type: number}
         minItems: 1
@@ -219,7 +219,7 @@ properties:
   learner_comparison:
     description: >-
       the learners' figure (its counts are each budget's learner_comparison); learner
-      names are those of `localbalance render --help`, checked by localbalance.pipeline.catalogue
+      names are those of `localbalance render --help`, checked by localbalance.pipeline.plan
     type: object
     additionalProperties: false
     required: [figure, learners, objective_learner]

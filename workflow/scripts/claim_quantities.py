@@ -4,7 +4,7 @@ import sys
 
 from localbalance.measure.masks import quantity_rows
 from localbalance.pipeline.claims import QUANTITY_CAPTION, QUANTITY_COLUMNS
-from localbalance.pipeline.tables import write_table
+from localbalance.files.tables import write_table
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

@@ -5,7 +5,8 @@ standard error over its seeds, timed by the timing stage (rule `figure_table`)."
 import sys
 
 from localbalance.measure.analysis import table_rows, z_threshold
-from localbalance.pipeline.tables import SUMMARY_COLUMNS, VALIDATION_COLUMNS, write_table
+from localbalance.files.tables import write_table
+from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.vocabulary import Row
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")

@@ -3,7 +3,8 @@
 import sys
 
 from localbalance.files.materials import load_materials
-from localbalance.pipeline.tables import material_rows, write_table
+from localbalance.files.materials import material_rows
+from localbalance.files.tables import write_table
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

@@ -21,9 +21,9 @@ from pathlib import Path
 import yaml
 
 from localbalance.host import machine
-from localbalance.pipeline import catalogue
+from localbalance.pipeline.plan import figures as figure_catalogue
 from localbalance.pipeline.results_doc import commit
-from localbalance.pipeline.tables import read_table
+from localbalance.files.tables import read_table
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
@@ -36,7 +36,7 @@ def main():
     study = yaml.safe_load((HERE / "config.yaml").read_text())
     config = {**config, **{k: v for k, v in study.items() if k != "budgets"}, "budget": BUDGET}
     config["budgets"] = {**config["budgets"], **study["budgets"]}
-    figures = catalogue.figures(config)
+    figures = figure_catalogue(config)
     stems = [figures[config["scene_settings"]["bathroom"][kind]].stem for kind in ("renders", "three_strategies")]
     rows = []
     OUT.mkdir(parents=True, exist_ok=True)

@@ -64,7 +64,7 @@ def main():
     from localbalance.measure import masks
     from localbalance.method import run
     from localbalance.pipeline.results_doc import commit
-    from localbalance.pipeline.tables import write_table
+    from localbalance.files.tables import write_table
     from localbalance.pipeline.claims import QUANTITY_COLUMNS, QUANTITIES_STEM
 
     size, stride = parse_resolution(budget["resolution"]), budget["stride"]

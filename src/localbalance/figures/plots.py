@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ..files.outputs import RenderFolder
-from ..pipeline.tables import read_table
+from ..files.tables import read_table
 from ..vocabulary import Row
 from . import draw
 

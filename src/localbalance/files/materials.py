@@ -14,6 +14,8 @@ from pathlib import Path
 
 import yaml
 
+from .tables import Column
+
 #: Table 1 as shipped in the package (a Traversable: a plain path unless installed zipped).
 DEFAULT_PATH = files(__package__.rpartition(".")[0]) / "data" / "materials.yaml"   # localbalance/data
 
@@ -60,3 +62,23 @@ def bsdf_dict(entry: dict) -> dict:
 def bsdf_id(material_id: str) -> str:
     """Mitsuba BSDF id of a Table 1 id, e.g. ``"4.a"`` -> ``"mat-4.a"``."""
     return PREFIX + material_id
+
+
+def _vector(value: object) -> str:
+    if isinstance(value, (list, tuple)):
+        return "(" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value) + ")"
+    return str(value)
+
+
+
+def material_rows(materials: dict) -> tuple[list[dict], list[Column]]:
+    """Rows and columns of Table 1 from ``load_materials()``.
+
+    Each entry's own keys become columns (in first-seen order), vectors as (r, g, b); a
+    cell of a key that a material does not have (a lambert's roughness) is empty.
+    """
+    keys = {}
+    for entry in materials.values():
+        keys.update(dict.fromkeys(k for k in entry if k != "id"))
+    rows = [{**dict.fromkeys(keys), **entry, "id": mid} for mid, entry in materials.items()]
+    return rows, [Column("id", "#")] + [Column(k, k, _vector, absent="") for k in keys]

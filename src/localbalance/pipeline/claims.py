@@ -26,8 +26,9 @@ from .. import supplemental
 from ..files.atomic import write_text
 from ..measure.masks import MASKS
 from ..vocabulary import LEARNED_MODES, Row
-from . import catalogue
-from .tables import Column, missing, read_table, write_table
+from .names import ALPHA_REF, NEWTON, VARIANCE, parse
+from .plan import Plan, build_plan, shown_learn_spp
+from ..files.tables import Column, missing, read_table, write_table
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
 CLAIMS_STEM, QUANTITIES_STEM, VALIDATION_STEM = "claims", "claim_quantities", "validation"
@@ -282,7 +283,7 @@ def paper_figure(name: str) -> str:
     return f"Fig. {int(name[3:])}"
 
 
-def resolve(plan: catalogue.Plan, spec: dict | None = None) -> list[Claim]:
+def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
     """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
     claims split into their timed and per-sample rows."""
     spec = spec if spec is not None else load()
@@ -332,7 +333,7 @@ def table_stem(catalogue_figures: Mapping, config: dict, table: str, scene: str)
     return catalogue_figures[figure_name(catalogue_figures, config, table, scene)].stem
 
 
-def figure_tables(plan: catalogue.Plan, claims: Sequence[Claim]) -> list[str]:
+def figure_tables(plan: Plan, claims: Sequence[Claim]) -> list[str]:
     """The stems of the figure tables the claims read, in catalogue order."""
     config, cat = plan.config, plan.figures
     stems = {table_stem(cat, config, q.table, s) for c in claims
@@ -341,7 +342,7 @@ def figure_tables(plan: catalogue.Plan, claims: Sequence[Claim]) -> list[str]:
     return [f.stem for f in cat.values() if f.stem in stems]
 
 
-def study_tables(spec: dict, plan: catalogue.Plan, claims: Sequence[Claim]) -> dict[str, str]:
+def study_tables(spec: dict, plan: Plan, claims: Sequence[Claim]) -> dict[str, str]:
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
     the claims of their configured scenes read (the same stems as the run's own tables)."""
     config, cat = plan.config, plan.figures
@@ -363,12 +364,12 @@ def package_path(relative: str) -> str:
 
 
 def _configuration(scene: str, name: str) -> dict:
-    r = catalogue.parse(name)
+    r = parse(name)
     return {Row.SCENE: scene, Row.NAME: name, Row.STRATEGIES: r.strategies, Row.LEARNING: r.learning,
             Row.M: r.M, Row.K: r.K}
 
 
-def quantity_plan(plan: catalogue.Plan, root: str) -> dict:
+def quantity_plan(plan: Plan, root: str) -> dict:
     """What the claims' own quantities table reads (render folders under ``root``):
 
     - ``renders``: per series of the figures the claims read (curves, renders, three
@@ -385,30 +386,30 @@ def quantity_plan(plan: catalogue.Plan, root: str) -> dict:
     largest: dict[tuple[str, str], str] = {}
     for fig in figs:
         for scene, name in fig.rows():
-            r = catalogue.parse(name)
+            r = parse(name)
             if r.learning == "none":
                 continue
             key = (scene, r.series)
-            if key not in largest or catalogue.parse(largest[key]).K < r.K:
+            if key not in largest or parse(largest[key]).K < r.K:
                 largest[key] = name
     renders, jobs = [], set()
     for (scene, _), name in largest.items():
-        r = catalogue.parse(name)
+        r = parse(name)
         seeds = plan.seeds(scene, name)
         renders.append({
             **_configuration(scene, name),
             "folders": [plan.render_folder(root, scene, s, name) for s in seeds],
-            "masks": (r.strategies == 2 and r.M == catalogue.shown_learn_spp(budget, scene)
-                      and r.alpha0 == catalogue.ALPHA_REF and r.spp is None and r.film is None),
+            "masks": (r.strategies == 2 and r.M == shown_learn_spp(budget, scene)
+                      and r.alpha0 == ALPHA_REF and r.spp is None and r.film is None),
         })
         jobs |= {plan.job_folder(root, scene, s, name) for s in seeds}
     conv = next(f for f in figs if f.kind == "convergence")
     scene = conv.scenes[0]
-    names = [n for s, n in conv.rows() if catalogue.parse(n).learning != "none"]
-    K = max(catalogue.parse(n).K for n in names)
-    at_K = {catalogue.parse(n).alpha0: n for n in names if catalogue.parse(n).K == K}
+    names = [n for s, n in conv.rows() if parse(n).learning != "none"]
+    K = max(parse(n).K for n in names)
+    at_K = {parse(n).alpha0: n for n in names if parse(n).K == K}
     common = sorted(set.intersection(*(set(plan.seeds(scene, n)) for n in at_K.values())))
-    convergence = {**_configuration(scene, at_K[catalogue.ALPHA_REF]),
+    convergence = {**_configuration(scene, at_K[ALPHA_REF]),
                    "folders": {a0: [plan.render_folder(root, scene, s, n) for s in common]
                                for a0, n in sorted(at_K.items())}}
     jobs |= {plan.job_folder(root, scene, s, n) for n in at_K.values() for s in common}
@@ -448,8 +449,8 @@ def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, config: d
 
 def _papers(name: str) -> bool:
     """Whether a render is of the supplemental's method: Newton on V from α₀ = 0.5."""
-    r = catalogue.parse(name)
-    return (r.alpha0, r.learner, r.objective) == (catalogue.ALPHA_REF, catalogue.NEWTON, catalogue.VARIANCE)
+    r = parse(name)
+    return (r.alpha0, r.learner, r.objective) == (ALPHA_REF, NEWTON, VARIANCE)
 
 
 def _nearest_K(rows: list[dict], K: int) -> list[dict]:
@@ -484,8 +485,8 @@ def _select(q: Quantity, rows: list[dict], cat: Mapping, config: dict, shown_M: 
     if q.learner is None and q.objective is None:
         rows = [r for r in rows if _papers(r[Row.NAME])]
     else:
-        rows = [r for r in rows if catalogue.parse(r[Row.NAME]).learner == (q.learner or catalogue.NEWTON)
-                and catalogue.parse(r[Row.NAME]).objective == (q.objective or catalogue.VARIANCE)]
+        rows = [r for r in rows if parse(r[Row.NAME]).learner == (q.learner or NEWTON)
+                and parse(r[Row.NAME]).objective == (q.objective or VARIANCE)]
     if q.learning is not None:
         rows = [r for r in rows if r[Row.LEARNING] == q.learning]
     if q.learning in LEARNED_MODES:
@@ -544,7 +545,7 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, cat: Mappi
     an unnamed learned render has (the budget's shown M by default); ``cat``: the plan's
     figures."""
     budget = config["budgets"][config["budget"]]
-    shown_M = shown_M or {s: catalogue.shown_learn_spp(budget, s) for s in config["scenes"]}
+    shown_M = shown_M or {s: shown_learn_spp(budget, s) for s in config["scenes"]}
     rows = _select(q, _rows(q, tables, cat, config), cat, config, shown_M)
     if not rows:
         raise ClaimError(f"claim {claim!r}: no row of {q.table} ({', '.join(q.scenes)}) matches {q}")
@@ -913,7 +914,7 @@ def _cause(row: dict, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
     return UNEXPLAINED + "".join(f"; {verdict} {what}" for what, verdict in tried)
 
 
-def evaluate(plan: catalogue.Plan, tables: Mapping[str, list[dict]], spec: dict | None = None,
+def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: dict | None = None,
              studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> list[dict]:
     """Every claim's row, decided on ``tables`` ({stem: rows of read_table}), numbered
     (``id``); a row that re-reads an earlier row's measurement names it (``same_as``) and
@@ -1110,7 +1111,7 @@ def write_claims(config: dict, table_paths: Mapping[str, str | os.PathLike], ste
     spec = load(spec_path)
     studies = None if study_paths is None else {name: {s: read_table(p) for s, p in paths.items()}
                                                 for name, paths in study_paths.items()}
-    rows = evaluate(catalogue.plan(config), {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
+    rows = evaluate(build_plan(config), {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
     write_table(rows, CLAIM_COLUMNS, stem, caption(config, spec))
     write_text(f"{os.fspath(stem)}.rst", report_page(rows, config, spec))
     return rows

@@ -20,9 +20,10 @@ from pathlib import Path
 
 from ..files.scenes import parse_resolution
 from ..vocabulary import ILLUMINATIONS
-from . import catalogue
+from .names import parse
+from .plan import ROOT, build_plan, read_config
 
-ROOT = catalogue.ROOT
+ROOT = ROOT
 RECORD = ROOT / "docs/results/run.json"        # the run whose throughput sizes the jobs
 SIZES = ROOT / "profiles/slurm/job_sizes.json"  # benchmarks/job_size.py's measurements
 PROFILE = ROOT / "profiles/slurm/config.yaml"
@@ -49,7 +50,7 @@ class Job:
 
 def jobs(config: dict, budget: str) -> list[Job]:
     """Every render, batch, ground-truth and timing job of ``budget``, with its samples."""
-    plan = catalogue.plan({**config, "budget": budget})
+    plan = build_plan({**config, "budget": budget})
     b = plan.budget
     w, h = parse_resolution(b["resolution"])
     pixels = (w // b["stride"]) * (h // b["stride"])
@@ -58,7 +59,7 @@ def jobs(config: dict, budget: str) -> list[Job]:
         args = plan.cli_arguments(series)
         film = parse_resolution(args[args.index("--resolution") + 1])
         stride = int(args[args.index("--stride") + 1])
-        r = catalogue.parse(series)
+        r = parse(series)
         kind = "render: references" if r.learning == "none" else f"render: M = {r.M}"
         out.append(Job("render", kind, f"{scene}/seed{seed}/{series}", plan.samples(series),
                        (film[0] // stride) * (film[1] // stride)))
@@ -92,11 +93,11 @@ def jobs(config: dict, budget: str) -> list[Job]:
     rounds = b["timing"].get("max_rounds", b["timing"]["rounds"])   # a job's limit: its most rounds
     timed: dict[tuple[str, str], int] = {}   # (scene, unit) -> samples per pixel of its timing job
     for key, names in plan.timings.items():
-        for series in dict.fromkeys(catalogue.parse(n).series for n in names):
+        for series in dict.fromkeys(parse(n).series for n in names):
             args = plan.cli_arguments(series)
             N = int(args[args.index("--spp") + 1])
-            ks = sorted({catalogue.parse(n).K or 0 for n in names if catalogue.parse(n).series == series})
-            M = catalogue.parse(series).M or 0
+            ks = sorted({parse(n).K or 0 for n in names if parse(n).series == series})
+            M = parse(series).M or 0
             per_round = max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
             warm_up = ks[0] * M + min(N - ks[0] * M, render_spp or N)   # each run at its first K
             timed[key] = timed.get(key, 0) + rounds * per_round + warm_up
@@ -244,7 +245,7 @@ def main(argv=None) -> int:
                    help=f"write the runtimes and memory into {PROFILE.relative_to(ROOT)} and the table into "
                         f"{DOC.relative_to(ROOT)}")
     args = p.parse_args(argv)
-    config = catalogue.read_config()
+    config = read_config()
     if args.budget not in config["budgets"]:
         print(f"cluster: unknown budget {args.budget!r}; allowed: {', '.join(config['budgets'])}", file=sys.stderr)
         return 2

@@ -27,7 +27,8 @@ from ..files.atomic import write_text
 from ..host import machine
 from .claims import CLAIM_COLUMNS, CLAIMS_STEM, DECIDED, OWN_GROUP, QUANTITIES_STEM, load, rule_statement, tally
 from ..vocabulary import Row, Stat
-from .tables import SUMMARY_COLUMNS, markdown_table, read_table
+from ..files.tables import markdown_table, read_table
+from ..measure.columns import SUMMARY_COLUMNS
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
 # the README quotes docs/summary.md between these lines (readme_with_summary)

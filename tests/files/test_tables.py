@@ -1,7 +1,7 @@
-"""The table writer (localbalance.pipeline.tables): one Markdown writer for the figures'
+"""The table writer (localbalance.files.tables): one Markdown writer for the figures'
 tables and the results doc."""
 
-from localbalance.pipeline.tables import Column, markdown_table, read_table, write_table
+from localbalance.files.tables import Column, markdown_table, read_table, write_table
 
 
 def test_a_cell_with_a_bar_stays_one_markdown_cell(tmp_path):

@@ -1,8 +1,6 @@
 """Tables written three ways, CSV (exact values, for programs), Markdown and LaTeX
-(formatted, for people): the measurements of the figures, the validation against
-the ground truth and Table 1 (the materials). Every column is listed once; a missing
-value is an error, and a timed quantity of a render the timing stage did not time reads
-"not timed"."""
+(formatted, for people), from rows (dicts) and columns: a missing value is an error, and
+a column's ``absent`` text is what a None value reads as."""
 
 from __future__ import annotations
 
@@ -13,11 +11,8 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
-from ..files.atomic import write_text
 from ..vocabulary import Row
-
-
-NOT_TIMED = "not timed"   # the cell of a timed quantity in a row the timing stage does not time
+from .atomic import write_text
 
 
 @dataclass(frozen=True)
@@ -66,80 +61,11 @@ def missing(value: object) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
-def _formatter(spec: str) -> Callable[[object], str]:
+def formatter(spec: str) -> Callable[[object], str]:
     def fmt(value: object) -> str:
         return "n/a" if missing(value) else format(value, spec)
 
     return fmt
-
-
-def _percent(value: object) -> str:
-    return "n/a" if missing(value) else f"{100.0 * float(value):.1f} %"
-
-
-def _yes(value: object) -> str:
-    return "yes" if value else "**NO**"
-
-
-def _vector(value: object) -> str:
-    if isinstance(value, (list, tuple)):
-        return "(" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value) + ")"
-    return str(value)
-
-
-CONFIGURATION_COLUMNS = (
-    Column(Row.SCENE, "scene"),
-    Column(Row.NAME, "configuration"),
-    Column(Row.STRATEGIES, "strategies"),
-    Column(Row.LEARNING, "learning"),
-    Column(Row.M, "M"),
-    Column(Row.K, "K"),
-    Column(Row.ALPHA0, "α₀", _formatter("g")),
-    Column(Row.LEARNER, "learner"),
-    Column(Row.OBJECTIVE, "objective"),
-    Column(Row.N, "N"),
-    Column(Row.FILM, "film"),
-    Column(Row.STRIDE, "stride"),
-)
-
-# The measured values, each once: with its standard error over the seeds in the figures'
-# tables; the timing stage's (``absent``) only there
-MEASURED = (
-    Column(Row.EPSILON_REL, "ε_rel (timed)", _percent, se=True, absent=NOT_TIMED),
-    Column(Row.EPSILON_REL_PER_SAMPLE, "ε_rel (per sample)", _percent, se=True),
-    Column(Row.EPSILON_REL_IMAGE, "ε_rel, image V (timed)", _percent, se=True, absent=NOT_TIMED),
-    Column(Row.EPSILON_REL_IMAGE_PER_SAMPLE, "ε_rel, image V (per sample)", _percent, se=True),
-    Column(Row.EPSILON_REL_WEIGHTS, "ε_rel, weights alone (per sample)", _percent, se=True),
-    Column(Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N, "ε_rel per sample at the supplemental's N, from the phases",
-           _percent, se=True),
-    Column(Row.EPSILON_REL_RAYS, "ε_rel, rays as the cost", _percent, se=True),
-    Column(Row.EPSILON_REL_JOB_CLOCK, "ε_rel (the job's own clock)", _percent, se=True),
-    Column(Row.TIME_RATIO, "T/T_ref (timing stage)", _formatter(".3f"), se=True, absent=NOT_TIMED),
-    Column(Row.V, "V (eq. 2)", _formatter(".3g"), se=True),
-    Column(Row.V_IMAGE, "V (image)", _formatter(".3g"), se=True),
-    Column(Row.RAYS, "rays per sample", _formatter(".3f"), se=True),
-    Column(Row.T_JOB_CLOCK, "T, the job's own clock (s)", _formatter(".2f"), se=True),
-)
-
-# One render and seed (the validation table): no timing stage, no standard errors
-VALIDATION_COLUMNS = (
-    *CONFIGURATION_COLUMNS,
-    Column(Row.SEED, "seed"),
-    *(c.without_se() for c in MEASURED if c.absent is None),
-    Column(Row.Z, "z vs ground truth", _formatter("+.2f")),
-    Column(Row.VALID, "agrees", _yes),
-)
-
-# One render over its seeds (the figures' tables): mean ± standard error
-SUMMARY_COLUMNS = (
-    *CONFIGURATION_COLUMNS,
-    Column(Row.REFERENCE, "reference", lambda v: "yes" if v else ""),
-    Column(Row.SEEDS, "seeds"),
-    Column(Row.TIMED, "timed", lambda v: "yes" if v else NOT_TIMED),
-    *MEASURED,
-    Column(Row.Z_MAX, "largest |z|", _formatter("+.2f")),
-    Column(Row.VALID, "agrees", _yes),
-)
 
 
 def markdown_table(rows: Sequence[dict], columns: Sequence) -> list[str]:
@@ -205,16 +131,3 @@ _LATEX = {"&": r"\&", "%": r"\%", "_": r"\_", "#": r"\#", "ε": r"$\varepsilon$"
 
 def _latex(text: str) -> str:
     return "".join(_LATEX.get(ch, ch) for ch in str(text))
-
-
-def material_rows(materials: dict) -> tuple[list[dict], list[Column]]:
-    """Rows and columns of Table 1 from ``localbalance.materials.load_materials()``.
-
-    Each entry's own keys become columns (in first-seen order), vectors as (r, g, b); a
-    cell of a key that a material does not have (a lambert's roughness) is empty.
-    """
-    keys = {}
-    for entry in materials.values():
-        keys.update(dict.fromkeys(k for k in entry if k != "id"))
-    rows = [{**dict.fromkeys(keys), **entry, "id": mid} for mid, entry in materials.items()]
-    return rows, [Column("id", "#")] + [Column(k, k, _vector, absent="") for k in keys]

@@ -1,31 +1,22 @@
 """What the pipeline renders, times and draws, as pure functions of the configuration.
 
-- Render names: ``s{S}-none`` (a reference, equal weights) and
-  ``s{S}-{mode}-M{M}-K{K}[-a{α₀}][-{learner}][-efficiency]`` (α₀ only when not 0.5, the
-  learner only when not newton, the objective only when not variance), either followed
-  by ``-N{N}`` when its total budget N is not the budget's ``spp`` and ``-f{F}`` when
-  its film is F² (at the stride that keeps the film study's lattice) rather than the
-  budget's. A learned render is one K of a *series*: one learning run
-  ``s{S}-{mode}-M{M}[...]`` renders every K that the figures ask of it from its weights
-  (``method.run.run_series``), into ``<series folder>/K{K}``. A reference is relative
-  to the equal weights of its own S, N and film.
 - Seeds: every reference, every render at a scene's shown M (α₀ = 0.5) and every render
   of the learners' figure has all of the budget's render seeds; the film study the first
   ``film_study.seeds``; the others the first ``render_others``.
-- The figure catalogue: ``figures(config)``, name -> Figure; ``plan(config)`` adds the
+- The figure catalogue: ``figures(config)``, name -> Figure; ``build_plan(config)`` adds the
   jobs: which series render alone and which together (``localbalance batch``), what
   the timing stage times (in units, one job each, so that a figure times only what it
   shows), and the renders of the pictures on the budget's display lattice.
 
-``config`` is the validated pipeline configuration (config/config.yaml, the schema's
-defaults applied: what Snakemake's rules see, and what ``read_config`` and ``validated``
-give outside them); a budget is one entry of its ``budgets``.
+Renders are named by ``names`` (its grammar). ``config`` is the validated pipeline
+configuration (config/config.yaml, the schema's defaults applied: what Snakemake's rules
+see, and what ``read_config`` and ``validated`` give outside them); a budget is one entry
+of its ``budgets``.
 """
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
@@ -35,90 +26,17 @@ from ..defaults import check_budget as check_learning_budget
 from ..defaults import check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
-from ..vocabulary import (FIGURE_KINDS, LEARNED_MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES,
-                          reference_weights)
+from ..vocabulary import FIGURE_KINDS, LEARNED_MODES, OBJECTIVES
+from .names import ALPHA_REF, NEWTON, VARIANCE, display_name, parse, render_name
 
 # the checkout's configuration and its schema (the workflow's files, not the package's data)
 ROOT = Path(__file__).resolve().parents[3]
 CONFIG = ROOT / "config" / "config.yaml"
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
-ALPHA_REF = reference_weights(2)[1]
-NEWTON, VARIANCE = PAPER_LEARNER, PAPER_OBJECTIVE   # left out of the names
-_S = "[" + "".join(map(str, STRATEGIES)) + "]"
-_MODE = "|".join(LEARNED_MODES)
-_LEARNER = "|".join(sorted((n for n in LEARNERS if n != NEWTON), key=len, reverse=True))
-_OBJECTIVE = "|".join(o for o in OBJECTIVES if o != VARIANCE)
-_SUFFIX = rf"(-a0\.[0-9]+)?(-({_LEARNER}))?(-({_OBJECTIVE}))?"
-_FILM = r"(-N[0-9]+)?(-f[0-9]+)?"
-RENDER_NAME = rf"s{_S}-(none|({_MODE})-M[0-9]+-K[0-9]+{_SUFFIX}){_FILM}"
-SERIES_NAME = rf"s{_S}-(none|({_MODE})-M[0-9]+{_SUFFIX}){_FILM}"
-_PARTS = re.compile(rf"s(?P<S>{_S})-(?P<learning>none|{_MODE})"
-                    r"(?:-M(?P<M>[0-9]+))?(?:-K(?P<K>[0-9]+))?(?:-a(?P<a0>0\.[0-9]+))?"
-                    rf"(?:-(?P<learner>{_LEARNER}))?(?:-(?P<objective>{_OBJECTIVE}))?"
-                    r"(?:-N(?P<N>[0-9]+))?(?:-f(?P<film>[0-9]+))?")
 # Folders of batched series: renders/{scene}/seed{seed}/{group}/{series}; never a series name
 BATCH_GROUPS = ("learners", "films")
 
-
-@dataclass(frozen=True)
-class RenderName:
-    """The parts of a render (or series) name; ``spp`` and ``film`` None: the budget's."""
-
-    strategies: int
-    learning: str = "none"
-    M: int | None = None
-    K: int | None = None
-    alpha0: float = ALPHA_REF
-    learner: str = NEWTON
-    objective: str = VARIANCE
-    spp: int | None = None
-    film: int | None = None
-
-    def __str__(self) -> str:
-        name = f"s{self.strategies}-none"
-        if self.learning != "none":
-            name = f"s{self.strategies}-{self.learning}-M{self.M}"
-            name += "" if self.K is None else f"-K{self.K}"
-            name += "" if self.alpha0 == ALPHA_REF else f"-a{self.alpha0:g}"
-            name += "" if self.learner == NEWTON else f"-{self.learner}"
-            name += "" if self.objective == VARIANCE else f"-{self.objective}"
-        name += "" if self.spp is None else f"-N{self.spp}"
-        return name + ("" if self.film is None else f"-f{self.film}")
-
-    @property
-    def series(self) -> str:
-        """The series this render is one K of (a reference is its own series)."""
-        return str(replace(self, K=None))
-
-    @property
-    def reference(self) -> str:
-        """The reference of this render: equal weights of its strategy count, N and film."""
-        return str(RenderName(self.strategies, spp=self.spp, film=self.film))
-
-
-def parse(name: str) -> RenderName:
-    """RenderName of a render or series name; ValueError naming the grammar otherwise."""
-    m = _PARTS.fullmatch(name)
-    if m is None or (m["learning"] == "none") != (m["M"] is None) or (
-            m["learning"] == "none" and (m["K"] or m["learner"] or m["objective"])):
-        raise ValueError(f"render name {name!r} does not match {RENDER_NAME} (or a series, {SERIES_NAME})")
-    return RenderName(int(m["S"]), m["learning"], int(m["M"]) if m["M"] else None,
-                      int(m["K"]) if m["K"] else None, float(m["a0"]) if m["a0"] else ALPHA_REF,
-                      m["learner"] or NEWTON, m["objective"] or VARIANCE,
-                      int(m["N"]) if m["N"] else None, int(m["film"]) if m["film"] else None)
-
-
-def series_out(folder: str, series: str) -> str:
-    """The ``--out`` of one series rendered into ``folder``: the folder itself for a
-    reference, ``folder/K{K}`` for a learning run (the CLI puts each K there)."""
-    return folder if parse(series).learning == "none" else f"{folder}/K{{K}}"
-
-
-def render_name(strategies: int, learning: str = "none", M: int | None = None, K: int | None = None,
-                alpha0: float = ALPHA_REF, learner: str = NEWTON, objective: str = VARIANCE,
-                spp: int | None = None, film: int | None = None) -> str:
-    return str(RenderName(strategies, learning, M, K, alpha0, learner, objective, spp, film))
 
 
 # ----------------------------------------------------------------------- the budget
@@ -665,11 +583,6 @@ class Plan:
         return self._samples(series, self.display_arguments(series), self.display_iterations[series])
 
 
-def display_name(name: str) -> str:
-    """A render's name on the display lattice: without its N part (the display has one N)."""
-    return str(replace(parse(name), spp=None))
-
-
 def validated(config: dict) -> dict:
     """``config`` checked against the workflow's schema, which fills in its defaults, as
     common.smk's validate does; returned for chaining."""
@@ -684,7 +597,7 @@ def read_config(path: str | Path = CONFIG) -> dict:
     return validated(yaml.safe_load(Path(path).read_text(encoding="utf-8")))
 
 
-def plan(config: dict) -> Plan:
+def build_plan(config: dict) -> Plan:
     """The plan of a schema-valid configuration, after the checks of every budget
     (check_budget) and of the figures (figures); ValueError naming the key. A DAG builds
     it once (workflow/rules/common.smk's PLAN) and hands it to the claims."""

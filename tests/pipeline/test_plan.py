@@ -1,22 +1,23 @@
-"""The catalogue (render names, seeds, figures) and the content stamps, as pure functions."""
+"""The plan (localbalance.pipeline.plan): seeds, the figure catalogue and the jobs, as pure
+functions of the configuration."""
 
 import copy
-import os
 from pathlib import Path
 
 import pytest
 
-from localbalance.pipeline import catalogue
-from localbalance.pipeline import provenance
+from localbalance.pipeline.names import display_name, parse
+from localbalance.pipeline.plan import (Figure, build_plan, check_budget, figures, read_config, seeds, shown_learn_spp,
+                                        validated)
 
 ROOT = Path(__file__).resolve().parents[2]
-CONFIG = catalogue.read_config()
+CONFIG = read_config()
 
 
 def config_for(budget, **changes):
     """The checkout's configuration with a budget and top-level changes, validated (the
     schema's defaults filled in, as the workflow's rules see it)."""
-    return catalogue.validated(copy.deepcopy({**CONFIG, "budget": budget, **changes}))
+    return validated(copy.deepcopy({**CONFIG, "budget": budget, **changes}))
 
 
 def study_N(counts: dict, M: int) -> int:
@@ -24,32 +25,13 @@ def study_N(counts: dict, M: int) -> int:
     return M * max(counts["iterations"]) + counts["render_spp"]
 
 
-@pytest.mark.parametrize("name", ["s2-none", "s3-none", "s2-global-M32-K8", "s2-direct-M128-K16",
-                                  "s2-global-M8-K2-a0.1", "s3-global-M512-K1", "s2-global-M32",
-                                  "s2-global-M32-K8-grid", "s2-global-M32-K8-grid-reuse-pooled",
-                                  "s2-global-M32-a0.1-newton-pooled-efficiency", "s3-direct-M8-K1-efficiency",
-                                  "s2-none-N4096", "s2-none-N4096-f64", "s2-none-f64",
-                                  "s3-global-M128-K8-grid-N4096", "s2-direct-M128-K8-N4096-f256"])
-def test_names_round_trip(name):
-    assert str(catalogue.parse(name)) == name
-
-
-@pytest.mark.parametrize("name", ["s4-none", "s2-none-K1", "s2-global", "s2-global-K8", "x", "s2-none-M8",
-                                  "s2-none-grid", "s2-global-M8-K2-newton", "s2-global-M8-K2-foo",
-                                  "s2-global-M8-K2-efficiency-grid", "s2-global-M8-K2-variance",
-                                  "s2-global-M8-K2-f64-N4096", "s2-none-K1-N64", "s2-none-f"])
-def test_bad_names_name_the_grammar(name):
-    with pytest.raises(ValueError, match="does not match"):
-        catalogue.parse(name)
-
-
 def test_series_reference_and_folders():
-    r = catalogue.parse("s2-global-M32-K8-a0.3")
+    r = parse("s2-global-M32-K8-a0.3")
     assert (r.series, r.reference, r.K, r.alpha0) == ("s2-global-M32-a0.3", "s2-none", 8, 0.3)
-    r = catalogue.parse("s2-direct-M128-K8-N4096-f64")
+    r = parse("s2-direct-M128-K8-N4096-f64")
     assert (r.series, r.reference, r.spp, r.film) == ("s2-direct-M128-N4096-f64", "s2-none-N4096-f64", 4096, 64)
-    plan = catalogue.plan(config_for("default"))
-    M = catalogue.shown_learn_spp(CONFIG["budgets"]["default"], "cornell-box")
+    plan = build_plan(config_for("default"))
+    M = shown_learn_spp(CONFIG["budgets"]["default"], "cornell-box")
     assert plan.render_folder("R", "cornell-box", 2, f"s2-global-M{M}-K8") == f"R/renders/cornell-box/seed2/s2-global-M{M}/K8"
     assert plan.render_folder("R", "cornell-box", 2, "s2-none") == "R/renders/cornell-box/seed2/s2-none"
     with pytest.raises(ValueError, match="no figure renders cornell-box s2-global-M6 on seed 2"):
@@ -61,7 +43,7 @@ def test_batched_series_live_in_their_group_folder():
     them); a series another figure shows too renders alone. Caught: a series shared by the
     learners' and another figure put into the batch (the figures' groups not intersected)."""
     N = study_N(CONFIG["budgets"]["smoke"]["learner_comparison"], 8)
-    plan = catalogue.plan(config_for("smoke"))
+    plan = build_plan(config_for("smoke"))
     batch = plan.batches["cornell-box", 1, "learners"]
     assert f"s2-global-M8-grid-N{N}" in batch and "s2-none" not in batch   # the ceiling's reference is all's
     assert (plan.job_folder("R", "cornell-box", 1, f"s2-global-M8-K2-grid-N{N}")
@@ -70,18 +52,18 @@ def test_batched_series_live_in_their_group_folder():
             == f"R/renders/cornell-box/seed1/learners/s2-global-M8-grid-N{N}/K2")
     assert plan.job_folder("R", "cornell-box", 1, "s2-none") == "R/renders/cornell-box/seed1/s2-none"
     # the default budget: each M of the learners has its own N, and their references too
-    plan = catalogue.plan(config_for("default"))
+    plan = build_plan(config_for("default"))
     counts = CONFIG["budgets"]["default"]["learner_comparison"]
     for M in counts["learn_spp"]:
         N = study_N(counts, M)
         assert f"s2-global-M{M}-grid-N{N}" in plan.batches["statue", 1, "learners"]
         assert ("statue", 1, f"s2-none-N{N}") in plan.renders
     for config in (config_for("smoke"), config_for("default")):
-        plan = catalogue.plan(config)
+        plan = build_plan(config)
         for (scene, seed, group), series in plan.batches.items():
             for fig in plan.figures.values():
-                shown = {catalogue.parse(n).series for s, n in fig.rows()
-                         if s == scene and seed in catalogue.seeds(plan.budget, s, n, fig.seeds)}
+                shown = {parse(n).series for s, n in fig.rows()
+                         if s == scene and seed in seeds(plan.budget, s, n, fig.seeds)}
                 assert fig.batch == group or not shown & set(series), (fig.name, scene, group)
         batched = [(sc, seed, s) for (sc, seed, _), ss in plan.batches.items() for s in ss]
         assert sorted(plan.jobs + batched) == sorted(plan.series) and len(set(batched)) == len(batched)
@@ -89,7 +71,7 @@ def test_batched_series_live_in_their_group_folder():
 
 def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
     config = config_for("default")
-    plan = catalogue.plan(config)
+    plan = build_plan(config)
     budget = CONFIG["budgets"]["default"]
     args = plan.cli_arguments("s2-global-M128-a0.1")
     ks = args[args.index("--iterations") + 1]
@@ -123,18 +105,18 @@ def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
 def test_learners_figure_has_every_learner_on_every_seed():
     config = config_for("default")
     budget = CONFIG["budgets"]["default"]
-    plan = catalogue.plan(config)
+    plan = build_plan(config)
     fig = plan.figures[CONFIG["learner_comparison"]["figure"]]
     assert fig.kind == "learners" and fig.seeds == len(budget["seeds"]["render"])
     assert list(fig.renders) == CONFIG["scenes"] and fig.batch == "learners"
-    learners = {catalogue.parse(n).learner for n in fig.renders["cornell-box"]}
+    learners = {parse(n).learner for n in fig.renders["cornell-box"]}
     assert learners == set(CONFIG["learner_comparison"]["learners"])
-    assert {catalogue.parse(n).strategies for n in fig.renders["bathroom"]} == {3}
+    assert {parse(n).strategies for n in fig.renders["bathroom"]} == {3}
     triples = set(plan.renders)
     for scene, name in fig.rows():
         assert {(scene, seed, name) for seed in budget["seeds"]["render"]} <= triples
     with pytest.raises(ValueError, match="unknown learner 'nope'"):
-        catalogue.figures({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
+        figures({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
 
 
 def test_learners_figure_names_its_ceiling_and_its_timed_panel():
@@ -143,24 +125,24 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     then -N4096, a render whose M*K = 6144 exceeds N)."""
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
-    fig = catalogue.figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
-    jobs = set(catalogue.plan(config_for("default")).jobs)   # the series rendered alone
+    fig = figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
+    jobs = set(build_plan(config_for("default")).jobs)   # the series rendered alone
     N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
         S = CONFIG["scene_settings"][scene]["learner_strategies"]
-        ceiling = catalogue.parse(fig.ceiling[scene])
+        ceiling = parse(fig.ceiling[scene])
         assert (ceiling.M, ceiling.K, ceiling.learner, ceiling.strategies, ceiling.spp) == (
             counts["ceiling"]["learn_spp"], counts["ceiling"]["iterations"], "newton", S, None)
         assert fig.ceiling[scene] in fig.renders[scene]
-        timed = [catalogue.parse(n) for n in fig.timed[scene]]
+        timed = [parse(n) for n in fig.timed[scene]]
         assert str(timed[0]) == f"s{S}-none-N{N}"
         assert {(r.learner, r.objective, r.M, r.spp) for r in timed[1:]} == {
             (CONFIG["learner_comparison"]["objective_learner"], o, max(counts["learn_spp"]), N)
             for o in ("variance", "efficiency")}
         # every learner's series measures its weights at its largest K on render_spp samples,
         # but Newton at the shown M: the other figures' series at the budget's N, not rendered twice
-        shown = catalogue.shown_learn_spp(budget, scene)
-        for r in map(catalogue.parse, fig.renders[scene]):
+        shown = shown_learn_spp(budget, scene)
+        for r in map(parse, fig.renders[scene]):
             if r.learning == "none" or str(r) == fig.ceiling[scene]:
                 continue
             if (r.learner, r.M) == ("newton", shown):
@@ -170,13 +152,13 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     # without a three-strategy figure no other figure renders the bathroom's Newton at three
     settings = {**CONFIG["scene_settings"], "bathroom": {
         k: v for k, v in CONFIG["scene_settings"]["bathroom"].items() if k != "three_strategies"}}
-    alone = catalogue.figures(config_for("default", scene_settings=settings))[CONFIG["learner_comparison"]["figure"]]
-    M = catalogue.shown_learn_spp(budget, "bathroom")
+    alone = figures(config_for("default", scene_settings=settings))[CONFIG["learner_comparison"]["figure"]]
+    M = shown_learn_spp(budget, "bathroom")
     assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
-    fig = catalogue.figures(config)[CONFIG["learner_comparison"]["figure"]]
-    assert catalogue.parse(fig.ceiling["statue"]).M == counts["ceiling"]["learn_spp"]
+    fig = figures(config)[CONFIG["learner_comparison"]["figure"]]
+    assert parse(fig.ceiling["statue"]).M == counts["ceiling"]["learn_spp"]
 
 
 def test_film_study_keeps_its_lattice_and_its_references():
@@ -185,18 +167,18 @@ def test_film_study_keeps_its_lattice_and_its_references():
     film measured against the budget's film)."""
     budget = CONFIG["budgets"]["default"]
     study = budget["film_study"]
-    plan = catalogue.plan(config_for("default"))
+    plan = build_plan(config_for("default"))
     fig = plan.figures["fig14"]
     assert set(fig.films) == set(CONFIG["film_study"]["scenes"]) and fig.batch == "films"
     for scene, names in fig.films.items():
         assert len(names) == 2 * len(study["films"]) and set(names) <= set(fig.renders[scene])
         for name in names:
-            r = catalogue.parse(name)
+            r = parse(name)
             args = plan.cli_arguments(r.series)
             F, S = int(args[args.index("--resolution") + 1]), int(args[args.index("--stride") + 1])
             assert F // S == study["lattice"] and F in study["films"] and r.K == study["iterations"]
             assert args[args.index("--spp") + 1] == str(study["spp"])
-            assert catalogue.parse(r.reference).film == r.film and catalogue.parse(r.reference).spp == r.spp
+            assert parse(r.reference).film == r.film and parse(r.reference).spp == r.spp
             assert (r.film is None) == (F == budget["resolution"])
             # at least the study's seeds (more where another figure shows the render too)
             assert plan.seeds(scene, name)[: study["seeds"]] == budget["seeds"]["render"][: study["seeds"]]
@@ -207,16 +189,16 @@ def test_timing_stage_times_what_the_timed_figures_show():
     """Every render of the curves and comparison figures, and the learners' objective panel,
     is timed against its own reference; the convergence study and the film study are not.
     Caught: the bathroom's three-strategy renders timed against the two-strategy reference."""
-    plan = catalogue.plan(config_for("default"))
+    plan = build_plan(config_for("default"))
     for (scene, unit), names in plan.timings.items():
         reference = names[0]
-        assert unit.startswith(reference + ".") and all(catalogue.parse(n).reference == reference for n in names)
+        assert unit.startswith(reference + ".") and all(parse(n).reference == reference for n in names)
     for fig in plan.figures.values():
         timed = fig.kind in ("curves", "comparison")
         for scene, name in fig.rows():
             if timed:
                 unit = plan.timing_of(scene, name, fig.name)
-                assert plan.timings[scene, unit][0] == catalogue.parse(name).reference, (fig.name, name)
+                assert plan.timings[scene, unit][0] == parse(name).reference, (fig.name, name)
     assert {names[0] for (scene, _), names in plan.timings.items() if scene == "bathroom"} == {
         "s2-none", "s3-none", f"s3-none-N{study_N(CONFIG['budgets']['default']['learner_comparison'], 128)}"}
     convergence = plan.figures["fig11"]
@@ -229,13 +211,13 @@ def test_timing_units_time_each_render_once_and_each_figure_alone(budget):
     """Every timed render (but the references) is in exactly one unit, and a figure's units
     time its timed renders and nothing else, so `snakemake figNN` times only what it shows.
     Caught: one unit per scene and reference (fig06's then held fig02's curves too)."""
-    plan = catalogue.plan(config_for(budget))
+    plan = build_plan(config_for(budget))
     counts = {}
     for (scene, unit), names in plan.timings.items():
         for name in names[1:]:
             counts[scene, name] = counts.get((scene, name), 0) + 1
     timed = {(s, n) for fig in plan.figures.values() for s, names in fig.timed.items()
-             for n in names if n != catalogue.parse(n).reference}
+             for n in names if n != parse(n).reference}
     assert set(counts) == timed and set(counts.values()) == {1}
     for fig in plan.figures.values():
         units = {(s, n) for s, unit in plan.timing_units(fig.name) for n in plan.timings[s, unit]}
@@ -249,7 +231,7 @@ def test_pictures_have_the_configuration_of_their_numbers(budget):
     but the display's stride and N and one seed; without a display lattice, the
     measurement's render of the first seed. Caught: the learners' maps rendered without
     their --learner (the display series named without it)."""
-    plan = catalogue.plan(config_for(budget))
+    plan = build_plan(config_for(budget))
     budget_ = CONFIG["budgets"][budget]
     display = budget_.get("display")
     assert (display is None) == (budget == "paper")
@@ -257,13 +239,13 @@ def test_pictures_have_the_configuration_of_their_numbers(budget):
     for fig in plan.figures.values():
         for scene, names in fig.display.items():
             for name in names:
-                r = catalogue.parse(name)
+                r = parse(name)
                 measured = dict(zip(*[iter(plan.cli_arguments(r.series))] * 2))
                 if display is None:
                     assert plan.display_folder("R", scene, name) == plan.render_folder(
                         "R", scene, budget_["seeds"]["render"][0], name)
                     continue
-                shown = dict(zip(*[iter(plan.display_arguments(catalogue.display_name(r.series)))] * 2))
+                shown = dict(zip(*[iter(plan.display_arguments(display_name(r.series)))] * 2))
                 assert {k: v for k, v in shown.items() if k not in differ | {"--iterations"}} == {
                     k: v for k, v in measured.items() if k not in differ | {"--iterations"}}, (fig.name, name)
                 assert (shown["--stride"], shown["--spp"]) == (str(display["stride"]), str(display["spp"]))
@@ -277,32 +259,32 @@ def test_pictures_have_the_configuration_of_their_numbers(budget):
 
 def test_headline_renders_have_every_seed():
     budget = {**CONFIG["budgets"]["default"], "seeds": {"render": [1, 2, 3], "render_others": 1}}
-    M = catalogue.shown_learn_spp(budget, "statue")
-    assert catalogue.seeds(budget, "statue", "s2-none") == [1, 2, 3]
-    assert catalogue.seeds(budget, "statue", f"s2-global-M{M}-K8") == [1, 2, 3]
-    assert catalogue.seeds(budget, "statue", "s2-global-M32-K8") == [1]
-    assert catalogue.seeds(budget, "statue", f"s2-global-M{M}-K8-a0.1") == [1]
+    M = shown_learn_spp(budget, "statue")
+    assert seeds(budget, "statue", "s2-none") == [1, 2, 3]
+    assert seeds(budget, "statue", f"s2-global-M{M}-K8") == [1, 2, 3]
+    assert seeds(budget, "statue", "s2-global-M32-K8") == [1]
+    assert seeds(budget, "statue", f"s2-global-M{M}-K8-a0.1") == [1]
 
 
 def test_figures_follow_the_config():
-    figs = catalogue.figures(config_for("smoke"))
+    figs = figures(config_for("smoke"))
     assert sorted(figs) == [f"fig{n:02d}" for n in range(1, 16)]
     assert figs["fig06"].stem == "fig06_renders_cornell_box" and figs["fig06"].kind == "comparison"
     assert figs["fig10"].stem == "fig10_bathroom_three_strategies"
     rows = figs["fig06"].rows()
     assert rows[0] == ("cornell-box", "s2-none") and len(rows) == 1 + 2 * 2
     # a scene left out drops its figures; a new scene needs only its settings entry
-    only = catalogue.figures(config_for("smoke", scenes=["statue"], convergence_scene="statue"))
+    only = figures(config_for("smoke", scenes=["statue"], convergence_scene="statue"))
     assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
     new = config_for("smoke", scenes=["statue", "kitchen"], convergence_scene="statue",
                      scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig16"}})
-    assert catalogue.figures(new)["fig16"].stem == "fig16_efficiency_kitchen"
+    assert figures(new)["fig16"].stem == "fig16_efficiency_kitchen"
 
 
 def test_series_jobs_cover_every_render_once():
-    plan = catalogue.plan(config_for("default"))
+    plan = build_plan(config_for("default"))
     assert len(plan.series) == len(set(plan.series))
-    assert {(s, seed, catalogue.parse(n).series) for s, seed, n in plan.renders} == set(plan.series)
+    assert {(s, seed, parse(n).series) for s, seed, n in plan.renders} == set(plan.series)
 
 
 def test_figure_kinds_are_the_vocabularys():
@@ -314,9 +296,9 @@ def test_figure_kinds_are_the_vocabularys():
     assert set(PLOTS) == set(FIGURE_KINDS)
     captions = {p.stem for p in (ROOT / "workflow/report").glob("*.rst")}
     assert set(FIGURE_KINDS) <= captions
-    assert {f.kind for f in catalogue.figures(config_for("smoke")).values()} == set(FIGURE_KINDS)
+    assert {f.kind for f in figures(config_for("smoke")).values()} == set(FIGURE_KINDS)
     with pytest.raises(ValueError, match="kind 'pie'; allowed: scenes, colormap"):
-        catalogue.Figure("fig99", "pie", "pie", ())
+        Figure("fig99", "pie", "pie", ())
 
 
 def test_a_taken_figure_name_names_who_has_it():
@@ -326,68 +308,34 @@ def test_a_taken_figure_name_names_who_has_it():
                         scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig15"}})
     with pytest.raises(ValueError, match=r"config scene_settings.kitchen.curves: fig15 is taken by "
                                          r"learner_comparison.figure \(fig15_learners\)"):
-        catalogue.figures(config)
+        figures(config)
     config = config_for("smoke", scene_settings={**CONFIG["scene_settings"],
                                                  "statue": {"curves": "fig02", "renders": "fig07"}})
     with pytest.raises(ValueError, match=r"statue.curves: fig02 is taken by scene_settings.cornell-box.curves"):
-        catalogue.figures(config)
+        figures(config)
 
 
 def test_budget_check_is_configurations_own():
     bad = {**CONFIG["budgets"]["smoke"], "spp": 8}
     with pytest.raises(ValueError, match="budgets.smoke: the total budget N = 8 must be at least the learning budget"):
-        catalogue.check_budget("smoke", bad)
+        check_budget("smoke", bad)
     comparison = CONFIG["budgets"]["default"]["learner_comparison"]
     bad = {**CONFIG["budgets"]["default"], "learner_comparison": {
         **comparison, "ceiling": {"learn_spp": 4096, "iterations": 6}}}
     with pytest.raises(ValueError, match=r"M\*K = 4096\*6 = 24576.*learner_comparison.ceiling"):
-        catalogue.check_budget("default", bad)
+        check_budget("default", bad)
     for name, budget in CONFIG["budgets"].items():
-        catalogue.check_budget(name, budget)
+        check_budget(name, budget)
     with pytest.raises(ValueError, match=r"budgets.smoke.stride: must divide the film's width and height \(64x64\), got 3"):
-        catalogue.check_budget("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
+        check_budget("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
     study = CONFIG["budgets"]["smoke"]["film_study"]
     with pytest.raises(ValueError, match="budgets.smoke.film_study.films: 40 is not a multiple of the lattice 16"):
-        catalogue.check_budget("smoke", {**CONFIG["budgets"]["smoke"], "film_study": {**study, "films": [16, 40]}})
+        check_budget("smoke", {**CONFIG["budgets"]["smoke"], "film_study": {**study, "films": [16, 40]}})
 
 
 def test_default_budget_keeps_the_learning_to_a_quarter():
     budget = CONFIG["budgets"]["default"]
-    M = catalogue.shown_learn_spp(budget, "cornell-box")
+    M = shown_learn_spp(budget, "cornell-box")
     assert M == 128 and 128 in budget["learn_spp"] and 32 in budget["learn_spp"]
     assert max(budget["learn_spp"]) * max(budget["iterations"]) <= budget["spp"] / 4
     assert len(budget["seeds"]["render"]) >= 3 and len(CONFIG["budgets"]["smoke"]["seeds"]["render"]) == 1
-
-
-def test_closure_follows_relative_absolute_and_function_level_imports():
-    """Caught: relative imports resolved from the package's top instead of the importing
-    module's subpackage (method.run's ``from .passes`` then names no module)."""
-    cli = set(provenance.closure("cli"))
-    assert cli >= {"cli", "method.run", "method.integrator", "method.passes", "learning.sums", "files.scenes"}
-    assert "method.integrator" not in provenance.closure(ROOT / "workflow/scripts/material_ids.py")
-    assert {"figures.draw", "measure.analysis"} <= set(provenance.closure(ROOT / "workflow/scripts/plot.py"))
-    assert "method.run" not in provenance.closure(ROOT / "workflow/scripts/plot.py")
-
-
-def test_closure_has_every_package_init_on_the_way():
-    """Python runs a package's ``__init__`` before its modules: editing one must rerun the jobs
-    of every module below it. Caught: the closure without the ``__init__`` entries."""
-    closure = set(provenance.closure("measure.metrics"))
-    assert closure == {"__init__", "backend", "measure", "measure.metrics"}, closure
-
-
-def test_stamps_change_only_with_content(tmp_path):
-    first = provenance.stamps(tmp_path, "vocabulary")
-    assert [Path(p).name for p in first] == ["__init__.sha256", "backend.sha256", "vocabulary.sha256"]
-    first = first[-1:]
-    os.utime(first[0], (1, 1))
-    provenance.stamps(tmp_path, "vocabulary")
-    assert os.stat(first[0]).st_mtime == 1      # unchanged content: untouched
-    Path(first[0]).write_text("stale")
-    provenance.stamps(tmp_path, "vocabulary")
-    assert os.stat(first[0]).st_mtime > 1 and Path(first[0]).read_text() != "stale"
-
-
-def test_series_out_puts_each_k_of_a_learning_run_in_its_folder():
-    assert catalogue.series_out("R/s2-none-N48", "s2-none-N48") == "R/s2-none-N48"
-    assert catalogue.series_out("R/s2-global-M8", "s2-global-M8") == "R/s2-global-M8/K{K}"
