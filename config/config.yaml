@@ -9,26 +9,44 @@ budget: default
 # figures of a scene left out are skipped.
 scenes: [cornell-box, statue, cornell-indirect, bathroom]
 
-# Per scene: the exposure (stops) of its tone mapping in the figures, and the figures
-# it has: `curves` (epsilon_rel per iteration, Figs. 2-4), `renders` (reference and
-# learned renders, Figs. 6-9), `three_strategies` (Fig. 10). Adding a scene is a folder
-# scenes/<name>/ and an entry here.
+# Per scene: the exposure (stops) of its tone mapping in the figures, and the strategy
+# count of its renders in the learners' figure (`learner_strategies`, default 2).
+# Adding a scene is a folder scenes/<name>/, an entry here and its figures below.
 scene_settings:
-  cornell-box: {exposure: 0.0, curves: fig02, renders: fig06}
-  statue: {exposure: 0.0, curves: fig03, renders: fig07}
-  cornell-indirect: {exposure: 1.0, curves: fig04, renders: fig08}
-  bathroom: {exposure: 0.0, curves: fig13, renders: fig09, three_strategies: fig10, learner_strategies: 3}
+  cornell-box: {exposure: 0.0}
+  statue: {exposure: 0.0}
+  cornell-indirect: {exposure: 1.0}
+  bathroom: {exposure: 0.0, learner_strategies: 3}
 
-# The learners' figure (fig15, beyond the paper): every learner fed the same learning
-# samples, per scene at `learner_strategies` strategies (default 2), against the
-# converged ceiling; and the efficiency objective of one learner against its variance
-# objective, timed. Its sample counts are each budget's `learner_comparison`.
+# Every figure, by its name: what it shows (workflow/schemas/config.schema.yaml says what
+# each draws) and, for a figure of one scene, its scene. fig01-fig10 are the
+# supplemental's numbers; fig11-fig15 go beyond it.
+figures:
+  fig01: {shows: scenes}
+  fig02: {shows: curves, scene: cornell-box}
+  fig03: {shows: curves, scene: statue}
+  fig04: {shows: curves, scene: cornell-indirect}
+  fig05: {shows: colormap}
+  fig06: {shows: renders, scene: cornell-box}
+  fig07: {shows: renders, scene: statue}
+  fig08: {shows: renders, scene: cornell-indirect}
+  fig09: {shows: renders, scene: bathroom}
+  fig10: {shows: three_strategies, scene: bathroom}
+  fig11: {shows: convergence, scene: cornell-box}
+  fig12: {shows: maps}
+  fig13: {shows: curves, scene: bathroom}
+  fig14: {shows: decomposition}
+  fig15: {shows: learners}
+
+# The learners' figure (beyond the paper): every learner fed the same learning
+# samples, per scene at `learner_strategies` strategies, against the converged ceiling;
+# and the efficiency objective of one learner against its variance objective, timed.
+# Its sample counts are each budget's `learner_comparison`.
 learner_comparison:
-  figure: fig15
   learners: [newton, grid, grid-reuse, grid-reuse-pooled, adam]   # newton-pooled too, at will
   objective_learner: grid-reuse-pooled
 
-# Fig. 14's film study (beyond the paper): epsilon_rel per sample of both learning modes
+# The film study of the decomposition figure (beyond the paper): epsilon_rel per sample of both learning modes
 # against the film resolution, every film rendered on the same lattice of pixels, each
 # against the reference of its own film. Its counts are each budget's `film_study`.
 film_study:
@@ -42,9 +60,6 @@ variant: auto
 # that `--cores C` runs C / N of them at once. benchmarks/render_threads.py measures the
 # two side by side. The timing stage takes every core whatever this says.
 render_threads: all
-
-# Scene of Fig. 11 (convergence from several alpha0).
-convergence_scene: cornell-box
 
 # Each render's image mean luminance must agree with the ground truth's within
 # z standard errors, z the two-sided normal quantile of this false-alarm rate

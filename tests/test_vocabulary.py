@@ -21,6 +21,7 @@ from localbalance import backend, cli, defaults, vocabulary
 from localbalance.learning.learners import LEARNERS
 from localbalance.measure import metrics
 from localbalance.method.run import Configuration
+from localbalance.pipeline.plan import SHOWS
 
 ROOT = Path(__file__).parents[1]
 SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text(encoding="utf-8"))
@@ -32,6 +33,7 @@ ENUMS = {
     (*SETTINGS, "learner_strategies"): list(vocabulary.STRATEGIES),
     ("variant",): list(backend.VARIANTS),
     ("budget",): SCHEMA["properties"]["budgets"]["required"],
+    ("figures", "*", "shows"): list(SHOWS),
 }
 # The schema's defaults that a render's option has too: the option's default must be the schema's.
 CLI_DEFAULTS = {
@@ -50,7 +52,6 @@ PIPELINE_ONLY = {
     ("budget", "seeds", "render_others"): "how many seeds the other renders have",
     ("budget", "seeds", "groundtruth"): "the ground truth's seed, apart from the renders'",
     ("budget", "film_study", "seeds"): "how many seeds the film study's renders have",
-    ("convergence_scene",): "Fig. 11's scene",
     ("render_threads",): "a render job's threads (the CLI's --threads is every core unless given)",
     ("validation",): "the z test, as a whole",
     ("validation", "false_alarm_rate"): "the z test's false-alarm rate",

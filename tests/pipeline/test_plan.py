@@ -7,11 +7,12 @@ from pathlib import Path
 import pytest
 
 from localbalance.pipeline.names import display_name, parse
-from localbalance.pipeline.plan import (Figure, build_plan, check_budget, figures, read_config, seeds, shown_learn_spp,
-                                        validated)
+from localbalance.pipeline.plan import (SHOWS, Figure, build_plan, check_budget, figures, read_config, seeds,
+                                        shown_learn_spp, validated)
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = read_config()
+LEARNERS_FIGURE = next(name for name, e in CONFIG["figures"].items() if e["shows"] == "learners")
 
 
 def config_for(budget, **changes):
@@ -106,7 +107,7 @@ def test_learners_figure_has_every_learner_on_every_seed():
     config = config_for("default")
     budget = CONFIG["budgets"]["default"]
     plan = build_plan(config)
-    fig = plan.figures[CONFIG["learner_comparison"]["figure"]]
+    fig = plan.figures[LEARNERS_FIGURE]
     assert fig.kind == "learners" and fig.seeds == len(budget["seeds"]["render"])
     assert list(fig.renders) == CONFIG["scenes"] and fig.batch == "learners"
     learners = {parse(n).learner for n in fig.renders["cornell-box"]}
@@ -125,7 +126,7 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     then -N4096, a render whose M*K = 6144 exceeds N)."""
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
-    fig = figures(config_for("default"))[CONFIG["learner_comparison"]["figure"]]
+    fig = figures(config_for("default"))[LEARNERS_FIGURE]
     jobs = set(build_plan(config_for("default")).jobs)   # the series rendered alone
     N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
@@ -150,14 +151,13 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
             else:
                 assert r.spp - r.M * max(counts["iterations"]) == counts["render_spp"], r
     # without a three-strategy figure no other figure renders the bathroom's Newton at three
-    settings = {**CONFIG["scene_settings"], "bathroom": {
-        k: v for k, v in CONFIG["scene_settings"]["bathroom"].items() if k != "three_strategies"}}
-    alone = figures(config_for("default", scene_settings=settings))[CONFIG["learner_comparison"]["figure"]]
+    without = {n: e for n, e in CONFIG["figures"].items() if e["shows"] != "three_strategies"}
+    alone = figures(config_for("default", figures=without))[LEARNERS_FIGURE]
     M = shown_learn_spp(budget, "bathroom")
     assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
-    fig = figures(config)[CONFIG["learner_comparison"]["figure"]]
+    fig = figures(config)[LEARNERS_FIGURE]
     assert parse(fig.ceiling["statue"]).M == counts["ceiling"]["learn_spp"]
 
 
@@ -268,16 +268,18 @@ def test_headline_renders_have_every_seed():
 
 def test_figures_follow_the_config():
     figs = figures(config_for("smoke"))
-    assert sorted(figs) == [f"fig{n:02d}" for n in range(1, 16)]
+    assert sorted(figs) == sorted(CONFIG["figures"])
     assert figs["fig06"].stem == "fig06_renders_cornell_box" and figs["fig06"].kind == "comparison"
     assert figs["fig10"].stem == "fig10_bathroom_three_strategies"
     rows = figs["fig06"].rows()
     assert rows[0] == ("cornell-box", "s2-none") and len(rows) == 1 + 2 * 2
-    # a scene left out drops its figures; a new scene needs only its settings entry
-    only = figures(config_for("smoke", scenes=["statue"], convergence_scene="statue"))
+    # a scene left out drops its figures; a new scene needs its settings and its figures' entries
+    statue = {**CONFIG["figures"], "fig11": {"shows": "convergence", "scene": "statue"}}
+    only = figures(config_for("smoke", scenes=["statue"], figures=statue))
     assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
-    new = config_for("smoke", scenes=["statue", "kitchen"], convergence_scene="statue",
-                     scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig16"}})
+    new = config_for("smoke", scenes=["statue", "kitchen"], figures={**statue, "fig16": {"shows": "curves",
+                                                                                         "scene": "kitchen"}},
+                     scene_settings={**CONFIG["scene_settings"], "kitchen": {}})
     assert figures(new)["fig16"].stem == "fig16_efficiency_kitchen"
 
 
@@ -293,26 +295,29 @@ def test_figure_kinds_are_the_vocabularys():
     from localbalance.figures.plots import PLOTS
     from localbalance.vocabulary import FIGURE_KINDS
 
-    assert set(PLOTS) == set(FIGURE_KINDS)
+    assert set(PLOTS) == set(FIGURE_KINDS) == set(SHOWS.values())
     captions = {p.stem for p in (ROOT / "workflow/report").glob("*.rst")}
     assert set(FIGURE_KINDS) <= captions
     assert {f.kind for f in figures(config_for("smoke")).values()} == set(FIGURE_KINDS)
-    with pytest.raises(ValueError, match="kind 'pie'; allowed: scenes, colormap"):
-        Figure("fig99", "pie", "pie", ())
+    with pytest.raises(ValueError, match="shows 'pie'; allowed: scenes, curves"):
+        Figure("fig99", "pie", ())
 
 
-def test_a_taken_figure_name_names_who_has_it():
-    """The README's example, a new scene's curves as fig15, names the learners' figure.
-    Caught: the learners' figure added after the scenes' (the error then blamed it)."""
-    config = config_for("smoke", scenes=CONFIG["scenes"] + ["kitchen"],
-                        scene_settings={**CONFIG["scene_settings"], "kitchen": {"curves": "fig15"}})
-    with pytest.raises(ValueError, match=r"config scene_settings.kitchen.curves: fig15 is taken by "
-                                         r"learner_comparison.figure \(fig15_learners\)"):
-        figures(config)
-    config = config_for("smoke", scene_settings={**CONFIG["scene_settings"],
-                                                 "statue": {"curves": "fig02", "renders": "fig07"}})
-    with pytest.raises(ValueError, match=r"statue.curves: fig02 is taken by scene_settings.cornell-box.curves"):
-        figures(config)
+@pytest.mark.parametrize("entry, message", [
+    ({"shows": "curves", "scene": "statue"}, r"config figures.fig16: fig03 shows curves of statue too; "
+                                             r"allowed: one such figure"),
+    ({"shows": "learners"}, r"config figures.fig16: fig15 shows learners too"),
+    ({"shows": "convergence", "scene": "statue"}, r"config figures.fig16: fig11 shows convergence too"),
+    ({"shows": "curves"}, r"config figures.fig16: a curves figure names its scene; allowed: scene"),
+    ({"shows": "maps", "scene": "statue"}, r"a maps figure shows every scene; allowed: no scene \(it has 'statue'\)"),
+    ({"shows": "curves", "scene": "kitchen"}, r"config figures.fig16: scene 'kitchen' has no entry in scene_settings"),
+])
+def test_a_figure_entry_that_does_not_fit_names_itself(entry, message):
+    """A second figure of what another shows, a scene missing or misplaced, or unknown.
+    Caught: the duplicate check keyed on the figure's name (the three duplicates then
+    passed the check)."""
+    with pytest.raises(ValueError, match=message):
+        figures(config_for("smoke", figures={**CONFIG["figures"], "fig16": entry}))
 
 
 def test_budget_check_is_configurations_own():

@@ -28,7 +28,9 @@ from snakemake_run import copy_workflow, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
-SETTINGS = {"exposure": 0.5, "curves": "fig16", "renders": "fig17"}
+SETTINGS = {"exposure": 0.5}
+CURVES, RENDERS = "fig16", "fig17"       # its own figures
+FIGURES = {CURVES: {"shows": "curves", "scene": NAME}, RENDERS: {"shows": "renders", "scene": NAME}}
 SLUG = NAME.replace("-", "_")
 
 
@@ -91,6 +93,7 @@ def workflow(tmp_path_factory) -> Path:
     config = yaml.safe_load(config_path.read_text())
     config["scenes"].append(NAME)
     config["scene_settings"][NAME] = SETTINGS
+    config["figures"].update(FIGURES)
     config_path.write_text(yaml.safe_dump(config, sort_keys=False))
     return wd
 
@@ -105,8 +108,8 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
     text = proc.stdout + proc.stderr
     for path in (f"results/smoke/groundtruth/{NAME}/direct", f"results/smoke/groundtruth/{NAME}/global",
                  f"results/smoke/scenes/{NAME}/material_ids.npy", f"results/smoke/renders/{NAME}/seed1/s2-none",
-                 f"figures/smoke/{SETTINGS['curves']}_efficiency_{SLUG}.pdf",
-                 f"figures/smoke/{SETTINGS['renders']}_renders_{SLUG}.pdf"):
+                 f"figures/smoke/{CURVES}_efficiency_{SLUG}.pdf",
+                 f"figures/smoke/{RENDERS}_renders_{SLUG}.pdf"):
         assert path in text, f"not planned: {path}"
 
 
@@ -122,9 +125,9 @@ def test_the_smoke_pipeline_of_a_made_up_scene_runs_to_its_figures(workflow, tmp
     fails; and a size claim given to the scene ("a size claim needs the supplemental's
     value" stopped the claims rule)."""
     only = tmp_path / "only.yaml"
-    only.write_text(yaml.safe_dump({"scenes": [NAME], "convergence_scene": NAME}))
-    curves, renders = f"{SETTINGS['curves']}_efficiency_{SLUG}", f"{SETTINGS['renders']}_renders_{SLUG}"
-    snakemake(workflow, "fig01", SETTINGS["curves"], SETTINGS["renders"], "claims", "--cores", "2",
+    only.write_text(yaml.safe_dump({"scenes": [NAME], "figures": {"fig11": {"shows": "convergence", "scene": NAME}}}))
+    curves, renders = f"{CURVES}_efficiency_{SLUG}", f"{RENDERS}_renders_{SLUG}"
+    snakemake(workflow, "fig01", CURVES, RENDERS, "claims", "--cores", "2",
               "--config", "budget=smoke", "--configfile", str(only))
     figures = workflow / "figures" / "smoke"
     for stem in (curves, renders, "fig01_scenes"):

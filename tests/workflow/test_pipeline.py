@@ -188,11 +188,11 @@ def test_tables_target_draws_nothing(workdir):
 @pytest.mark.slow
 def test_a_subset_of_scenes_plans_only_their_figures(workdir, tmp_path):
     path = tmp_path / "subset.yaml"
-    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["statue"],
-                                    "convergence_scene": "statue"}))
+    convergence = {"fig11": {"shows": "convergence", "scene": "statue"}}
+    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["statue"], "figures": convergence}))
     proc = snakemake(workdir, "-n", "figures", "--configfile", str(path))
     jobs = planned(proc)
-    plan = build_plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "convergence_scene": "statue"})
+    plan = build_plan({**CONFIG, "budget": "smoke", "scenes": ["statue"], "figures": {**CONFIG["figures"], **convergence}})
     assert jobs == expected_jobs(plan) and jobs["groundtruth"] == 2 * 2   # and the display's
     assert jobs["plot_curves"] == 1 and jobs["plot_comparison"] == 1
     assert "fig07_renders_statue" in proc.stdout and "cornell" not in proc.stdout
@@ -257,7 +257,8 @@ BAD = {
                                  ["budgets.smoke.alpha0", "0.95", "at least 0.1"]),
     "alpha0 without the reference": ({"budgets": {"smoke": {"alpha0": [0.1, 0.9]}}},
                                      ["alpha0", "[0.1, 0.9]", "does not contain items"]),
-    "taken figure": ({"scene_settings": {"statue": {"curves": "fig02"}}}, ["statue", "fig02", "allowed"]),
+    "a second figure of statue's curves": ({"figures": {"fig16": {"shows": "curves", "scene": "statue"}}},
+                                           ["figures.fig16", "fig03", "allowed"]),
     "stride not a divisor": ({"budgets": {"smoke": {"stride": 3}}}, ["budgets.smoke.stride", "got 3", "divisor"]),
     "zero stride": ({"budgets": {"smoke": {"stride": 0}}}, ["stride", "minimum of 1"]),
     "film off the lattice": ({"budgets": {"smoke": {"film_study": {"lattice": 16, "films": [24], "iterations": 2}}}},
@@ -559,8 +560,9 @@ def test_failed_render_leaves_no_output(tmp_path):
     broken.write_text((ROOT / "scenes/cornell-box/scene.xml").read_text().replace(
         '<film type="hdrfilm">', '<film type="no-such-film">'))
     path = tmp_path / "broken.yaml"
-    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["broken"], "convergence_scene": "broken",
-                                    "scene_settings": {"broken": {"curves": "fig02"}}}))
+    path.write_text(yaml.safe_dump({"budget": "smoke", "scenes": ["broken"], "scene_settings": {"broken": {}},
+                                    "figures": {"fig02": {"shows": "curves", "scene": "broken"},
+                                                "fig11": {"shows": "convergence", "scene": "broken"}}}))
     for target in ("results/smoke/renders/broken/seed1/s2-none", "results/smoke/renders/broken/seed1/learners"):
         proc = snakemake(wd, target, "--cores", "2", "--configfile", str(path), check=False)
         assert proc.returncode != 0 and "no-such-film" in (wd / "logs" / target.replace("results/", "", 1)).with_suffix(

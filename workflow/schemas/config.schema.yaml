@@ -201,30 +201,50 @@ properties:
     minItems: 1
     uniqueItems: true
   scene_settings:
-    description: per scene, its exposure and the figures it has
+    description: per scene, its exposure and the strategy count of its learners' figure
     type: object
     additionalProperties:
       type: object
       additionalProperties: false
       properties:
         exposure: {description: tone-mapping exposure in stops, type: number, default: 0.0}
-        curves: {description: "figure of epsilon_rel per iteration (Figs. 2-4)", $ref: "#/$defs/figure"}
-        renders: {description: "figure of the reference and learned renders (Figs. 6-9)", $ref: "#/$defs/figure"}
-        three_strategies: {description: figure of three strategies (Fig. 10), $ref: "#/$defs/figure"}
         learner_strategies:
           description: strategy count of the scene's renders in the learners' figure
           type: integer
           enum: [2, 3]
           default: 2
+  figures:
+    description: >-
+      every figure by its name: what it shows and, for a figure of one scene (curves,
+      renders, three_strategies, convergence), its scene; a figure of a scene left out of
+      `scenes` is skipped, and at most one figure shows each thing (of each scene)
+    type: object
+    propertyNames: {$ref: "#/$defs/figure"}
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [shows]
+      properties:
+        shows:
+          description: >-
+            scenes (material maps, direct and global illumination of every scene), curves
+            (epsilon_rel per iteration), renders (the reference and learned renders, with their
+            weight maps), three_strategies (the same with three strategies), colormap (the
+            weights' colour map), convergence (global learning from every alpha0), maps
+            (per-pixel efficiency maps), decomposition (the variance decomposition and the film
+            study), learners (the learners against Newton and the converged ceiling)
+          type: string
+          enum: [scenes, curves, colormap, renders, three_strategies, convergence, maps, decomposition, learners]
+        scene: {description: its scene (a key of scene_settings), type: string}
   learner_comparison:
     description: >-
       the learners' figure (its counts are each budget's learner_comparison); learner
       names are those of `localbalance render --help`, checked by localbalance.pipeline.plan
     type: object
     additionalProperties: false
-    required: [figure, learners, objective_learner]
+    required: [learners, objective_learner]
     properties:
-      figure: {description: its figure name, $ref: "#/$defs/figure"}
       learners:
         description: the learners it compares, newton among them
         type: array
@@ -236,7 +256,7 @@ properties:
         description: the learner whose two objectives (variance, efficiency) its second panel compares, timed
         $ref: "#/$defs/learner"
   film_study:
-    description: Fig. 14's film study (its counts are each budget's film_study)
+    description: the decomposition figure's film study (its counts are each budget's film_study)
     type: object
     additionalProperties: false
     required: [scenes]
@@ -260,10 +280,6 @@ properties:
       - {type: integer, minimum: 1}
       - {const: all}
     default: all
-  convergence_scene:
-    description: scene of Fig. 11 (one of scenes)
-    type: string
-    default: cornell-box
   validation:
     type: object
     additionalProperties: false
@@ -284,4 +300,4 @@ properties:
       smoke: {$ref: "#/$defs/budget"}
       default: {$ref: "#/$defs/budget"}
       paper: {$ref: "#/$defs/budget"}
-required: [budgets, scenes, scene_settings, learner_comparison, film_study]
+required: [budgets, scenes, scene_settings, figures, learner_comparison, film_study]

@@ -10,7 +10,7 @@
 #
 # then `.venv/bin/python benchmarks/studies/bathroom_counts/record.py` copies its tables and record.
 scenes: [bathroom]
-convergence_scene: bathroom
+figures: {fig11: {shows: convergence, scene: bathroom}}
 film_study: {scenes: [bathroom]}
 budgets:
   paper:

@@ -21,6 +21,7 @@ from pathlib import Path
 import yaml
 
 from localbalance.host import machine
+from localbalance.pipeline.plan import figure_of
 from localbalance.pipeline.plan import figures as figure_catalogue
 from localbalance.pipeline.results_doc import commit
 from localbalance.files.tables import read_table
@@ -37,7 +38,7 @@ def main():
     config = {**config, **{k: v for k, v in study.items() if k != "budgets"}, "budget": BUDGET}
     config["budgets"] = {**config["budgets"], **study["budgets"]}
     figures = figure_catalogue(config)
-    stems = [figures[config["scene_settings"]["bathroom"][kind]].stem for kind in ("renders", "three_strategies")]
+    stems = [figure_of(figures, shows, "bathroom").stem for shows in ("renders", "three_strategies")]
     rows = []
     OUT.mkdir(parents=True, exist_ok=True)
     for stem in stems:

@@ -27,7 +27,7 @@ from ..files.atomic import write_text
 from ..measure.masks import MASKS
 from ..vocabulary import LEARNED_MODES, Row
 from .names import ALPHA_REF, NEWTON, VARIANCE, parse
-from .plan import Plan, build_plan, shown_learn_spp
+from .plan import Plan, build_plan, figure_of, shown_learn_spp
 from ..files.tables import Column, missing, read_table, write_table
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
@@ -40,7 +40,7 @@ REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = DECIDED
 NOT_COMPARABLE, NOT_APPLICABLE, BY_CONSTRUCTION = UNDECIDED
 UNEXPLAINED = "unexplained"
 RULES = ("size", "near", "above", "below", "at_least", "reaches")
-FIGURE_TABLES = ("curves", "renders", "three_strategies")   # keys of config scene_settings
+FIGURE_TABLES = ("curves", "renders", "three_strategies")   # what a figure of one scene shows
 KIND_TABLES = ("learners", "decomposition")                 # the one figure of that kind
 OWN_GROUP = "The artifact's own claims"                      # claims of ours, not the supplemental's
 TABLES = FIGURE_TABLES + KIND_TABLES + ("quantities",)
@@ -207,7 +207,7 @@ def _has_table(config: dict, table: str, scene: str, catalogue_figures: Mapping)
     if table in KIND_TABLES:
         fig = _kind_figure(catalogue_figures, table)
         return scene in (fig.films if table == "decomposition" else fig.renders)
-    return bool(config["scene_settings"][scene].get(table))
+    return figure_of(catalogue_figures, table, scene) is not None
 
 
 def _scenes(config: dict, table: str, scene, catalogue_figures: Mapping, exclude=()) -> tuple[str, ...]:
@@ -244,7 +244,7 @@ def _each(config: dict, entry: dict, printed: Mapping, catalogue_figures: Mappin
         if scenes == "*":
             scenes = config["scenes"]
         elif scenes == "convergence":
-            scenes = [config["convergence_scene"]]
+            scenes = list(figure_of(catalogue_figures, "convergence").scenes)
         given = entry.get("supplemental")
         stated = set(supplemental.stated("scenes"))
         # the configured scenes, and only where they have what the entry reads
@@ -265,10 +265,10 @@ def figure_name(catalogue_figures: Mapping, config: dict, table: str, scene: str
     or the one figure of a kind: learners, decomposition)."""
     if table in KIND_TABLES:
         return _kind_figure(catalogue_figures, table).name
-    fig = config["scene_settings"][scene].get(table)
-    if fig not in catalogue_figures:
-        raise ClaimError(f"scene {scene} has no {table} figure in config scene_settings")
-    return fig
+    fig = figure_of(catalogue_figures, table, scene)
+    if fig is None:
+        raise ClaimError(f"scene {scene} has no {table} figure in config figures")
+    return fig.name
 
 
 def _link(catalogue_figures: Mapping, config: dict, entry: dict, q: Quantity) -> str:
@@ -380,9 +380,8 @@ def quantity_plan(plan: Plan, root: str) -> dict:
       seeds every α₀ has: its configuration (at α₀ = 0.5) and ``folders: {α₀: [...]}``;
     - ``jobs``: the series folders (job outputs) of all of them.
     """
-    config, budget = plan.config, plan.budget
-    tables = {config["scene_settings"][s].get(k) for s in config["scenes"] for k in FIGURE_TABLES}
-    figs = [f for name, f in plan.figures.items() if name in tables or f.kind == "convergence"]
+    budget = plan.budget
+    figs = [f for f in plan.figures.values() if f.shows in FIGURE_TABLES + ("convergence",)]
     largest: dict[tuple[str, str], str] = {}
     for fig in figs:
         for scene, name in fig.rows():

@@ -16,6 +16,7 @@ of its ``budgets``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -26,7 +27,7 @@ from ..defaults import check_budget as check_learning_budget
 from ..defaults import check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
-from ..vocabulary import FIGURE_KINDS, LEARNED_MODES, OBJECTIVES
+from ..vocabulary import LEARNED_MODES, OBJECTIVES
 from .names import ALPHA_REF, NEWTON, VARIANCE, display_name, parse, render_name
 
 # the checkout's configuration and its schema (the workflow's files, not the package's data)
@@ -153,10 +154,17 @@ def seeds(budget: dict, scene: str, name: str, count: int | None = None) -> list
 
 # ----------------------------------------------------------------------- the figures
 
+# What a figure of the configuration's ``figures`` shows -> its kind of drawing
+SHOWS = {"scenes": "scenes", "curves": "curves", "colormap": "colormap", "renders": "comparison",
+         "three_strategies": "comparison", "convergence": "convergence", "maps": "maps",
+         "decomposition": "decomposition", "learners": "learners"}
+ONE_SCENE = ("curves", "renders", "three_strategies", "convergence")   # the others show every scene
+
+
 @dataclass(frozen=True)
 class Figure:
-    """One figure: its file slug, the kind of drawing (vocabulary.FIGURE_KINDS), its scenes
-    and the renders it measures (per scene, references included, in drawing order).
+    """One figure: its name (fig01 ...), what it shows (one of ``SHOWS``), its scenes and
+    the renders it measures (per scene, references included, in drawing order).
 
     ``seeds``: each render on that many of the budget's seeds (None: as ``seeds()`` says
     by its name); ``timed``: per scene, the
@@ -169,8 +177,7 @@ class Figure:
     """
 
     name: str
-    slug: str
-    kind: str
+    shows: str
     scenes: tuple[str, ...]
     renders: dict[str, list[str]] = field(default_factory=dict)
     seeds: int | None = None
@@ -181,10 +188,24 @@ class Figure:
     display: dict[str, list[str]] = field(default_factory=dict)
 
     def __post_init__(self):
-        if self.kind not in FIGURE_KINDS:
-            raise ValueError(f"figure {self.name}: kind {self.kind!r}; allowed: {', '.join(FIGURE_KINDS)}")
+        if self.shows not in SHOWS:
+            raise ValueError(f"figure {self.name}: shows {self.shows!r}; allowed: {', '.join(SHOWS)}")
         if self.batch is not None and self.batch not in BATCH_GROUPS:
             raise ValueError(f"figure {self.name}: batch {self.batch!r}; allowed: {', '.join(BATCH_GROUPS)}")
+
+    @property
+    def kind(self) -> str:
+        """Its kind of drawing (vocabulary.FIGURE_KINDS)."""
+        return SHOWS[self.shows]
+
+    @property
+    def slug(self) -> str:
+        """The rest of its file names: what it shows, and the scene of a figure of one scene."""
+        if self.shows == "convergence" or self.shows not in ONE_SCENE:
+            return {"maps": "efficiency_maps", "decomposition": "variance_decomposition"}.get(self.shows, self.shows)
+        scene = self.scenes[0].replace("-", "_")
+        return {"curves": f"efficiency_{scene}", "renders": f"renders_{scene}"}.get(self.shows,
+                                                                                    f"{scene}_{self.shows}")
 
     @property
     def stem(self) -> str:
@@ -197,6 +218,12 @@ class Figure:
             refs = list(dict.fromkeys(parse(n).reference for n in names))
             out += [(scene, n) for n in refs + [n for n in names if n not in refs]]
         return out
+
+
+def _figure_names(config: dict, shows: str, scene: str | None = None) -> list[str]:
+    """The names of the configured figures that show ``shows`` (of ``scene``, if given)."""
+    return [name for name, entry in config["figures"].items()
+            if entry["shows"] == shows and (scene is None or entry.get("scene") == scene)]
 
 
 def _curves(budget, scene, strategies=2):
@@ -228,8 +255,7 @@ def _learners(config, budget, scene):
     # Newton at the shown M is a series the other figures render on every seed at the
     # budget's N (the maps' with two strategies, the three-strategy figure's with three):
     # its weights do not depend on N, so the figure takes it from them
-    shown = shown_learn_spp(budget, scene) if S == 2 or config["scene_settings"][scene].get(
-        "three_strategies") else None
+    shown = shown_learn_spp(budget, scene) if S == 2 or _figure_names(config, "three_strategies", scene) else None
 
     def N(learner, M):
         return None if learner == NEWTON and M == shown else _learners_spp(budget, M, K_max)
@@ -248,21 +274,33 @@ def _learners(config, budget, scene):
     return names, [render_name(S, spp=N_timed)] + timed, top, maps
 
 
-def _taken(cat: dict, fig: str, key: str, owners: dict) -> None:
-    """ValueError naming both config keys when a figure name is used twice."""
-    if fig in cat:
-        raise ValueError(f"config {key}: {fig} is taken by {owners[fig]} ({cat[fig].stem}); "
-                         f"allowed: a figure name no other entry uses")
+def _check_figures(config: dict) -> None:
+    """ValueError naming the ``figures`` entry that has a scene where it shows every scene
+    or none where it shows one, a scene without settings, or what another entry shows."""
+    settings, seen = config["scene_settings"], {}
+    for name, entry in config["figures"].items():
+        shows, scene = entry["shows"], entry.get("scene")
+        if (scene is None) == (shows in ONE_SCENE):
+            raise ValueError(f"config figures.{name}: a {shows} figure " + (
+                "names its scene; allowed: scene, one of scene_settings" if scene is None
+                else f"shows every scene; allowed: no scene (it has {scene!r})"))
+        if scene is not None and scene not in settings:
+            raise ValueError(f"config figures.{name}: scene {scene!r} has no entry in scene_settings; "
+                             f"allowed: {sorted(settings)}")
+        key = (shows, scene) if shows != "convergence" else (shows, None)
+        if key in seen:
+            raise ValueError(f"config figures.{name}: {seen[key]} shows {shows}"
+                             + ("" if key[1] is None else f" of {scene}") + " too; allowed: one such figure")
+        seen[key] = name
 
 
 def figures(config: dict) -> dict[str, Figure]:
-    """Every figure of the configured scenes, by name (fig01 ...), in name order.
+    """Every figure of the configured scenes, by name (fig01 ...), in name order: the
+    configuration's ``figures``, less those of a scene that is not rendered.
 
     The numbers are the supplemental's; fig11 to fig15 go beyond it (convergence video,
     per-pixel efficiency maps, the bathroom's curves, the variance decomposition and the
-    film study, the learners). Each scene's entry in ``scene_settings`` names its curves,
-    renders and three-strategy figures; the figures of fixed names come first, so that a
-    clash names the scene's key.
+    film study, the learners).
     """
     budget = config["budgets"][config["budget"]]
     scenes = tuple(config["scenes"])
@@ -271,57 +309,60 @@ def figures(config: dict) -> dict[str, Figure]:
     if unknown:
         raise ValueError(f"config scenes: {unknown} have no entry in scene_settings; "
                          f"allowed: {sorted(settings)}")
-    if config["convergence_scene"] not in scenes:
-        raise ValueError(f"config convergence_scene: {config['convergence_scene']!r} is not rendered; "
-                         f"allowed: one of scenes {list(scenes)}")
+    _check_figures(config)
     comparison = config["learner_comparison"]
     for name in comparison["learners"] + [comparison["objective_learner"]]:
         if name not in LEARNERS:
             raise ValueError(f"config learner_comparison: unknown learner {name!r}; allowed: {', '.join(LEARNERS)}")
-    fixed = "the catalogue's fixed figures"
-    cat = {"fig01": Figure("fig01", "scenes", "scenes", scenes),
-           "fig05": Figure("fig05", "colormap", "colormap", ())}
-    owners = dict.fromkeys(cat, fixed)
+    cat = {}
+    for name, entry in config["figures"].items():
+        shows, scene = entry["shows"], entry.get("scene")
+        if scene is not None and scene not in scenes:
+            if shows == "convergence":
+                raise ValueError(f"config figures.{name}: scene {scene!r} is not rendered; "
+                                 f"allowed: one of scenes {list(scenes)}")
+            continue
+        cat[name] = _figure(name, shows, scene, config, budget, scenes)
+    return dict(sorted(cat.items()))
 
-    scene = config["convergence_scene"]
-    M = shown_learn_spp(budget, scene)
-    cat["fig11"] = Figure("fig11", "convergence", "convergence", (scene,), {scene: [
-        render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
-    K = max(budget["shown_iterations"])
-    maps = {s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES] for s in scenes}
-    cat["fig12"] = Figure("fig12", "efficiency_maps", "maps", scenes, maps,
-                          display={s: [render_name(2)] + names for s, names in maps.items()})
-    studied = [s for s in config["film_study"]["scenes"] if s in scenes]
-    films = {s: _films(budget, s) for s in studied}
-    cat["fig14"] = Figure("fig14", "variance_decomposition", "decomposition", scenes,
-                          {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
-                          seeds=budget["film_study"]["seeds"], films=films, batch="films")
-    owners.update(dict.fromkeys(("fig11", "fig12", "fig14"), fixed))
-    fig = comparison["figure"]
-    _taken(cat, fig, "learner_comparison.figure", owners)
-    learners = {s: _learners(config, budget, s) for s in scenes}
-    cat[fig] = Figure(fig, "learners", "learners", scenes, {s: v[0] for s, v in learners.items()},
+
+def _figure(name: str, shows: str, scene: str | None, config: dict, budget: dict, scenes: tuple) -> Figure:
+    """The Figure of one ``figures`` entry: the renders it measures, times and draws."""
+    if shows in ("scenes", "colormap"):
+        return Figure(name, shows, scenes if shows == "scenes" else ())
+    if shows == "convergence":
+        M = shown_learn_spp(budget, scene)
+        return Figure(name, shows, (scene,), {scene: [
+            render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
+    if shows == "maps":
+        K = max(budget["shown_iterations"])
+        maps = {s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES] for s in scenes}
+        return Figure(name, shows, scenes, maps, display={s: [render_name(2)] + names for s, names in maps.items()})
+    if shows == "decomposition":
+        studied = [s for s in config["film_study"]["scenes"] if s in scenes]
+        films = {s: _films(budget, s) for s in studied}
+        return Figure(name, shows, scenes,
+                      {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
+                      seeds=budget["film_study"]["seeds"], films=films, batch="films")
+    if shows == "learners":
+        learners = {s: _learners(config, budget, s) for s in scenes}
+        return Figure(name, shows, scenes, {s: v[0] for s, v in learners.items()},
                       seeds=len(budget["seeds"]["render"]), timed={s: v[1] for s, v in learners.items()},
                       ceiling={s: v[2] for s, v in learners.items()}, batch="learners",
                       display={s: v[3] for s, v in learners.items()})
-    owners[fig] = "learner_comparison.figure"
+    renders = {"curves": _curves(budget, scene), "renders": _comparison(budget, scene),
+               "three_strategies": _comparison(budget, scene, 3, ("global",))}[shows]
+    timed = {scene: [parse(renders[0]).reference] + renders}
+    return Figure(name, shows, (scene,), {scene: renders}, timed=timed,
+                  display=timed if shows != "curves" else {})
 
-    for scene in scenes:
-        slug = scene.replace("-", "_")
-        entry = settings[scene]
-        for key, kind, name, renders in (
-                ("curves", "curves", f"efficiency_{slug}", _curves(budget, scene)),
-                ("renders", "comparison", f"renders_{slug}", _comparison(budget, scene)),
-                ("three_strategies", "comparison", f"{slug}_three_strategies",
-                 _comparison(budget, scene, 3, ("global",)))):
-            if entry.get(key):
-                fig = entry[key]
-                _taken(cat, fig, f"scene_settings.{scene}.{key}", owners)
-                timed = {scene: [parse(renders[0]).reference] + renders}
-                cat[fig] = Figure(fig, name, kind, (scene,), {scene: renders}, timed=timed,
-                                  display=timed if kind == "comparison" else {})
-                owners[fig] = f"scene_settings.{scene}.{key}"
-    return dict(sorted(cat.items()))
+
+def figure_of(figures_: Mapping[str, Figure], shows: str, scene: str | None = None) -> Figure | None:
+    """The figure of ``figures_`` that shows ``shows``, of ``scene`` for a figure of one
+    scene (the one convergence figure needs none); None when the configuration has none."""
+    found = [f for f in figures_.values()
+             if f.shows == shows and (scene is None or shows not in ONE_SCENE or f.scenes == (scene,))]
+    return found[0] if found else None
 
 
 # ----------------------------------------------------------------------- the jobs
