@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from localbalance.pipeline.names import display_name, parse
-from localbalance.pipeline.plan import (SHOWS, Figure, build_plan, check_budget, figures, read_config, seeds,
+from localbalance.pipeline.plan import (SHOWS, Figure, Settings, build_plan, check_budget, figures, read_config, seeds,
                                         shown_learn_spp, validated)
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -19,6 +19,11 @@ def config_for(budget, **changes):
     """The checkout's configuration with a budget and top-level changes, validated (the
     schema's defaults filled in, as the workflow's rules see it)."""
     return validated(copy.deepcopy({**CONFIG, "budget": budget, **changes}))
+
+
+def catalogue_of(config):
+    """The figure catalogue of a validated configuration."""
+    return figures(Settings.of(config))
 
 
 def study_N(counts: dict, M: int) -> int:
@@ -117,7 +122,7 @@ def test_learners_figure_has_every_learner_on_every_seed():
     for scene, name in fig.rows():
         assert {(scene, seed, name) for seed in budget["seeds"]["render"]} <= triples
     with pytest.raises(ValueError, match="unknown learner 'nope'"):
-        figures({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
+        catalogue_of({**config, "learner_comparison": {**CONFIG["learner_comparison"], "learners": ["nope"]}})
 
 
 def test_learners_figure_names_its_ceiling_and_its_timed_panel():
@@ -126,7 +131,7 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     then -N4096, a render whose M*K = 6144 exceeds N)."""
     budget = CONFIG["budgets"]["default"]
     counts = budget["learner_comparison"]
-    fig = figures(config_for("default"))[LEARNERS_FIGURE]
+    fig = catalogue_of(config_for("default"))[LEARNERS_FIGURE]
     jobs = set(build_plan(config_for("default")).jobs)   # the series rendered alone
     N = study_N(counts, max(counts["learn_spp"]))
     for scene in CONFIG["scenes"]:
@@ -152,12 +157,12 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
                 assert r.spp - r.M * max(counts["iterations"]) == counts["render_spp"], r
     # without a three-strategy figure no other figure renders the bathroom's Newton at three
     without = {n: e for n, e in CONFIG["figures"].items() if e["shows"] != "three_strategies"}
-    alone = figures(config_for("default", figures=without))[LEARNERS_FIGURE]
+    alone = catalogue_of(config_for("default", figures=without))[LEARNERS_FIGURE]
     M = shown_learn_spp(budget, "bathroom")
     assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
-    fig = figures(config)[LEARNERS_FIGURE]
+    fig = catalogue_of(config)[LEARNERS_FIGURE]
     assert parse(fig.ceiling["statue"]).M == counts["ceiling"]["learn_spp"]
 
 
@@ -267,7 +272,7 @@ def test_headline_renders_have_every_seed():
 
 
 def test_figures_follow_the_config():
-    figs = figures(config_for("smoke"))
+    figs = catalogue_of(config_for("smoke"))
     assert sorted(figs) == sorted(CONFIG["figures"])
     assert figs["fig06"].stem == "fig06_renders_cornell_box" and figs["fig06"].kind == "comparison"
     assert figs["fig10"].stem == "fig10_bathroom_three_strategies"
@@ -275,12 +280,12 @@ def test_figures_follow_the_config():
     assert rows[0] == ("cornell-box", "s2-none") and len(rows) == 1 + 2 * 2
     # a scene left out drops its figures; a new scene needs its settings and its figures' entries
     statue = {**CONFIG["figures"], "fig11": {"shows": "convergence", "scene": "statue"}}
-    only = figures(config_for("smoke", scenes=["statue"], figures=statue))
+    only = catalogue_of(config_for("smoke", scenes=["statue"], figures=statue))
     assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
     new = config_for("smoke", scenes=["statue", "kitchen"], figures={**statue, "fig16": {"shows": "curves",
                                                                                          "scene": "kitchen"}},
                      scene_settings={**CONFIG["scene_settings"], "kitchen": {}})
-    assert figures(new)["fig16"].stem == "fig16_efficiency_kitchen"
+    assert catalogue_of(new)["fig16"].stem == "fig16_efficiency_kitchen"
 
 
 def test_series_jobs_cover_every_render_once():
@@ -298,7 +303,7 @@ def test_figure_kinds_are_the_vocabularys():
     assert set(PLOTS) == set(FIGURE_KINDS) == set(SHOWS.values())
     captions = {p.stem for p in (ROOT / "workflow/report").glob("*.rst")}
     assert set(FIGURE_KINDS) <= captions
-    assert {f.kind for f in figures(config_for("smoke")).values()} == set(FIGURE_KINDS)
+    assert {f.kind for f in catalogue_of(config_for("smoke")).values()} == set(FIGURE_KINDS)
     with pytest.raises(ValueError, match="shows 'pie'; allowed: scenes, curves"):
         Figure("fig99", "pie", ())
 
@@ -317,7 +322,7 @@ def test_a_figure_entry_that_does_not_fit_names_itself(entry, message):
     Caught: the duplicate check keyed on the figure's name (the three duplicates then
     passed the check)."""
     with pytest.raises(ValueError, match=message):
-        figures(config_for("smoke", figures={**CONFIG["figures"], "fig16": entry}))
+        catalogue_of(config_for("smoke", figures={**CONFIG["figures"], "fig16": entry}))
 
 
 def test_budget_check_is_configurations_own():

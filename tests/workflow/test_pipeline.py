@@ -60,7 +60,7 @@ def expected_jobs(plan: Plan) -> dict[str, int]:
     display = plan.display is not None
     jobs = {"render": len(plan.jobs) + len(plan.display_jobs),
             "render_batch": len(plan.batches) + len(plan.display_batches), "timing": len(plan.timings),
-            "groundtruth": 2 * len(plan.config["scenes"]) * (1 + display),
+            "groundtruth": 2 * len(plan.settings.scenes) * (1 + display),
             "groundtruth_film": len(plan.film_groundtruths),
             "material_ids": 1, "table01": 1, "validate": 1, "validate_display": int(display),
             "figure_table": sum(1 for f in figs if f.renders), "figures": 1,

@@ -106,7 +106,7 @@ rule run_record:
         results_doc.write_run_record(
             output[0],
             log[0],
-            config,
+            BUDGET_NAME,
             workflow.persistence,
             [RESULTS, FIGURES],
             f"{FIGURES}/validation.csv",

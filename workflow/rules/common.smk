@@ -23,10 +23,11 @@ min_version("9.0")
 validate(config, "../schemas/config.schema.yaml")
 PLAN = build_plan(config)  # checks the configuration; the one plan of the DAG build
 
-BUDGET_NAME = config["budget"]
-BUDGET = config["budgets"][BUDGET_NAME]
+SETTINGS = PLAN.settings  # the configuration by name (localbalance.pipeline.plan.Settings)
+BUDGET_NAME = SETTINGS.budget_name
+BUDGET = SETTINGS.budget
 CATALOGUE = PLAN.figures
-SCENES = config["scenes"]
+SCENES = SETTINGS.scenes
 # the timing stage times the first seed's renders
 TIMING_SEED = BUDGET["seeds"]["render"][0]
 
@@ -36,8 +37,8 @@ def render_threads(wildcards):
     as workflow.cores is known only once the jobs are scheduled."""
     return (
         workflow.cores
-        if config["render_threads"] == "all"
-        else config["render_threads"]
+        if SETTINGS.render_threads == "all"
+        else SETTINGS.render_threads
     )
 
 

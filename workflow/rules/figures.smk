@@ -69,7 +69,7 @@ PLOT_PARAMETERS = {
     "shown": lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
     "pictures": lambda w: pictures(w.fig),
     "scenes": SCENES,
-    "exposure": {s: config["scene_settings"][s]["exposure"] for s in SCENES},
+    "exposure": {s: SETTINGS.scene_settings[s].exposure for s in SCENES},
     "groundtruths": PICTURE_GROUNDTRUTHS,
     "material_ids": PICTURE_IDS,
     "ceiling": lambda w: CATALOGUE[w.fig].ceiling,

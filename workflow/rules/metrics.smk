@@ -38,7 +38,7 @@ rule figure_table:
     params:
         rows=lambda w: measured_rows(w.fig),
         summarise=True,
-        false_alarm_rate=config["validation"]["false_alarm_rate"],
+        false_alarm_rate=SETTINGS.false_alarm_rate,
     message:
         "Table of {wildcards.fig}: its renders against their reference, timing and ground truth"
     script:
@@ -66,7 +66,7 @@ rule validate:
     params:
         rows=measured_rows("validation"),
         summarise=False,
-        false_alarm_rate=config["validation"]["false_alarm_rate"],
+        false_alarm_rate=SETTINGS.false_alarm_rate,
     message:
         "Validate every render and seed against the ground truth of its scene"
     script:
@@ -94,7 +94,7 @@ rule validate_display:
     params:
         rows=measured_rows("display"),
         summarise=False,
-        false_alarm_rate=config["validation"]["false_alarm_rate"],
+        false_alarm_rate=SETTINGS.false_alarm_rate,
     message:
         "Validate every render of the display lattice against its ground truth"
     script:

@@ -46,7 +46,7 @@ rule groundtruth:
         resolution=BUDGET["resolution"],
         stride=lambda w: (PLAN.display if w.lattice else BUDGET)["stride"],
         seed=BUDGET["seeds"]["groundtruth"],
-        variant=config["variant"],
+        variant=SETTINGS.variant,
         max_depth=lambda w: 2 if w.illumination == "direct" else BUDGET["max_depth"],
     message:
         "Ground truth of {wildcards.scene} ({wildcards.lattice}{wildcards.illumination} illumination), {params.spp} spp"
@@ -74,7 +74,7 @@ rule groundtruth_film:
         resolution="{film}",
         stride=lambda w: int(w.film) // BUDGET["film_study"]["lattice"],
         seed=BUDGET["seeds"]["groundtruth"],
-        variant=config["variant"],
+        variant=SETTINGS.variant,
         max_depth=BUDGET["max_depth"],
     message:
         "Ground truth of {wildcards.scene} on the lattice of a {wildcards.film}^2 film, {params.spp} spp"
@@ -101,7 +101,7 @@ rule render:
         out=lambda w: series_out(
             f"{RESULTS}/{w.tree}/{w.scene}/seed{w.seed}/{w.series}", w.series
         ),
-        variant=config["variant"],
+        variant=SETTINGS.variant,
     message:
         "Render {wildcards.scene} {wildcards.series}, seed {wildcards.seed} ({wildcards.tree})"
     shell:
@@ -125,7 +125,7 @@ rule render_batch:
     params:
         cli=LOCALBALANCE,
         series=batch_series,
-        variant=config["variant"],
+        variant=SETTINGS.variant,
     message:
         "Render {wildcards.scene} seed {wildcards.seed}: the series of the {wildcards.group} batch ({wildcards.tree})"
     shell:

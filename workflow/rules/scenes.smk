@@ -38,7 +38,7 @@ rule material_ids:
             "ids": BUDGET["stride"],
             "display": PLAN.display and PLAN.display["stride"],
         },
-        variant=config["variant"],
+        variant=SETTINGS.variant,
     message:
         "Material-id maps of {SCENES} on the lattices of the film"
     script:

@@ -21,7 +21,7 @@ from pathlib import Path
 import yaml
 
 from localbalance.host import machine
-from localbalance.pipeline.plan import figure_of
+from localbalance.pipeline.plan import Settings, figure_of, validated
 from localbalance.pipeline.plan import figures as figure_catalogue
 from localbalance.pipeline.results_doc import commit
 from localbalance.files.tables import read_table
@@ -37,7 +37,7 @@ def main():
     study = yaml.safe_load((HERE / "config.yaml").read_text())
     config = {**config, **{k: v for k, v in study.items() if k != "budgets"}, "budget": BUDGET}
     config["budgets"] = {**config["budgets"], **study["budgets"]}
-    figures = figure_catalogue(config)
+    figures = figure_catalogue(Settings.of(validated(config)))
     stems = [figure_of(figures, shows, "bathroom").stem for shows in ("renders", "three_strategies")]
     rows = []
     OUT.mkdir(parents=True, exist_ok=True)

@@ -27,7 +27,7 @@ from ..files.atomic import write_text
 from ..measure.masks import MASKS
 from ..vocabulary import LEARNED_MODES, Row
 from .names import ALPHA_REF, NEWTON, VARIANCE, parse
-from .plan import Plan, build_plan, figure_of, shown_learn_spp
+from .plan import Plan, Settings, build_plan, figure_of, shown_learn_spp
 from ..files.tables import Column, missing, read_table, write_table
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
@@ -201,7 +201,7 @@ def _kind_figure(catalogue_figures: Mapping, kind: str):
     return found[0]
 
 
-def _has_table(config: dict, table: str, scene: str, catalogue_figures: Mapping) -> bool:
+def _has_table(settings: Settings, table: str, scene: str, catalogue_figures: Mapping) -> bool:
     if table == "quantities":
         return True
     if table in KIND_TABLES:
@@ -210,18 +210,18 @@ def _has_table(config: dict, table: str, scene: str, catalogue_figures: Mapping)
     return figure_of(catalogue_figures, table, scene) is not None
 
 
-def _scenes(config: dict, table: str, scene, catalogue_figures: Mapping, exclude=()) -> tuple[str, ...]:
+def _scenes(settings: Settings, table: str, scene, catalogue_figures: Mapping, exclude=()) -> tuple[str, ...]:
     """The configured scenes a quantity reads: "*" every one that has the table, else the named one."""
     if scene == "*":
-        return tuple(s for s in config["scenes"]
-                     if _has_table(config, table, s, catalogue_figures) and s not in exclude)
+        return tuple(s for s in settings.scenes
+                     if _has_table(settings, table, s, catalogue_figures) and s not in exclude)
     return (scene,)
 
 
-def _quantity(config: dict, q: dict, catalogue_figures: Mapping) -> Quantity:
+def _quantity(settings: Settings, q: dict, catalogue_figures: Mapping) -> Quantity:
     render = q["render"]
     strategies = render.get("strategies", 3 if q["table"] == "three_strategies" else 2)
-    return Quantity(q["table"], _scenes(config, q["table"], q["scene"], catalogue_figures, q.get("exclude", ())),
+    return Quantity(q["table"], _scenes(settings, q["table"], q["scene"], catalogue_figures, q.get("exclude", ())),
                     q["key"], render.get("learning"), int(render["K"]) if "K" in render else None,
                     render.get("name"), tuple(strategies) if isinstance(strategies, list) else (int(strategies),),
                     q.get("best"), render.get("M"), render.get("learner"),
@@ -234,7 +234,7 @@ def _needs(entry: dict) -> set[str]:
     return needs | ({"renders"} if entry.get("figure") == "renders" else set())
 
 
-def _each(config: dict, entry: dict, printed: Mapping, catalogue_figures: Mapping) -> list[dict]:
+def _each(settings: Settings, entry: dict, printed: Mapping, catalogue_figures: Mapping) -> list[dict]:
     """The placeholder values of every instance of an entry, in the order of its ``each``.
     A size claim applies only to the scenes whose value the supplemental gives: a scene of
     one's own gets the orderings, never a size."""
@@ -242,14 +242,14 @@ def _each(config: dict, entry: dict, printed: Mapping, catalogue_figures: Mappin
     if "scene" in axes:
         scenes = axes["scene"]
         if scenes == "*":
-            scenes = config["scenes"]
+            scenes = settings.scenes
         elif scenes == "convergence":
             scenes = list(figure_of(catalogue_figures, "convergence").scenes)
         given = entry.get("supplemental")
         stated = set(supplemental.stated("scenes"))
         # the configured scenes, and only where they have what the entry reads
-        axes["scene"] = [s for s in scenes if s in config["scenes"]
-                         and all(_has_table(config, t, s, catalogue_figures) for t in _needs(entry))
+        axes["scene"] = [s for s in scenes if s in settings.scenes
+                         and all(_has_table(settings, t, s, catalogue_figures) for t in _needs(entry))
                          and (entry["rule"] != "size" or s in stated
                               and (s in given if isinstance(given, dict) else s in _printed_block(entry["quantity"]["table"], printed)))]
     return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
@@ -260,7 +260,7 @@ def _printed_block(table: str, printed: Mapping) -> Mapping:
     return printed["three_strategies" if table == "three_strategies" else "renders"]
 
 
-def figure_name(catalogue_figures: Mapping, config: dict, table: str, scene: str) -> str:
+def figure_name(catalogue_figures: Mapping, settings: Settings, table: str, scene: str) -> str:
     """The catalogue's figure of a scene's table kind (curves, renders, three_strategies,
     or the one figure of a kind: learners, decomposition)."""
     if table in KIND_TABLES:
@@ -271,11 +271,11 @@ def figure_name(catalogue_figures: Mapping, config: dict, table: str, scene: str
     return fig.name
 
 
-def _link(catalogue_figures: Mapping, config: dict, entry: dict, q: Quantity) -> str:
+def _link(catalogue_figures: Mapping, settings: Settings, entry: dict, q: Quantity) -> str:
     role = entry.get("figure")
     if role in LINKS:
         return _kind_figure(catalogue_figures, role).name
-    return figure_name(catalogue_figures, config, role or q.table, q.scenes[0])
+    return figure_name(catalogue_figures, settings, role or q.table, q.scenes[0])
 
 
 def paper_figure(name: str) -> str:
@@ -287,16 +287,16 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
     """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
     claims split into their timed and per-sample rows."""
     spec = spec if spec is not None else load()
-    config, cat = plan.config, plan.figures
+    settings, cat = plan.settings, plan.figures
     out = []
     for entry in spec["claims"]:
-        for values in _each(config, entry, spec["printed"], cat):
+        for values in _each(settings, entry, spec["printed"], cat):
             e = _fill(entry, values)
-            q = _quantity(config, e["quantity"], cat)
+            q = _quantity(settings, e["quantity"], cat)
             if not q.scenes:
                 continue
-            than = _quantity(config, e["than"], cat) if isinstance(e.get("than"), dict) else e.get("than")
-            figure = _link(cat, config, e, q)
+            than = _quantity(settings, e["than"], cat) if isinstance(e.get("than"), dict) else e.get("than")
+            figure = _link(cat, settings, e, q)
             given = e.get("supplemental")
             if isinstance(given, dict):
                 given = given[values["scene"]]
@@ -326,17 +326,17 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
 
 # ----------------------------------------------------------------------- what the claims read
 
-def table_stem(catalogue_figures: Mapping, config: dict, table: str, scene: str) -> str:
+def table_stem(catalogue_figures: Mapping, settings: Settings, table: str, scene: str) -> str:
     """The file stem (in figures/{budget}/) of a scene's table of a kind."""
     if table == "quantities":
         return QUANTITIES_STEM
-    return catalogue_figures[figure_name(catalogue_figures, config, table, scene)].stem
+    return catalogue_figures[figure_name(catalogue_figures, settings, table, scene)].stem
 
 
 def figure_tables(plan: Plan, claims: Sequence[Claim]) -> list[str]:
     """The stems of the figure tables the claims read, in catalogue order."""
-    config, cat = plan.config, plan.figures
-    stems = {table_stem(cat, config, q.table, s) for c in claims
+    settings, cat = plan.settings, plan.figures
+    stems = {table_stem(cat, settings, q.table, s) for c in claims
              for q in (c.quantity, c.than) if isinstance(q, Quantity) and q.table != "quantities"
              for s in q.scenes}
     return [f.stem for f in cat.values() if f.stem in stems]
@@ -345,10 +345,10 @@ def figure_tables(plan: Plan, claims: Sequence[Claim]) -> list[str]:
 def study_tables(spec: dict, plan: Plan, claims: Sequence[Claim]) -> dict[str, str]:
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
     the claims of their configured scenes read (the same stems as the run's own tables)."""
-    config, cat = plan.config, plan.figures
+    settings, cat = plan.settings, plan.figures
     out = {}
     for name, study in spec["studies"].items():
-        stems = {table_stem(cat, config, q.table, s) for c in claims
+        stems = {table_stem(cat, settings, q.table, s) for c in claims
                  for q in (c.quantity, c.than) if isinstance(q, Quantity) and _in_study(c, study)
                  for s in q.scenes}
         folder = package_path(study["folder"])
@@ -436,10 +436,10 @@ def _number(value) -> float:
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
 
 
-def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, config: dict) -> list[dict]:
+def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, settings: Settings) -> list[dict]:
     rows = []
     for scene in q.scenes:
-        stem = table_stem(cat, config, q.table, scene)
+        stem = table_stem(cat, settings, q.table, scene)
         if stem not in tables:
             raise ClaimError(f"table {stem} is not among the tables given ({', '.join(sorted(tables))})")
         rows += [r for r in tables[stem] if r[Row.SCENE] == scene]
@@ -468,7 +468,7 @@ def _extreme(rows: list[dict], column: str, which: str) -> list[dict]:
     return [r for r in rows if r[column] == pick(x[column] for x in rows if x[Row.SCENE] == r[Row.SCENE])]
 
 
-def _select(q: Quantity, rows: list[dict], cat: Mapping, config: dict, shown_M: Mapping[str, int]) -> list[dict]:
+def _select(q: Quantity, rows: list[dict], cat: Mapping, settings: Settings, shown_M: Mapping[str, int]) -> list[dict]:
     """The rows of a quantity's render (see Quantity)."""
     if q.name is not None:
         return [r for r in rows if r[Row.NAME] == q.name]
@@ -536,16 +536,16 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
     return Reading(mean, se, row, q.K, df=len(rest) - 1, chosen=chosen)
 
 
-def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, cat: Mapping, claim: str = "",
+def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, cat: Mapping, claim: str = "",
          shown_M: Mapping[str, int] | None = None) -> Reading:
     """Read a quantity from the tables ({stem: rows of read_table}, a best also the
     validation table's per-seed rows): ClaimError when its rows or its key are missing, or
     when it names more than one row without ``best``. ``shown_M``: per scene the M that
     an unnamed learned render has (the budget's shown M by default); ``cat``: the plan's
     figures."""
-    budget = config["budgets"][config["budget"]]
-    shown_M = shown_M or {s: shown_learn_spp(budget, s) for s in config["scenes"]}
-    rows = _select(q, _rows(q, tables, cat, config), cat, config, shown_M)
+    budget = settings.budget
+    shown_M = shown_M or {s: shown_learn_spp(budget, s) for s in settings.scenes}
+    rows = _select(q, _rows(q, tables, cat, settings), cat, settings, shown_M)
     if not rows:
         raise ClaimError(f"claim {claim!r}: no row of {q.table} ({', '.join(q.scenes)}) matches {q}")
     if any(q.key not in r for r in rows):
@@ -718,9 +718,9 @@ def stated_M(scene: str) -> int:
     return supplemental.stated(f"M_{scene}" if f"M_{scene}" in known else "M")
 
 
-def _budget_note(q: Quantity, reading: Reading, config: dict) -> list[str]:
+def _budget_note(q: Quantity, reading: Reading, settings: Settings) -> list[str]:
     """Where the budget renders a quantity's row otherwise than the supplemental states."""
-    budget = config["budgets"][config["budget"]]
+    budget = settings.budget
     row, notes = reading.row, []
     learned = row.get(Row.LEARNING) in LEARNED_MODES
     on_renders = q.table in FIGURE_TABLES and bool(row)
@@ -788,10 +788,10 @@ class Decision:
     right: Reading | None
 
 
-def _decide(claim: Claim, tables: Mapping, config: dict, decision: dict, supplemental_: float | None,
+def _decide(claim: Claim, tables: Mapping, settings: Settings, decision: dict, supplemental_: float | None,
             cat: Mapping, shown_M: Mapping | None = None) -> Decision:
-    left = read(claim.quantity, tables, config, cat, claim.claim, shown_M)
-    right = read(claim.than, tables, config, cat, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
+    left = read(claim.quantity, tables, settings, cat, claim.claim, shown_M)
+    right = read(claim.than, tables, settings, cat, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
     x, se, df = _combine(claim, left, right)
     unit = _row_unit(claim)
     kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
@@ -824,17 +824,17 @@ def _in_study(claim: Claim, study: dict) -> bool:
         and (study["names"] is None or q.name in study["names"]) for q in qs)
 
 
-def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: dict, cat: Mapping,
+def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, spec: dict, cat: Mapping,
            studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> dict:
     """The claims table's row of one claim (``cat``: the plan's figures; ``studies``:
     {study: its tables}, read for the claims of their scenes)."""
     decision = spec["decision"]
     supplemental_ = supplemental_value(claim, spec["printed"])
-    d = _decide(claim, tables, config, decision, supplemental_, cat)
+    d = _decide(claim, tables, settings, decision, supplemental_, cat)
     result, unit = d.verdict, _row_unit(claim)
-    notes = _budget_note(claim.quantity, d.left, config)
+    notes = _budget_note(claim.quantity, d.left, settings)
     if d.right is not None:
-        notes += [n for n in _budget_note(claim.than, d.right, config) if n.startswith("best")]
+        notes += [n for n in _budget_note(claim.than, d.right, settings) if n.startswith("best")]
     notes += _printed_note(claim, spec["printed"])
     words = [r.row[q.key] for r, q in ((d.left, claim.quantity), (d.right, claim.than))
              if r is not None and isinstance(r.row.get(q.key), str)]
@@ -854,13 +854,13 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: d
     extra = {}
     at_N = _at_stated_N(claim)
     if at_N is not None and claim.status is None:
-        n = _decide(at_N, tables, config, decision, supplemental_, cat)
+        n = _decide(at_N, tables, settings, decision, supplemental_, cat)
         extra["at_stated_N"] = n
         notes.append(f"at N = {supplemental.N}, from this run's phases: {_measured(n.x, n.se, unit)} ({n.verdict})")
     for name, study in spec["studies"].items():
         if studies and _in_study(claim, study):
             shown = {s: study["shown_learn_spp"] for s in study["scenes"]} if study["shown_learn_spp"] else None
-            sd = _decide(claim, studies[name], config, decision, supplemental_, cat, shown)
+            sd = _decide(claim, studies[name], settings, decision, supplemental_, cat, shown)
             extra.setdefault("studies", {})[name] = sd
             notes.append(f"{study['what']} (the committed study {name}, {study['seeds']} "
                          f"seed{'s' * (study['seeds'] != 1)}): "
@@ -924,7 +924,7 @@ def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: dict | None = N
                          f"claims.yaml ({', '.join(sorted(spec['studies']))})")
     rows, first = [], {}
     for i, c in enumerate(resolve(plan, spec), 1):
-        row = decide(c, tables, plan.config, spec, plan.figures, studies)
+        row = decide(c, tables, plan.settings, spec, plan.figures, studies)
         row["id"] = i
         row["same_as"] = first.get(_reading_key(c))
         first.setdefault(_reading_key(c), i)
@@ -1057,10 +1057,10 @@ def rule_statement(spec: dict) -> str:
             f"not comparable, not applicable or true by construction.")
 
 
-def assumptions(config: dict) -> str:
+def assumptions(settings: Settings) -> str:
     """What the run assumes where the supplemental is silent: the paper budget's value
     (data/supplemental.yaml), this budget's where it has one, and why."""
-    budget, paper = config["budgets"][config["budget"]], config["budgets"]["paper"]
+    budget, paper = settings.budget, settings.budgets["paper"]
     parts = []
     for name, fact in supplemental.facts()["assumed"].items():
         value = (f"{paper[name]} in the paper budget, {budget[name]} in this one" if name in paper
@@ -1069,12 +1069,12 @@ def assumptions(config: dict) -> str:
     return "Assumed where the supplemental is silent: " + "; ".join(parts) + "."
 
 
-def caption(config: dict, spec: dict) -> str:
+def caption(settings: Settings, spec: dict) -> str:
     """The claims table's caption: how the verdicts were reached."""
-    return (f"The supplemental's claims decided on this run ({config['budget']} budget). Reproduced: "
+    return (f"The supplemental's claims decided on this run ({settings.budget_name} budget). Reproduced: "
             f"mean over the seeds ± its standard error, with its degrees of freedom (df). "
             f"{rule_statement(spec)} Each note says where the budget renders otherwise than the "
-            f"supplemental states, and each not-reproduced row has its cause. {assumptions(config)} "
+            f"supplemental states, and each not-reproduced row has its cause. {assumptions(settings)} "
             f"localbalance/data/claims.yaml says how each is read.")
 
 
@@ -1082,11 +1082,11 @@ def _rst(text: str) -> str:
     return re.sub(r"([\\`*|_])", r"\\\1", str(text))
 
 
-def report_page(rows: Sequence[dict], config: dict, spec: dict) -> str:
+def report_page(rows: Sequence[dict], settings: Settings, spec: dict) -> str:
     """The report's front-page table (reStructuredText): every claim, linked to its figure."""
     counts = tally(rows)
     lines = [f"{len(rows)} rows, {sum(counts.values())} distinct claims decided: "
-             + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "", _rst(caption(config, spec)), "",
+             + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "", _rst(caption(settings, spec)), "",
              ".. list-table::", "   :header-rows: 1", ""]
     lines += ["   * - " + "\n     - ".join(("#", "claim", "source", "supplemental", "reproduced", "rule",
                                              "verdict", "re-reads", "cause", "note"))]
@@ -1100,17 +1100,18 @@ def report_page(rows: Sequence[dict], config: dict, spec: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_claims(config: dict, table_paths: Mapping[str, str | os.PathLike], stem: str | os.PathLike,
+def write_claims(config: Mapping, table_paths: Mapping[str, str | os.PathLike], stem: str | os.PathLike,
                  spec_path: str | os.PathLike | None = None,
                  study_paths: Mapping[str, Mapping[str, str | os.PathLike]] | None = None) -> list[dict]:
-    """Decide every claim on the tables ({stem: CSV path}, the validation table's among
+    """Decide every claim of the validated ``config`` on the tables ({stem: CSV path}, the validation table's among
     them) and the committed studies' ({study: {stem: CSV path}}, every study of the claims
     file; None: the claims without them); write ``stem``.csv, .md, .tex and the report's
     page ``stem``.rst."""
     spec = load(spec_path)
     studies = None if study_paths is None else {name: {s: read_table(p) for s, p in paths.items()}
                                                 for name, paths in study_paths.items()}
-    rows = evaluate(build_plan(config), {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
-    write_table(rows, CLAIM_COLUMNS, stem, caption(config, spec))
-    write_text(f"{os.fspath(stem)}.rst", report_page(rows, config, spec))
+    plan = build_plan(config)
+    rows = evaluate(plan, {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
+    write_table(rows, CLAIM_COLUMNS, stem, caption(plan.settings, spec))
+    write_text(f"{os.fspath(stem)}.rst", report_page(rows, plan.settings, spec))
     return rows

@@ -78,7 +78,7 @@ def jobs(config: dict, budget: str) -> list[Job]:
     for (scene, group), series in plan.display_batches.items():
         out.append(Job("render_batch", f"render_batch: display {group}", f"{scene}/display/{group}",
                        sum(plan.display_samples(s) for s in series), display_pixels(plan, w, h)))
-    for scene in config["scenes"]:
+    for scene in plan.settings.scenes:
         for illumination in ILLUMINATIONS:
             out.append(Job("groundtruth", "groundtruth (path)", f"{scene}/{illumination}", b["groundtruth_spp"] * pixels, pixels))
             if plan.display is not None:

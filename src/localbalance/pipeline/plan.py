@@ -1,12 +1,14 @@
 """What the pipeline renders, times and draws, as pure functions of the configuration.
 
+- The settings: ``Settings.of(config)``, the validated configuration by name.
 - Seeds: every reference, every render at a scene's shown M (α₀ = 0.5) and every render
   of the learners' figure has all of the budget's render seeds; the film study the first
   ``film_study.seeds``; the others the first ``render_others``.
-- The figure catalogue: ``figures(config)``, name -> Figure; ``build_plan(config)`` adds the
-  jobs: which series render alone and which together (``localbalance batch``), what
-  the timing stage times (in units, one job each, so that a figure times only what it
-  shows), and the renders of the pictures on the budget's display lattice.
+- The figure catalogue: ``figures(settings)``, name -> Figure; ``build_plan(config)``
+  checks the configuration and adds the jobs: which series render alone and which
+  together (``localbalance batch``), what the timing stage times (in units, one job each,
+  so that a figure times only what it shows), and the renders of the pictures on the
+  budget's display lattice.
 
 Renders are named by ``names`` (its grammar). ``config`` is the validated pipeline
 configuration (config/config.yaml, the schema's defaults applied: what Snakemake's rules
@@ -152,6 +154,54 @@ def seeds(budget: dict, scene: str, name: str, count: int | None = None) -> list
     return list(every) if headline else list(every[: budget["seeds"]["render_others"]])
 
 
+# ----------------------------------------------------------------------- the settings
+
+@dataclass(frozen=True)
+class SceneSettings:
+    exposure: float            # stops of the figures' tone mapping
+    learner_strategies: int    # strategy count of its renders in the learners' figure
+
+
+@dataclass(frozen=True)
+class FigureEntry:
+    shows: str                 # one of SHOWS
+    scene: str | None          # the scene of a figure of one scene (ONE_SCENE), else None
+
+
+@dataclass(frozen=True)
+class Settings:
+    """A schema-valid configuration by name: what the plan, the rules and the claims read.
+    ``of`` takes one that ``validated`` (or the workflow's validate) has filled with the
+    schema's defaults, so no default is applied again here."""
+
+    budget_name: str
+    budgets: Mapping[str, dict]                # every budget's counts, by name
+    scenes: tuple[str, ...]
+    scene_settings: Mapping[str, SceneSettings]
+    figures: Mapping[str, FigureEntry]
+    learners: tuple[str, ...]                  # of the learners' figure
+    objective_learner: str                     # whose two objectives it compares
+    film_study_scenes: tuple[str, ...]
+    variant: str
+    render_threads: int | str                  # N, or "all"
+    false_alarm_rate: float                    # of one render's z test against the ground truth
+
+    @classmethod
+    def of(cls, config: Mapping) -> Settings:
+        return cls(config["budget"], config["budgets"], tuple(config["scenes"]),
+                   {s: SceneSettings(e["exposure"], e["learner_strategies"])
+                    for s, e in config["scene_settings"].items()},
+                   {n: FigureEntry(e["shows"], e.get("scene")) for n, e in config["figures"].items()},
+                   tuple(config["learner_comparison"]["learners"]), config["learner_comparison"]["objective_learner"],
+                   tuple(config["film_study"]["scenes"]), config["variant"], config["render_threads"],
+                   config["validation"]["false_alarm_rate"])
+
+    @property
+    def budget(self) -> dict:
+        """The counts of the budget that runs."""
+        return self.budgets[self.budget_name]
+
+
 # ----------------------------------------------------------------------- the figures
 
 # What a figure of the configuration's ``figures`` shows -> its kind of drawing
@@ -220,10 +270,10 @@ class Figure:
         return out
 
 
-def _figure_names(config: dict, shows: str, scene: str | None = None) -> list[str]:
+def _figure_names(settings: Settings, shows: str, scene: str | None = None) -> list[str]:
     """The names of the configured figures that show ``shows`` (of ``scene``, if given)."""
-    return [name for name, entry in config["figures"].items()
-            if entry["shows"] == shows and (scene is None or entry.get("scene") == scene)]
+    return [name for name, entry in settings.figures.items()
+            if entry.shows == shows and (scene is None or entry.scene == scene)]
 
 
 def _curves(budget, scene, strategies=2):
@@ -245,48 +295,48 @@ def _films(budget, scene):
             for F in study["films"] for mode in LEARNED_MODES]
 
 
-def _learners(config, budget, scene):
+def _learners(settings: Settings, budget: dict, scene: str):
     """The learners' figure of one scene: every learner at each M and K, the converged
     ceiling (Newton at a large M), the efficiency objective of one learner (its timed
     panel, with the variance objective of the same learner); and the ceiling's name."""
-    comparison, counts = config["learner_comparison"], budget["learner_comparison"]
-    S = config["scene_settings"][scene]["learner_strategies"]   # the schema's default applied
+    counts = budget["learner_comparison"]
+    S = settings.scene_settings[scene].learner_strategies
     K_max, M_timed = max(counts["iterations"]), max(counts["learn_spp"])
     # Newton at the shown M is a series the other figures render on every seed at the
     # budget's N (the maps' with two strategies, the three-strategy figure's with three):
     # its weights do not depend on N, so the figure takes it from them
-    shown = shown_learn_spp(budget, scene) if S == 2 or _figure_names(config, "three_strategies", scene) else None
+    shown = shown_learn_spp(budget, scene) if S == 2 or _figure_names(settings, "three_strategies", scene) else None
 
     def N(learner, M):
         return None if learner == NEWTON and M == shown else _learners_spp(budget, M, K_max)
 
     names = [render_name(S, "global", M, K, learner=learner, spp=N(learner, M))
-             for learner in comparison["learners"] for M in counts["learn_spp"] for K in counts["iterations"]]
+             for learner in settings.learners for M in counts["learn_spp"] for K in counts["iterations"]]
     ceiling = counts["ceiling"]
     top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
     N_timed = _learners_spp(budget, M_timed, K_max)
-    timed = [render_name(S, "global", M_timed, K, learner=comparison["objective_learner"],
+    timed = [render_name(S, "global", M_timed, K, learner=settings.objective_learner,
                          objective=objective, spp=N_timed) for objective in OBJECTIVES for K in counts["iterations"]]
     names = list(dict.fromkeys(names + [top] + timed))
     M_max = max(counts["learn_spp"])
     maps = [render_name(S, "global", M_max, K_max, learner=learner, spp=N(learner, M_max))
-            for learner in comparison["learners"]]   # the weight maps: Newton's and the best other's
+            for learner in settings.learners]   # the weight maps: Newton's and the best other's
     return names, [render_name(S, spp=N_timed)] + timed, top, maps
 
 
-def _check_figures(config: dict) -> None:
+def _check_figures(settings: Settings) -> None:
     """ValueError naming the ``figures`` entry that has a scene where it shows every scene
     or none where it shows one, a scene without settings, or what another entry shows."""
-    settings, seen = config["scene_settings"], {}
-    for name, entry in config["figures"].items():
-        shows, scene = entry["shows"], entry.get("scene")
+    seen = {}
+    for name, entry in settings.figures.items():
+        shows, scene = entry.shows, entry.scene
         if (scene is None) == (shows in ONE_SCENE):
             raise ValueError(f"config figures.{name}: a {shows} figure " + (
                 "names its scene; allowed: scene, one of scene_settings" if scene is None
                 else f"shows every scene; allowed: no scene (it has {scene!r})"))
-        if scene is not None and scene not in settings:
+        if scene is not None and scene not in settings.scene_settings:
             raise ValueError(f"config figures.{name}: scene {scene!r} has no entry in scene_settings; "
-                             f"allowed: {sorted(settings)}")
+                             f"allowed: {sorted(settings.scene_settings)}")
         key = (shows, scene) if shows != "convergence" else (shows, None)
         if key in seen:
             raise ValueError(f"config figures.{name}: {seen[key]} shows {shows}"
@@ -294,7 +344,7 @@ def _check_figures(config: dict) -> None:
         seen[key] = name
 
 
-def figures(config: dict) -> dict[str, Figure]:
+def figures(settings: Settings) -> dict[str, Figure]:
     """Every figure of the configured scenes, by name (fig01 ...), in name order: the
     configuration's ``figures``, less those of a scene that is not rendered.
 
@@ -302,32 +352,30 @@ def figures(config: dict) -> dict[str, Figure]:
     per-pixel efficiency maps, the bathroom's curves, the variance decomposition and the
     film study, the learners).
     """
-    budget = config["budgets"][config["budget"]]
-    scenes = tuple(config["scenes"])
-    settings = config["scene_settings"]
-    unknown = [s for s in scenes if s not in settings]
+    scenes = settings.scenes
+    unknown = [s for s in scenes if s not in settings.scene_settings]
     if unknown:
         raise ValueError(f"config scenes: {unknown} have no entry in scene_settings; "
-                         f"allowed: {sorted(settings)}")
-    _check_figures(config)
-    comparison = config["learner_comparison"]
-    for name in comparison["learners"] + [comparison["objective_learner"]]:
+                         f"allowed: {sorted(settings.scene_settings)}")
+    _check_figures(settings)
+    for name in settings.learners + (settings.objective_learner,):
         if name not in LEARNERS:
             raise ValueError(f"config learner_comparison: unknown learner {name!r}; allowed: {', '.join(LEARNERS)}")
     cat = {}
-    for name, entry in config["figures"].items():
-        shows, scene = entry["shows"], entry.get("scene")
+    for name, entry in settings.figures.items():
+        shows, scene = entry.shows, entry.scene
         if scene is not None and scene not in scenes:
             if shows == "convergence":
                 raise ValueError(f"config figures.{name}: scene {scene!r} is not rendered; "
                                  f"allowed: one of scenes {list(scenes)}")
             continue
-        cat[name] = _figure(name, shows, scene, config, budget, scenes)
+        cat[name] = _figure(name, shows, scene, settings)
     return dict(sorted(cat.items()))
 
 
-def _figure(name: str, shows: str, scene: str | None, config: dict, budget: dict, scenes: tuple) -> Figure:
+def _figure(name: str, shows: str, scene: str | None, settings: Settings) -> Figure:
     """The Figure of one ``figures`` entry: the renders it measures, times and draws."""
+    budget, scenes = settings.budget, settings.scenes
     if shows in ("scenes", "colormap"):
         return Figure(name, shows, scenes if shows == "scenes" else ())
     if shows == "convergence":
@@ -339,13 +387,13 @@ def _figure(name: str, shows: str, scene: str | None, config: dict, budget: dict
         maps = {s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES] for s in scenes}
         return Figure(name, shows, scenes, maps, display={s: [render_name(2)] + names for s, names in maps.items()})
     if shows == "decomposition":
-        studied = [s for s in config["film_study"]["scenes"] if s in scenes]
+        studied = [s for s in settings.film_study_scenes if s in scenes]
         films = {s: _films(budget, s) for s in studied}
         return Figure(name, shows, scenes,
                       {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
                       seeds=budget["film_study"]["seeds"], films=films, batch="films")
     if shows == "learners":
-        learners = {s: _learners(config, budget, s) for s in scenes}
+        learners = {s: _learners(settings, budget, s) for s in scenes}
         return Figure(name, shows, scenes, {s: v[0] for s, v in learners.items()},
                       seeds=len(budget["seeds"]["render"]), timed={s: v[1] for s, v in learners.items()},
                       ceiling={s: v[2] for s, v in learners.items()}, batch="learners",
@@ -376,10 +424,10 @@ class Plan:
     folder renders/{scene}/seed{seed}/{group} holds their folders.
     """
 
-    def __init__(self, config: dict):
-        self.config = config
-        self.budget = config["budgets"][config["budget"]]
-        self.figures = figures(config)
+    def __init__(self, settings: Settings):
+        self.settings = settings
+        self.budget = settings.budget
+        self.figures = figures(settings)
         seeds_of: dict[tuple, set] = {}   # (scene, name) -> its seeds, over every figure
         batch: dict[tuple, set] = {}      # (scene, seed, series) -> the groups of its figures
         for fig in self.figures.values():
@@ -647,4 +695,4 @@ def build_plan(config: dict) -> Plan:
             check_budget(name, budget)
         except ValueError as e:
             raise ValueError(f"config {e}") from None
-    return Plan(config)
+    return Plan(Settings.of(config))

@@ -96,9 +96,9 @@ def _iso(t: float) -> str:
     return datetime.datetime.fromtimestamp(t, datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")
 
 
-def run_record(config: dict, entries: Sequence[dict], software: dict, validation: Sequence[dict],
+def run_record(budget: str, entries: Sequence[dict], software: dict, validation: Sequence[dict],
                workdir: str | os.PathLike = ".") -> dict:
-    """The record of a run from its jobs (``jobs``), the software of a render's stats.json
+    """The record of a run of ``budget`` from its jobs (``jobs``), the software of a render's stats.json
     and the rows of its validation table."""
     if not entries:
         raise ValueError("run_record: no job of this budget has Snakemake metadata; run `snakemake figures` first")
@@ -109,7 +109,7 @@ def run_record(config: dict, entries: Sequence[dict], software: dict, validation
         r["seconds"] = round(r["seconds"] + e["end"] - e["start"], 3)
     first, last = min(e["start"] for e in entries), max(e["end"] for e in entries)
     return {
-        "budget": config["budget"],
+        "budget": budget,
         "first_start": _iso(first), "last_end": _iso(last),
         "span_s": round(last - first, 1), "busy_s": round(busy_seconds(entries), 1),
         "jobs": len(entries), "by_rule": dict(sorted(by_rule.items(), key=lambda kv: -kv[1]["seconds"])),
@@ -120,7 +120,7 @@ def run_record(config: dict, entries: Sequence[dict], software: dict, validation
     }
 
 
-def write_run_record(path: str, log: str, config: dict, persistence, roots: Sequence[str],
+def write_run_record(path: str, log: str, budget: str, persistence, roots: Sequence[str],
                      validation: str) -> None:
     """Write the record of the run whose outputs lie under ``roots`` (rule run_record, in
     Snakemake's process: ``persistence`` is its workflow's record of every output)."""
@@ -130,7 +130,7 @@ def write_run_record(path: str, log: str, config: dict, persistence, roots: Sequ
     if stats is None:
         raise ValueError(f"run_record: no ground truth under {roots[0]}")
     entries = jobs(lambda p: persistence.metadata(IOFile(p)), roots, exclude=[path, log])
-    record = run_record(config, entries, json.loads(stats.read_text()), read_table(validation))
+    record = run_record(budget, entries, json.loads(stats.read_text()), read_table(validation))
     write_text(path, json.dumps(record, indent=2) + "\n")
     write_text(log, f"{record['jobs']} jobs, {record['span_s']} s from the first start to the last end\n")
 
