@@ -121,8 +121,8 @@ budgets:
     # and K = 16, so that the last column's render has 512 samples after its learning;
     # the images include the learning samples, and at N = 2560 the reference's median
     # per-pixel relative standard error is 3.0 % (cornell-box), 1.8 % (statue), 10.8 %
-    # (cornell-indirect, mostly indirect light), 2.6 % (bathroom); at 1024 samples (Fig.
-    # 1's ground truths) 4.7, 2.8, 17.1 and 4.2 % (benchmarks/display_noise.py
+    # (cornell-indirect, mostly indirect light), 2.6 % (bathroom); at 1024 samples (the
+    # scenes figure's ground truths) 4.7, 2.8, 17.1 and 4.2 % (benchmarks/display_noise.py
     # --candidates 1024 2560, 2026-12-22, AMD EPYC family 25).
     display: {stride: 4, spp: 2560, groundtruth_spp: 1024}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]

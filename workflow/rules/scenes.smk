@@ -1,5 +1,5 @@
 # The scenes: their files and their material-id maps on the budget's lattice (the claims'
-# masks) and on its display lattice (Fig. 1's top row), one job for every scene (each map
+# masks) and on its display lattice (the scenes figure's top row), one job for every scene (each map
 # takes well under a second).
 
 
@@ -8,7 +8,7 @@ wildcard_constraints:
 
 
 MATERIAL_IDS = {s: f"{RESULTS}/scenes/{s}/material_ids.npy" for s in SCENES}
-# Fig. 1's: the display lattice's, or the budget's where it has none
+# the scenes figure's: the display lattice's, or the budget's where it has none
 DISPLAY_IDS = (
     {s: f"{RESULTS}/scenes/{s}/display/material_ids.npy" for s in SCENES}
     if PLAN.display

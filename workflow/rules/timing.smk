@@ -1,6 +1,6 @@
 # The timing stage: `localbalance time` re-times, with the machine to itself, every render
-# that a timed figure shows (Figs. 2-4, 6-10, 13 and the learners' objective panel,
-# localbalance.pipeline.plan) against its reference, interleaved over the budget's
+# that a timed figure shows (the curves, renders and three-strategy figures and the
+# learners' objective panel, localbalance.pipeline.plan) against its reference, interleaved over the budget's
 # rounds, on the first seed. One job per unit: the renders of one scene timed against one
 # reference by the same figures (timing/{scene}/{reference}.{figures}.json), so that one
 # figure needs only its own units and the full run times each render once. The tables

@@ -58,25 +58,25 @@ $defs:
         $ref: "#/$defs/even"
         minimum: 4
       learn_spp:
-        description: learning-sample counts M per iteration plotted in Figs. 2-4 (even)
+        description: learning-sample counts M per iteration of the curves figures (even)
         type: array
         items: {$ref: "#/$defs/even"}
         minItems: 1
         uniqueItems: true
       iterations:
-        description: iteration counts K of Figs. 2-4 and 11; one learning run renders them all
+        description: iteration counts K of the curves and the convergence figures; one learning run renders them all
         $ref: "#/$defs/counts"
       shown_learn_spp:
-        description: M of Figs. 6-12 and 14, per scene; `default` for the scenes not named
+        description: M of the figures that show renders (renders, three_strategies, convergence, maps, decomposition), per scene; `default` for the scenes not named
         type: object
         required: [default]
         additionalProperties: {$ref: "#/$defs/even"}
       shown_iterations:
-        description: iteration counts K of the columns of Figs. 6-10 (the supplemental's 1, 8, 16)
+        description: iteration counts K of the columns of the renders and three_strategies figures (the supplemental's 1, 8, 16)
         $ref: "#/$defs/counts"
       alpha0:
         description: >-
-          initial BRDF weights of Fig. 11's convergence study (must include 0.5; each in
+          initial BRDF weights of the convergence figure (must include 0.5; each in
           the learning's region, checked by localbalance.pipeline.plan)
         type: array
         items: {type: number}
@@ -114,7 +114,7 @@ $defs:
               iterations: {$ref: "#/$defs/count"}
       film_study:
         description: >-
-          Fig. 14's film study: both learning modes at the shown M and `iterations`, on a
+          the decomposition figure's film study: both learning modes at the shown M and `iterations`, on a
           lattice of `lattice`^2 pixels of each film of `films` (each a multiple of it)
         type: object
         additionalProperties: false
@@ -155,8 +155,8 @@ $defs:
             minimum: 4
       display:
         description: >-
-          the lattice the pictures are drawn from (the images and weight maps of Figs. 1,
-          6-10, 12 and 15): each drawn render again on the first render seed, with the
+          the lattice the pictures are drawn from (the images and weight maps of the scenes,
+          renders, three_strategies, maps and learners figures): each drawn render again on the first render seed, with the
           configuration of its numbers but the stride and N (learning included) given here,
           and ground truths of `groundtruth_spp`; without it, the pictures are the
           measurement's renders of the first seed

@@ -113,7 +113,8 @@ def check_budget(name: str, budget: dict) -> None:
 
 
 def shown_learn_spp(budget: dict, scene: str) -> int:
-    """M of the figures that show renders (Figs. 6-12, 14): the budget's per-scene value."""
+    """M of the figures that show renders (all but the curves, learners, scenes and colour map): the
+    budget's per-scene value."""
     return budget["shown_learn_spp"].get(scene, budget["shown_learn_spp"]["default"])
 
 
@@ -220,7 +221,7 @@ class Figure:
     by its name); ``timed``: per scene, the
     renders whose timed ε_rel it shows (the timing stage times them); ``ceiling``: per
     scene, the render of the converged ceiling (the learners' figure); ``films``: per
-    scene, the renders of the film study, in film order (Fig. 14); ``batch``: the
+    scene, the renders of the film study, in film order (the decomposition figure); ``batch``: the
     group of ``localbalance batch`` its own renders (those no other figure shows) join;
     ``display``: per scene, the renders whose images or weight maps it draws, from the
     budget's display lattice (Plan.display_folder), its numbers staying the measurement's.
