@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from localbalance.files.outputs import RenderFolder, Result, write
-from localbalance.measure.analysis import (efficiency_map, mean_weights, pooled_variance, summarise, table_row,
-                                           table_rows, time_ratio, with_time_ratio, z_score, z_threshold)
+from localbalance.measure.analysis import (MeasuredRender, efficiency_map, mean_weights, pooled_variance, summarise,
+                                           table_row, table_rows, time_ratio, with_time_ratio, z_score, z_threshold)
 from localbalance.measure.metrics import luminance_weights
 from localbalance.files.materials import material_rows
 from localbalance.files.tables import Column, read_table, write_table
@@ -148,10 +148,9 @@ def test_table_rows_of_a_figure_read_the_timing(tmp_path):
                                               str(tmp_path / "r1"): {"time_ratio": 2.0, "time_ratio_se": 0.1}}}))
     for name, folder in (("s2-none", "ref"), ("s2-global-M8-K2", "r")):
         for seed in (1, 2):
-            specs.append({"scene": "box", "name": name, "seed": seed, "render": str(tmp_path / f"{folder}{seed}"),
-                          "reference": str(tmp_path / f"ref{seed}"), "groundtruth": str(gt.path),
-                          "equal_weights": [str(tmp_path / f"{f}{seed}") for f in ("ref", "big")],
-                          "timing": str(timing), "timed_folder": str(tmp_path / f"{folder}1")})
+            specs.append(MeasuredRender("box", name, seed, str(tmp_path / f"{folder}{seed}"), str(tmp_path / f"ref{seed}"),
+                                        [str(tmp_path / f"{f}{seed}") for f in ("ref", "big")], str(gt.path),
+                                        str(timing), str(tmp_path / f"{folder}1")))
     ref, learned = table_rows(specs, 6.3e-5, summarised=True)
     assert ref[Row.REFERENCE] and ref[Row.EPSILON_REL] == 1.0 and ref[Row.TIME_RATIO] == 1.0
     per_sample = (2.0 + 2.0 / 1.5) / 2

@@ -89,7 +89,8 @@ def timing_file(scene, unit):
 
 
 def measured_rows(fig):
-    """Per (scene, render, seed): the folders of the render, its reference, every render of
+    """Per (scene, render, seed) the fields of a localbalance.measure.analysis.MeasuredRender
+    (plain data, a rule's params): the folders of the render, its reference, every render of
     the equal weights pooled for its weights' ε_rel (of the figure's own), its ground truth,
     and the timing (JSON and the folder it timed) where the figure's timing times the
     render; ``validation``: every render and seed of the plan, untimed; ``display``: every

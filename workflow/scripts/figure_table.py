@@ -4,7 +4,7 @@ standard error over its seeds, timed by the timing stage (rule `figure_table`)."
 
 import sys
 
-from localbalance.measure.analysis import table_rows, z_threshold
+from localbalance.measure.analysis import MeasuredRender, table_rows, z_threshold
 from localbalance.files.tables import write_table
 from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.vocabulary import Row
@@ -12,7 +12,7 @@ from localbalance.vocabulary import Row
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 rate, summarised = snakemake.params.false_alarm_rate, snakemake.params.summarise
-rows = table_rows(snakemake.params.rows, rate, summarised)
+rows = table_rows([MeasuredRender(**r) for r in snakemake.params.rows], rate, summarised)
 for row in rows:
     print(f"{row[Row.SCENE]} {row[Row.NAME]}: eps_rel per sample {row[Row.EPSILON_REL_PER_SAMPLE]:.3f}, "
           + (f"z_max {row[Row.Z_MAX]:+.2f}" if summarised else f"seed {row[Row.SEED]}, z {row[Row.Z]:+.2f}"))

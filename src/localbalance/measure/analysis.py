@@ -15,6 +15,7 @@ import math
 import os
 import statistics
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -210,33 +211,43 @@ def time_ratio(timing: dict, folder: str) -> tuple[float, float]:
     return float(entry[Timed.RATIO]), float(entry[Timed.RATIO_SE])
 
 
-def table_rows(specs: Sequence[dict], false_alarm_rate: float, summarised: bool) -> list[dict]:
-    """The rows of a figure's table (``summarised``: one per render over its seeds, timed
-    where the timing stage timed it) or of the validation (one per render and seed).
+@dataclass(frozen=True)
+class MeasuredRender:
+    """The folders one render and seed of a table reads (the workflow's ``measured_rows``
+    gives their fields, as plain data for its rule's params)."""
 
-    Each spec names the folders of one render and seed: ``render``, ``reference``,
-    ``equal_weights`` (every render of the equal weights of its scene, seed, strategy
-    count and film, pooled for the weights' ε_rel), ``groundtruth``, and ``timing`` (a
-    JSON of `localbalance time`, or None) with ``timed_folder``, the folder it timed (the
-    first seed's render).
-    """
+    scene: str
+    name: str
+    seed: int
+    render: str
+    reference: str
+    equal_weights: list[str]   # the equal weights of its scene, seed, strategy count and film, pooled
+    groundtruth: str
+    timing: str | None         # a JSON of `localbalance time`; None: not timed
+    timed_folder: str | None   # the folder it timed (the first seed's render)
+
+
+def table_rows(specs: Sequence[MeasuredRender], false_alarm_rate: float, summarised: bool) -> list[dict]:
+    """The rows of a figure's table (``summarised``: one per render over its seeds, timed
+    where the timing stage timed it) or of the validation (one per render and seed); the
+    equal weights are pooled for the weights' ε_rel."""
     folders: dict[str, RenderFolder] = {}
 
     def render(path: str) -> RenderFolder:
         return folders.setdefault(path, RenderFolder(path))
 
-    rows = [{Row.SCENE: s["scene"], Row.NAME: s["name"],
-             **table_row(render(s["render"]), render(s["reference"]), render(s["groundtruth"]),
-                         false_alarm_rate, pooled_variance([render(p) for p in s["equal_weights"]]))}
+    rows = [{Row.SCENE: s.scene, Row.NAME: s.name,
+             **table_row(render(s.render), render(s.reference), render(s.groundtruth),
+                         false_alarm_rate, pooled_variance([render(p) for p in s.equal_weights]))}
             for s in specs]
     if not summarised:
         return rows
     timings: dict[str, dict] = {}
     timing = {}
     for s in specs:
-        if s["timing"]:
-            if s["timing"] not in timings:
-                with open(s["timing"], encoding="utf-8") as f:
-                    timings[s["timing"]] = json.load(f)
-            timing[s["scene"], s["name"]] = time_ratio(timings[s["timing"]], s["timed_folder"])
+        if s.timing:
+            if s.timing not in timings:
+                with open(s.timing, encoding="utf-8") as f:
+                    timings[s.timing] = json.load(f)
+            timing[s.scene, s.name] = time_ratio(timings[s.timing], s.timed_folder)
     return [with_time_ratio(r, timing.get((r[Row.SCENE], r[Row.NAME]))) for r in summarise(rows)]
