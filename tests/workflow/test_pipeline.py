@@ -5,7 +5,7 @@ tests of CI).
 The smoke DAG runs once per session in a copy of the workflow (Snakefile,
 environment.yml, workflow/, config/, profiles/; src/ and scenes/ linked), so the checkout's results/ stay untouched;
 the tests of targets and reruns reuse it (the `smoke` fixture of conftest.py, which
-tests/pipeline/test_claims.py shares).
+tests/claims/ shares).
 """
 
 from __future__ import annotations

@@ -1,12 +1,15 @@
-# The supplemental's claims, each decided on this run's tables (localbalance.pipeline.claims
+# The supplemental's claims, each decided on this run's tables (localbalance.claims, which
 # reads the package's data/claims.yaml): the claims' own quantities (the scenes' masks from
 # their ground truths, the learned weights over them, their spread over α₀, the clamp;
-# localbalance.measure.masks), the claims table with the report's front-page table, and the
-# record of a run with the generated docs/results.md (`snakemake results_doc`, which
-# writes into docs/ and is therefore no part of `figures`).
+# localbalance.claims.quantities), the claims table with the report's front-page table
+# (localbalance.claims.report), and the record of a run with the generated docs/results.md
+# (`snakemake results_doc`, localbalance.claims.results_doc, which writes into docs/ and is
+# therefore no part of `figures`).
 
-from localbalance.pipeline import claims as claimbook
-from localbalance.pipeline import results_doc
+from localbalance.claims import quantities as claim_reads
+from localbalance.claims import report as claim_report
+from localbalance.claims import results_doc
+from localbalance.claims import spec as claim_spec
 
 
 localrules:
@@ -17,45 +20,52 @@ localrules:
 
 
 # claims.yaml, as MATERIALS: relative to the working directory where the package lies in it
-CLAIMS_YAML = claimbook.package_path("data/claims.yaml")
-CLAIMS_SPEC = claimbook.load(CLAIMS_YAML)
-CLAIMS = claimbook.resolve(PLAN, CLAIMS_SPEC)
-CLAIM_TABLES = claimbook.figure_tables(PLAN, CLAIMS)
+CLAIMS_YAML = claim_spec.package_path("data/claims.yaml")
+CLAIMS_SPEC = claim_spec.load(CLAIMS_YAML)
+CLAIMS = claim_spec.resolve(PLAN, CLAIMS_SPEC)
+CLAIM_TABLES = claim_reads.figure_tables(PLAN, CLAIMS)
 # the committed studies' tables (benchmarks/studies/), read for the claims of their scenes
-STUDY_TABLES = claimbook.study_tables(CLAIMS_SPEC, PLAN, CLAIMS)
+STUDY_TABLES = claim_reads.study_tables(CLAIMS_SPEC, PLAN, CLAIMS)
 # the results doc also shows the film study's table (ε_rel against the film resolution)
 RESULTS_TABLES = CLAIM_TABLES + [
     f.stem for f in CATALOGUE.values() if f.kind == "decomposition" and f.renders
 ]
-QUANTITY_PLAN = claimbook.quantity_plan(PLAN, RESULTS)
+QUANTITY_PLAN = claim_reads.quantity_plan(PLAN, RESULTS)
 CLAIM_FILES = [
-    f"{FIGURES}/{claimbook.CLAIMS_STEM}{ext}" for ext in (".csv", ".md", ".tex", ".rst")
+    f"{FIGURES}/{claim_report.CLAIMS_STEM}{ext}"
+    for ext in (".csv", ".md", ".tex", ".rst")
 ]
 
 
 rule claim_quantities:
     input:
-        folders=QUANTITY_PLAN["jobs"],
+        folders=list(QUANTITY_PLAN.jobs),
         groundtruths=[p for s in SCENES for p in GROUNDTRUTHS[s].values()],
         material_ids=list(MATERIAL_IDS.values()),
         code=code("claim_quantities.py"),
     output:
         csv=report(
-            f"{FIGURES}/{claimbook.QUANTITIES_STEM}.csv",
+            f"{FIGURES}/{claim_reads.QUANTITIES_STEM}.csv",
             category="Claims",
             caption="../report/claim_quantities.rst",
         ),
-        md=f"{FIGURES}/{claimbook.QUANTITIES_STEM}.md",
-        tex=f"{FIGURES}/{claimbook.QUANTITIES_STEM}.tex",
+        md=f"{FIGURES}/{claim_reads.QUANTITIES_STEM}.md",
+        tex=f"{FIGURES}/{claim_reads.QUANTITIES_STEM}.tex",
     log:
-        f"{LOGS}/claims/{claimbook.QUANTITIES_STEM}.log",
+        f"{LOGS}/claims/{claim_reads.QUANTITIES_STEM}.log",
     benchmark:
         benchmark("claim_quantities")
     conda:
         CONDA
     params:
-        plan=QUANTITY_PLAN,
-        scenes={s: {**GROUNDTRUTHS[s], "material_ids": MATERIAL_IDS[s]} for s in SCENES},
+        # in a list: Snakemake's params trigger reads only builtin containers (their repr)
+        plan=[QUANTITY_PLAN],
+        scenes={
+            s: claim_reads.GroundTruths(
+                GROUNDTRUTHS[s]["direct"], GROUNDTRUTHS[s]["global"], MATERIAL_IDS[s]
+            )
+            for s in SCENES
+        },
     message:
         "The claims' quantities: masks of the scenes, the weights over them, the clamp"
     script:
@@ -66,21 +76,21 @@ rule claim_table:
     input:
         tables=[f"{FIGURES}/{stem}.csv" for stem in CLAIM_TABLES],
         quantities=rules.claim_quantities.output.csv,
-        validation=f"{FIGURES}/{claimbook.VALIDATION_STEM}.csv",
+        validation=f"{FIGURES}/{claim_reads.VALIDATION_STEM}.csv",
         studies=[p for paths in STUDY_TABLES.values() for p in paths.values()],
         claims=CLAIMS_YAML,
         code=code("claims.py"),
     output:
         csv=report(
-            f"{FIGURES}/{claimbook.CLAIMS_STEM}.csv",
+            f"{FIGURES}/{claim_report.CLAIMS_STEM}.csv",
             category="Claims",
             caption="../report/claims.rst",
         ),
-        md=f"{FIGURES}/{claimbook.CLAIMS_STEM}.md",
-        tex=f"{FIGURES}/{claimbook.CLAIMS_STEM}.tex",
-        rst=f"{FIGURES}/{claimbook.CLAIMS_STEM}.rst",
+        md=f"{FIGURES}/{claim_report.CLAIMS_STEM}.md",
+        tex=f"{FIGURES}/{claim_report.CLAIMS_STEM}.tex",
+        rst=f"{FIGURES}/{claim_report.CLAIMS_STEM}.rst",
     log:
-        f"{LOGS}/claims/{claimbook.CLAIMS_STEM}.log",
+        f"{LOGS}/claims/{claim_report.CLAIMS_STEM}.log",
     benchmark:
         benchmark("claim_table")
     conda:

@@ -1,9 +1,9 @@
-"""Decide the supplemental's claims on the run's tables (localbalance.pipeline.claims)."""
+"""Decide the supplemental's claims on the run's tables (localbalance.claims.report)."""
 
 import os
 import sys
 
-from localbalance.pipeline.claims import write_claims
+from localbalance.claims.report import write_claims
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

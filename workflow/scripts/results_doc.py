@@ -1,10 +1,10 @@
 """Copy the run's claims, quantities, tables and record into docs/results/ and write
-docs/results.md and docs/summary.md from those copies (localbalance.pipeline.results_doc)."""
+docs/results.md and docs/summary.md from those copies (localbalance.claims.results_doc)."""
 
 import os
 import sys
 
-from localbalance.pipeline.results_doc import publish
+from localbalance.claims.results_doc import publish
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 

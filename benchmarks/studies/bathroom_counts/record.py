@@ -22,7 +22,7 @@ import yaml
 
 from localbalance.host import machine
 from localbalance.pipeline.plan import figures as figure_catalogue
-from localbalance.pipeline.results_doc import commit
+from localbalance.claims.results_doc import commit
 from localbalance.files.tables import read_table
 
 HERE = Path(__file__).resolve().parent

@@ -7,7 +7,7 @@ original box's light is at y = 0.98, just under the ceiling. One change: the lig
 height, everything else as built. For each height, the ground truths of the default
 budget's lattice (Mitsuba's `path`, direct: max_depth 2, global: the budget's max_depth)
 give the share of the light that arrives directly over the lit Table 1 surfaces, as the
-claims measure it (measure/masks.py), with its standard error. Its table goes into the
+claims measure it (claims/quantities.py), with its standard error. Its table goes into the
 package's data/studies/indirect_light/, which the claims read for the scene's rows.
 
     .venv/bin/python benchmarks/studies/indirect_light/study.py [--spp 32768]
@@ -61,11 +61,11 @@ def main():
     from localbalance.files.matid import material_id_map
     from localbalance.files.scenes import load_scene, parse_resolution
     from localbalance.host import machine
-    from localbalance.measure import masks
+    from localbalance.claims.quantities import QUANTITIES_STEM, direct_share, masks, pixel_share
+    from localbalance.claims.report import QUANTITY_COLUMNS
+    from localbalance.claims.results_doc import commit
     from localbalance.method import run
-    from localbalance.pipeline.results_doc import commit
     from localbalance.files.tables import write_table
-    from localbalance.pipeline.claims import QUANTITY_COLUMNS, QUANTITIES_STEM
 
     size, stride = parse_resolution(budget["resolution"]), budget["stride"]
     text = Path(common.scene_path(SCENE)).read_text()
@@ -85,9 +85,9 @@ def main():
                 outputs.write([run.groundtruth(scene, spp, depth, seed=budget["seeds"]["groundtruth"],
                                                stride=stride, progress=False)], [folder])
                 folders[name] = outputs.RenderFolder(folder)
-            m = masks.masks(folders["direct"], folders["global"], np.asarray(ids))
-            share, se = masks.direct_share(folders["direct"], folders["global"], m["lit"])
-            pixels, pixels_se = masks.pixel_share(m["direct"], m["lit"])
+            m = masks(folders["direct"], folders["global"], np.asarray(ids))
+            share, se = direct_share(folders["direct"], folders["global"], m["lit"])
+            pixels, pixels_se = pixel_share(m["direct"], m["lit"])
             label = "as built" if y == BUILT else "the original box's height"
             rows.append({"scene": SCENE if y == ORIGINAL else f"{SCENE} (as built)", "name": "groundtruth",
                          "direct_light_share": share, "direct_light_share_se": se,

@@ -1,36 +1,9 @@
 # The claims of the supplemental of Murray et al., "On Learning the Best Local Balancing
 # Strategy" (EG 2020 short paper), each decided on the tables of a run by
-# localbalance.pipeline.claims (one row each of figures/{budget}/claims.{csv,md,tex}).
+# localbalance.claims (one row each of figures/{budget}/claims.{csv,md,tex}).
 #
-# A claim:
-#   claim:    its words, with {placeholders} filled in from `each`
-#   group:    the heading it is summed up under (docs/summary.md)
-#   source:   where the supplemental makes it (or, for the artifact's own, where we do)
-#   each:     optional: the claim once per value of each placeholder (scene: "*" = every
-#             configured scene that has the table, "convergence" = the convergence figure's
-#             scene, or named scenes, those configured; K: the supplemental's iteration
-#             counts). A size claim applies only to the supplemental's scenes with a value.
-#   quantity: what is read: a table (`curves`, `renders`, `three_strategies`: the scene's
-#             figure of that kind in config/config.yaml; `learners`, `decomposition`: the one
-#             figure of that kind; `quantities`: the claims' own table of what no figure
-#             table has), its `scene`, the `render` (learning: none | direct | global, K:
-#             iterations, M, name, strategies: 2 or 3 or a list, learner, objective, film:
-#             smallest | largest of the film study, ceiling: true for the learners' converged
-#             ceiling; by default the supplemental's method, Newton on V from α₀ = 0.5, at
-#             the scene's shown M), the `key` (a column of the table, `<key>_se` its standard
-#             error); `best: max | min` takes the best of the matching rows of the
-#             supplemental's method (any M), chosen on the first seed and reported on the
-#             others; `exclude`: scenes left out of scene "*"
-#   rule:     size (≈ the supplemental's value), near (within `alpha` of `value`), above /
-#             below (`than`: a number, or a quantity, then the difference is decided),
-#             reaches (the ratio to the quantity `than` above `reach`) or at_least (`value`,
-#             for a quantity without noise)
-#   supplemental: the supplemental's value where the `printed` numbers below do not give it
-#   not_comparable: why the row's value cannot be compared (shown, not counted)
-#   by_construction: why the row holds by construction (shown, not counted)
-#   premise:  the row (its words) the claim rests on: its failure is the claim's cause
-#   versions: of an ε_rel claim, the rows it makes (default both, timed and per sample)
-#   figure:   the figure the report links the row to, when it is not the table's
+# The grammar of this file, each key and what it means: claims.schema.yaml beside it (a
+# JSON schema, checked on every load).
 #
 # A quantity whose key is epsilon_rel gives two rows: timed (epsilon_rel, 1/(V·T)) and per
 # sample (epsilon_rel_per_sample, 1/(V·N)). The supplemental's ε are timed; its per-sample
@@ -229,7 +202,7 @@ claims:
     than: 0.5
     figure: scenes
 
-  # --- the α maps (Fig. 6's caption), on the masks of each scene (measure/masks.py) ---------
+  # --- the α maps (Fig. 6's caption), on the masks of each scene (claims/quantities.py) -----
   - claim: "{scene}, direct learning: where no light arrives directly, no strategy wins (α stays near 0.5)"
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (top part)"

@@ -1,4 +1,4 @@
 """Measurements of renders: the per-pixel variances and efficiencies (metrics), the rows
 of the tables, relative to a reference and checked against a ground truth (analysis), the
-tables' columns (columns), and the claims' quantities over masks of pixels (masks). Numpy,
-and OpenEXR to read render folders: no Mitsuba."""
+tables' columns (columns); the claims' quantities over masks of pixels are
+localbalance.claims.quantities. Numpy, and OpenEXR to read render folders: no Mitsuba."""

@@ -7,7 +7,7 @@
   are copied into ``docs/results/`` (committed), and ``docs/results.md`` (every claim, the
   figures' numbers, the run) and ``docs/summary.md`` (what reproduces, a few lines for the
   README) are written from those copies alone, so that a test can check that the committed
-  doc is what they give. ``python -m localbalance.pipeline.results_doc`` rewrites both from
+  doc is what they give. ``python -m localbalance.claims.results_doc`` rewrites both from
   the copies (after a change of this module, or a new run), and the README's copy of the
   summary.
 """
@@ -24,16 +24,19 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ..files.atomic import write_text
-from ..host import machine
-from .claims import CLAIM_COLUMNS, CLAIMS_STEM, DECIDED, OWN_GROUP, QUANTITIES_STEM, load, rule_statement, tally
-from ..vocabulary import Row, Stat
 from ..files.tables import markdown_table, read_table
+from ..host import machine
 from ..measure.columns import SUMMARY_COLUMNS
+from ..vocabulary import Row, Stat
+from .decide import tally
+from .quantities import QUANTITIES_STEM
+from .report import CLAIM_COLUMNS, CLAIMS_STEM, rule_statement
+from .spec import DECIDED, OWN_GROUP, load
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
 # the README quotes docs/summary.md between these lines (readme_with_summary)
 README = "README.md"
-README_BEGIN = "<!-- summary: docs/summary.md, as `.venv/bin/python -m localbalance.pipeline.results_doc` copies it -->"
+README_BEGIN = "<!-- summary: docs/summary.md, as `.venv/bin/python -m localbalance.claims.results_doc` copies it -->"
 README_END = "<!-- end of summary -->"
 RUN = "run.json"
 FIXED_INPUTS = (f"{CLAIMS_STEM}.csv", f"{QUANTITIES_STEM}.csv", RUN)
@@ -193,7 +196,7 @@ def render(folder: str | os.PathLike) -> tuple[str, str]:
     rules = ", ".join(f"{rule} {r['jobs']} ({_duration(r['seconds'])})" for rule, r in run["by_rule"].items())
     lines = [
         "# Results of one run", "",
-        "<!-- Written by `.venv/bin/snakemake results_doc` (localbalance.pipeline.results_doc) from "
+        "<!-- Written by `.venv/bin/snakemake results_doc` (localbalance.claims.results_doc) from "
         "docs/results/; do not edit. -->", "",
         f"The supplemental's claims decided on one run of `.venv/bin/snakemake figures --config "
         f"budget={run['budget']}`, "

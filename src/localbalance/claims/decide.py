@@ -1,0 +1,524 @@
+"""The claims decided on the tables of a run: a quantity read from its table (``read``),
+the supplemental's value of a row (from the numbers it prints, or the claims file's),
+the verdict on the interval value ± q·SE (``verdict``, ``bounds``), and the claims
+table's rows (``decide`` one claim, ``evaluate`` every claim with the causes of those not
+reproduced, ``tally`` the distinct decided ones).
+
+Pure Python and scipy: no Mitsuba, Dr.Jit or render folders.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+
+from scipy.stats import norm
+from scipy.stats import t as student_t
+
+from .. import supplemental
+from ..files.tables import missing
+from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse
+from ..pipeline.plan import Plan, shown_learn_spp
+from ..vocabulary import LEARNED_MODES, Row
+from .quantities import VALIDATION_STEM, in_study, table_stem
+from .spec import (AT_STATED_N, BEST, DECIDED, EXTREMES, FIGURE_TABLES, INCONCLUSIVE,
+                   NOT_APPLICABLE, NOT_REPRODUCED, PER_SAMPLE_KEY, REPRODUCED, TIMED_KEY, Claim, ClaimError,
+                   Quantity, kind_figure, load, printed_block, resolve, unit_of)
+from .units import format_value, measured
+
+UNEXPLAINED = "unexplained"    # the cause of a not-reproduced row that nothing measured explains
+# The mask whose pixels a quantity's key averages over (an empty mask: not applicable)
+MASK_OF = {"alpha_unlit": "unlit", "alpha_indirect": "indirect", "alpha_direct": "direct",
+           "clamp_distance_direct": "direct"}
+
+
+# ----------------------------------------------------------------------- reading a quantity
+
+@dataclass(frozen=True)
+class Reading:
+    """A quantity's value and standard error (None: the table has no error for it) with
+    its degrees of freedom (the seeds less one; inf for an error over many pixels), the
+    row it came from, the K the quantity asked for, and, for a best, how it was chosen."""
+
+    value: float
+    se: float | None
+    row: dict
+    K: int | None
+    df: float = math.inf
+    chosen: str = ""
+
+
+def _number(value) -> float:
+    """A table's value as a number; NaN for none, or for a word in its place ("not timed")."""
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
+
+
+def _rows(q: Quantity, tables: Mapping[str, list[dict]], cat: Mapping, config: dict) -> list[dict]:
+    rows = []
+    for scene in q.scenes:
+        stem = table_stem(cat, config, q.table, scene)
+        if stem not in tables:
+            raise ClaimError(f"table {stem} is not among the tables given ({', '.join(sorted(tables))})")
+        rows += [r for r in tables[stem] if r[Row.SCENE] == scene]
+    return rows
+
+
+def _papers(name: str) -> bool:
+    """Whether a render is of the supplemental's method: Newton on V from α₀ = 0.5."""
+    r = parse(name)
+    return (r.alpha0, r.learner, r.objective) == (ALPHA_REF, NEWTON, VARIANCE)
+
+
+def _nearest_K(rows: list[dict], K: int) -> list[dict]:
+    """Per scene, the rows of the largest K not above ``K`` (the smallest K when all are above)."""
+    out = []
+    for scene in dict.fromkeys(r[Row.SCENE] for r in rows):
+        ks = sorted({r[Row.K] for r in rows if r[Row.SCENE] == scene})
+        k = max([k for k in ks if k <= K] or ks[:1])
+        out += [r for r in rows if r[Row.SCENE] == scene and r[Row.K] == k]
+    return out
+
+
+def _extreme(rows: list[dict], column: str, which: str) -> list[dict]:
+    """Per scene, the rows of the smallest or largest value of a column."""
+    pick = EXTREMES[which]
+    return [r for r in rows if r[column] == pick(x[column] for x in rows if x[Row.SCENE] == r[Row.SCENE])]
+
+
+def _select(q: Quantity, rows: list[dict], cat: Mapping, config: dict, shown_M: Mapping[str, int]) -> list[dict]:
+    """The rows of a quantity's render (see Quantity)."""
+    if q.name is not None:
+        return [r for r in rows if r[Row.NAME] == q.name]
+    if q.ceiling:
+        ceiling = kind_figure(cat, "learners").ceiling
+        return [r for r in rows if r[Row.NAME] == ceiling[r[Row.SCENE]]]
+    if q.table == "decomposition":   # the film study's renders of each scene
+        films = kind_figure(cat, "decomposition").films
+        rows = [r for r in rows if r[Row.NAME] in films.get(r[Row.SCENE], ())]
+        if q.film is not None:
+            rows = _extreme(rows, "film_resolution", q.film)
+    rows = [r for r in rows if r.get(Row.STRATEGIES) in q.strategies]
+    if q.learner is None and q.objective is None:
+        rows = [r for r in rows if _papers(r[Row.NAME])]
+    else:
+        rows = [r for r in rows if parse(r[Row.NAME]).learner == (q.learner or NEWTON)
+                and parse(r[Row.NAME]).objective == (q.objective or VARIANCE)]
+    if q.learning is not None:
+        rows = [r for r in rows if r[Row.LEARNING] == q.learning]
+    if q.learning in LEARNED_MODES:
+        if q.M in EXTREMES:
+            rows = _extreme(rows, "learn_spp", q.M)
+        elif q.M is not None:
+            rows = [r for r in rows if r[Row.M] == q.M]
+        elif q.best is None:
+            rows = [r for r in rows if r[Row.M] == shown_M[r[Row.SCENE]]]
+    if q.K is not None and rows:
+        rows = _nearest_K(rows, q.K)
+    return rows
+
+
+def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Reading:
+    """A best without the winner's curse: the row chosen on the first seed alone (its
+    per-seed value, from the validation table), its value reported on the other seeds
+    (their mean ± standard error, with their count less one degrees of freedom). A timed
+    ε_rel is each seed's per-sample one over the row's time ratio."""
+    timed = q.key == TIMED_KEY
+    base = PER_SAMPLE_KEY if timed else q.key
+    if base not in (PER_SAMPLE_KEY, AT_STATED_N):
+        raise ClaimError(f"a best reads ε_rel (timed, per sample or at the supplemental's N), not {q.key!r}")
+    seeds: dict[tuple, dict[int, float]] = {}
+    for r in per_seed:
+        seeds.setdefault((r[Row.SCENE], r[Row.NAME]), {})[int(r[Row.SEED])] = _number(r[base])
+    most = max(len(seeds.get((r[Row.SCENE], r[Row.NAME]), {})) for r in rows)
+    rows = [r for r in rows if len(seeds.get((r[Row.SCENE], r[Row.NAME]), {})) == most
+            and (not timed or not math.isnan(_number(r[Row.TIME_RATIO])))]
+    if not rows:
+        return Reading(math.nan, math.nan, {}, q.K)
+
+    def ratio(r):
+        return _number(r[Row.TIME_RATIO]) if timed else 1.0
+
+    first = min(seeds[rows[0]["scene"], rows[0]["name"]])
+    row = BEST[q.best](rows, key=lambda r: seeds[r[Row.SCENE], r[Row.NAME]][first] / ratio(r))
+    rest = [v for s, v in sorted(seeds[row[Row.SCENE], row[Row.NAME]].items()) if s != first]
+    chosen = f"chosen on seed {first}, reported on {len(rest)} other seed{'s' * (len(rest) != 1)}"
+    if not rest:
+        return Reading(math.nan, math.nan, row, q.K, chosen=chosen + ": none left")
+    mean = sum(rest) / len(rest)
+    se = (math.sqrt(sum((v - mean) ** 2 for v in rest) / (len(rest) - 1) / len(rest))
+          if len(rest) > 1 else math.nan)
+    if timed:
+        t, t_se = ratio(row), _number(row[Row.TIME_RATIO + Row.SE])
+        mean, se = mean / t, mean / t * math.hypot(se / mean, t_se / t)
+    return Reading(mean, se, row, q.K, df=len(rest) - 1, chosen=chosen)
+
+
+def read(q: Quantity, tables: Mapping[str, list[dict]], config: dict, cat: Mapping, claim: str = "",
+         shown_M: Mapping[str, int] | None = None) -> Reading:
+    """Read a quantity from the tables ({stem: rows of read_table}, a best also the
+    validation table's per-seed rows): ClaimError when its rows or its key are missing, or
+    when it names more than one row without ``best``. ``shown_M``: per scene the M that
+    an unnamed learned render has (the budget's shown M by default); ``cat``: the plan's
+    figures."""
+    budget = config["budgets"][config["budget"]]
+    shown_M = shown_M or {s: shown_learn_spp(budget, s) for s in config["scenes"]}
+    rows = _select(q, _rows(q, tables, cat, config), cat, config, shown_M)
+    if not rows:
+        raise ClaimError(f"claim {claim!r}: no row of {q.table} ({', '.join(q.scenes)}) matches {q}")
+    if any(q.key not in r for r in rows):
+        raise ClaimError(f"claim {claim!r}: the {q.table} table has no column {q.key!r}")
+    se_key = f"{q.key}_se"
+    if q.best is not None and q.table != "quantities":
+        if VALIDATION_STEM not in tables:
+            raise ClaimError(f"claim {claim!r}: a best needs the {VALIDATION_STEM} table's per-seed rows")
+        return _held_out(q, rows, tables[VALIDATION_STEM])
+    if q.best is not None:   # an exact quantity (no error): the best of every row
+        row = BEST[q.best](rows, key=lambda r: _number(r[q.key]))
+        return Reading(_number(row[q.key]), None, row, q.K)
+    if len(rows) != 1:
+        raise ClaimError(f"claim {claim!r}: {len(rows)} rows match {q} "
+                         f"({', '.join(r[Row.NAME] for r in rows)}); name one, or take the best")
+    row = rows[0]
+    seeds = row.get(Row.SEEDS)
+    df = math.inf if q.table == "quantities" or not seeds else seeds - 1
+    return Reading(_number(row[q.key]), _number(row[se_key]) if se_key in row else None, row, q.K, df)
+
+
+# ----------------------------------------------------------------------- the supplemental's values
+
+def _printed_value(key: str, entry: dict, printed_ref: dict) -> float | None:
+    """A printed column's value of a key: ε_rel as printed; per sample ε_rel·T/T_ref (its
+    3–4 printed digits, where V_ref/V has 2); V as printed."""
+    if key == TIMED_KEY:
+        return entry["epsilon_rel"] / 100.0 if entry is not printed_ref else 1.0
+    if key in (PER_SAMPLE_KEY, AT_STATED_N):
+        return entry["epsilon_rel"] / 100.0 * entry["T"] / printed_ref["T"] if entry is not printed_ref else 1.0
+    if key == "V":
+        return entry["V"]
+    return None
+
+
+def printed_disagreement(entry: dict, printed_ref: dict) -> float | None:
+    """ε_rel = V_ref·T_ref / (V·T) of a printed column's V and T where it disagrees with
+    the printed ε_rel beyond the rounding of the printed digits (V to 0.01, T to 1 s),
+    else None."""
+    from_VT = printed_ref["V"] * printed_ref["T"] / (entry["V"] * entry["T"])
+    rounding = 0.005 / entry["V"] + 0.005 / printed_ref["V"] + 0.5 / entry["T"] + 0.5 / printed_ref["T"]
+    return from_VT if abs(from_VT / (entry["epsilon_rel"] / 100.0) - 1.0) > rounding else None
+
+
+def _printed_entries(q: Quantity, printed: Mapping) -> list[tuple[dict, dict]] | None:
+    """(column, reference) of every printed column a quantity reads; None where none is printed."""
+    if q.table not in FIGURE_TABLES:
+        return None
+    block = printed_block(q.table, printed)
+    out = []
+    for scene in q.scenes:
+        if scene not in block:
+            return None
+        figure = block[scene]
+        if q.learning == "none":
+            out.append((figure["reference"], figure["reference"]))
+        elif q.learning in figure:
+            columns = figure[q.learning]
+            out += [(columns[q.K], figure["reference"])] if q.K is not None else [
+                (c, figure["reference"]) for c in columns.values()]
+        else:
+            return None
+    return out
+
+
+def paper_value(q: Quantity, printed: Mapping) -> float | None:
+    """The supplemental's value of a quantity from the numbers Figs. 6–10 print (a curves
+    table reads those of the scene's renders figure); None where it prints none."""
+    entries = _printed_entries(q, printed)
+    if not entries:
+        return None
+    values = [_printed_value(q.key, e, ref) for e, ref in entries]
+    if None in values:
+        return None
+    if q.best is None and len(values) != 1:
+        raise ClaimError(f"{q}: the supplemental prints {len(values)} values; take the best")
+    return BEST[q.best](values) if q.best else values[0]
+
+
+def supplemental_value(claim: Claim, printed: Mapping) -> float | None:
+    """The supplemental's value of the row: of its quantity, or of the difference (the
+    ratio, for ``reaches``) of its two."""
+    left = claim.supplemental if claim.supplemental is not None else paper_value(claim.quantity, printed)
+    if isinstance(claim.than, Quantity):
+        right = paper_value(claim.than, printed)
+        return None if left is None or right is None else left - right
+    return left
+
+
+def _printed_note(claim: Claim, printed: Mapping) -> list[str]:
+    """Where the printed V and T of a column the row reads disagree with its printed ε_rel."""
+    notes = []
+    for q in (claim.quantity, claim.than):
+        if not isinstance(q, Quantity) or q.best or q.key not in (TIMED_KEY, PER_SAMPLE_KEY):
+            continue
+        for entry, reference in _printed_entries(q, printed) or ():
+            if entry is not reference and (from_VT := printed_disagreement(entry, reference)) is not None:
+                notes.append(f"the supplemental's V and T give ε_rel {100 * from_VT:.1f} %, its printed "
+                             f"ε_rel {entry['epsilon_rel']:g} % (beyond rounding; the per-sample value "
+                             f"follows ε_rel·T/T_ref)")
+    return notes
+
+
+# ----------------------------------------------------------------------- the verdict
+
+def quantile(false_alarm_rate: float, df: float) -> float:
+    """The one-sided bound, in standard errors, that a correct value passes with probability
+    1 − ``false_alarm_rate``: Student's t with ``df`` degrees of freedom (normal for inf)."""
+    if df is None or math.isnan(df) or df < 1:
+        return math.nan
+    return float(student_t.ppf(1.0 - false_alarm_rate, df)) if math.isfinite(df) else float(
+        norm.ppf(1.0 - false_alarm_rate))
+
+
+def verdict(kind: str, x: float, se: float | None, z: float, low: float = -math.inf,
+            high: float = math.inf) -> str:
+    """Decide x ± z·se: ``band`` (inside [low, high]), ``above`` low, ``below`` high, or
+    ``at_least`` low (no standard error: x is exact). Inconclusive when the interval
+    straddles a bound, or without a value or a standard error."""
+    if math.isnan(x):
+        return INCONCLUSIVE
+    if kind == "at_least":
+        return REPRODUCED if x >= low else NOT_REPRODUCED
+    if se is None or math.isnan(se) or math.isnan(z):
+        return INCONCLUSIVE
+    a, b = x - z * se, x + z * se
+    if kind == "band":
+        if low <= a and b <= high:
+            return REPRODUCED
+        return NOT_REPRODUCED if b < low or a > high else INCONCLUSIVE
+    if kind == "above":
+        return REPRODUCED if a > low else NOT_REPRODUCED if b <= low else INCONCLUSIVE
+    if kind == "below":
+        return REPRODUCED if b < high else NOT_REPRODUCED if a >= high else INCONCLUSIVE
+    raise ValueError(f"verdict: kind {kind!r}; allowed: band, above, below, at_least")
+
+
+def stated_M(scene: str) -> int:
+    """The supplemental's M of a scene's figures (the bathroom's is its own)."""
+    known = supplemental.facts()["stated"]
+    return supplemental.stated(f"M_{scene}" if f"M_{scene}" in known else "M")
+
+
+def _budget_note(q: Quantity, reading: Reading, config: dict) -> list[str]:
+    """Where the budget renders a quantity's row otherwise than the supplemental states."""
+    budget = config["budgets"][config["budget"]]
+    row, notes = reading.row, []
+    learned = row.get(Row.LEARNING) in LEARNED_MODES
+    on_renders = q.table in FIGURE_TABLES and bool(row)
+    pairs = [("N", budget["spp"], supplemental.N)] if on_renders else []
+    if on_renders and learned and q.best is None:
+        pairs.append(("M", row[Row.M], stated_M(row[Row.SCENE])))
+    if reading.K is not None and row.get(Row.K) is not None and on_renders:
+        pairs.append(("K", row[Row.K], reading.K))
+    notes += [f"{name} = {b} (supplemental: {p})" for name, b, p in pairs if b != p]
+    if q.table == "learners" and learned:
+        notes.append(f"render {row[Row.NAME]}")
+    if q.best is not None and learned:
+        notes.append(f"best: {row[Row.SCENE]} M = {row[Row.M]}, K = {row[Row.K]}"
+                     + (f", {reading.chosen}" if reading.chosen else ""))
+    return notes
+
+
+def bounds(claim: Claim, supplemental_: float | None, decision: dict, unit: str = "α"):
+    """(kind, low, high, the rule in words) of a claim's verdict (see ``verdict``)."""
+    rate = decision["false_alarm_rate"]
+    band = f"at a false-alarm rate of {rate:g} per bound"
+    if claim.rule == "size":
+        if supplemental_ is None:
+            raise ClaimError(f"claim {claim.claim!r}: a size claim needs the supplemental's value")
+        f = decision["size_factor"]
+        return "band", supplemental_ / f, supplemental_ * f, f"within ×÷{f:g} of the supplemental's, {band}"
+    if claim.rule == "near":
+        a = decision["alpha"]
+        return "band", claim.value - a, claim.value + a, f"within {claim.value:g} ± {a:g}, {band}"
+    if claim.rule == "at_least":
+        r = decision["rounding"]
+        return "at_least", claim.value - r, math.inf, f"at least {claim.value:g} (to {r:g})"
+    if claim.rule == "reaches":
+        r = decision["reach"]
+        return "above", r, r, f"the ratio above {r:g}, {band}"
+    difference = isinstance(claim.than, Quantity)
+    bound = 0.0 if difference else float(claim.than)
+    what = "the difference" if difference else "the value"
+    return claim.rule, bound, bound, f"{what} {claim.rule} {format_value(bound, unit)}, {band}"
+
+
+def _combine(claim: Claim, left: Reading, right: Reading | None) -> tuple[float, float | None, float]:
+    """(x, se, df) of a row: its quantity, or the difference (``reaches``: the ratio) of
+    its two, with the smaller of their degrees of freedom."""
+    if right is None:
+        return left.value, left.se, left.df
+    se = None if left.se is None or right.se is None else (left.se, right.se)
+    df = min(left.df, right.df)
+    if claim.rule == "reaches":
+        x = left.value / right.value
+        return x, None if se is None else x * math.hypot(se[0] / left.value, se[1] / right.value), df
+    return left.value - right.value, None if se is None else math.hypot(*se), df
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A row's value, its error, degrees of freedom and verdict."""
+
+    x: float
+    se: float | None
+    df: float
+    verdict: str
+    rule: str            # the rule in words (bounds)
+    left: Reading
+    right: Reading | None
+
+
+def _decide(claim: Claim, tables: Mapping, config: dict, decision: dict, supplemental_: float | None,
+            cat: Mapping, shown_M: Mapping | None = None) -> Decision:
+    left = read(claim.quantity, tables, config, cat, claim.claim, shown_M)
+    right = read(claim.than, tables, config, cat, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
+    x, se, df = _combine(claim, left, right)
+    unit = _row_unit(claim)
+    kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
+    return Decision(x, se, df, verdict(kind, x, se, quantile(decision["false_alarm_rate"], df), low, high),
+                    rule, left, right)
+
+
+def _row_unit(claim: Claim) -> str:
+    unit = unit_of(claim.quantity.key)
+    if claim.rule == "reaches":
+        return "×"
+    return "pp" if isinstance(claim.than, Quantity) and unit == "%" else unit
+
+
+def _at_stated_N(claim: Claim) -> Claim | None:
+    """The row's claim read at the supplemental's N from the run's phases (per-sample ε_rel
+    rows of the figure tables), or None."""
+    if claim.quantity.key != PER_SAMPLE_KEY or claim.quantity.table not in FIGURE_TABLES + ("learners",):
+        return None
+    return replace(claim, quantity=replace(claim.quantity, key=AT_STATED_N),
+                   than=replace(claim.than, key=AT_STATED_N) if isinstance(claim.than, Quantity) else claim.than)
+
+
+def decide(claim: Claim, tables: Mapping[str, list[dict]], config: dict, spec: dict, cat: Mapping,
+           studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> dict:
+    """The claims table's row of one claim (``cat``: the plan's figures; ``studies``:
+    {study: its tables}, read for the claims of their scenes)."""
+    decision = spec["decision"]
+    supplemental_ = supplemental_value(claim, spec["printed"])
+    d = _decide(claim, tables, config, decision, supplemental_, cat)
+    result, unit = d.verdict, _row_unit(claim)
+    notes = _budget_note(claim.quantity, d.left, config)
+    if d.right is not None:
+        notes += [n for n in _budget_note(claim.than, d.right, config) if n.startswith("best")]
+    notes += _printed_note(claim, spec["printed"])
+    words = [r.row[q.key] for r, q in ((d.left, claim.quantity), (d.right, claim.than))
+             if r is not None and isinstance(r.row.get(q.key), str)]
+    mask = MASK_OF.get(claim.quantity.key)
+    if words:
+        notes.append(f"no value: {', '.join(dict.fromkeys(words))}")
+    elif math.isnan(d.x) and mask is not None:
+        result = NOT_APPLICABLE
+        notes.append(f"no pixel of the scene is {mask} (an empty mask)")
+    elif math.isnan(d.x):
+        notes.append("no value (not measured)")
+    elif result == INCONCLUSIVE and missing(d.se) and claim.rule != "at_least":
+        notes.append("no standard error (a single seed)")
+    if claim.status is not None:
+        result = claim.status
+        notes.insert(0, claim.why)
+    extra = {}
+    at_N = _at_stated_N(claim)
+    if at_N is not None and claim.status is None:
+        n = _decide(at_N, tables, config, decision, supplemental_, cat)
+        extra["at_stated_N"] = n
+        notes.append(f"at N = {supplemental.N}, from this run's phases: {measured(n.x, n.se, unit)} ({n.verdict})")
+    for name, study in spec["studies"].items():
+        if studies and in_study(claim, study):
+            shown = {s: study["shown_learn_spp"] for s in study["scenes"]} if study["shown_learn_spp"] else None
+            sd = _decide(claim, studies[name], config, decision, supplemental_, cat, shown)
+            extra.setdefault("studies", {})[name] = sd
+            notes.append(f"{study['what']} (the committed study {name}, {study['seeds']} "
+                         f"seed{'s' * (study['seeds'] != 1)}): "
+                         f"{measured(sd.x, sd.se, unit)} ({sd.verdict})")
+    return {"claim": claim.claim, "group": claim.group, "source": claim.source, "kind": _kind(claim),
+            "supplemental": supplemental_, "reproduced": d.x, "se": d.se,
+            "df": d.df if math.isfinite(d.df) else None, "rule": d.rule,
+            "verdict": result, "note": "; ".join(notes), "figure": cat[claim.figure].stem, "unit": unit,
+            "_claim": claim, "_extra": extra}
+
+
+def _kind(claim: Claim) -> str:
+    """What a row decides, for the headline: an ordering or a size, per sample or timed."""
+    kind = "size" if claim.rule == "size" else "ordering"
+    return f"{kind}, timed" if claim.version == "timed" else kind
+
+
+def _reading_key(claim: Claim) -> tuple:
+    """What a row measures: its quantities and, for a difference or ratio, how they combine."""
+    return (claim.quantity, claim.than if isinstance(claim.than, Quantity) else None,
+            claim.rule if claim.rule == "reaches" else None)
+
+
+def _cause(row: dict, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
+    """What moves a not-reproduced row: a departure whose measured effect reproduces it (N,
+    from the run's phases; a committed study's change), a premise that fails, the clock for
+    a timed row whose per-sample twin reproduces, else "unexplained" with what was tried."""
+    extra = row["_extra"]
+    at_N = extra.get("at_stated_N")
+    if at_N is not None and at_N.verdict == REPRODUCED:
+        return f"N: at the supplemental's N = {supplemental.N} it is reproduced (see the note)"
+    for name, sd in extra.get("studies", {}).items():
+        if sd.verdict == REPRODUCED:
+            return f"{spec['studies'][name]['what']} it is reproduced (the committed study {name}; see the note)"
+    claim = row["_claim"]
+    premise = rows_by_claim.get(claim.premise) if claim.premise else None
+    if claim.premise and premise is None:
+        raise ClaimError(f"claim {claim.claim!r}: its premise {claim.premise!r} is no row of the table")
+    if premise is not None and premise["verdict"] == NOT_REPRODUCED:
+        return f"its premise is not reproduced in the rebuilt scene: #{premise['id']}, {premise['claim']}"
+    if claim.version == "timed":
+        twin = rows_by_claim.get(claim.claim.removesuffix(", timed") + ", per sample")
+        if twin is not None and twin["verdict"] == REPRODUCED:
+            return (f"the clock: per sample it reproduces (#{twin['id']}); the time ratios are this "
+                    f"run's machine's, not the supplemental's GPUs")
+        if twin is not None and twin["verdict"] == NOT_REPRODUCED:
+            return f"as per sample (#{twin['id']}): the samples' variance, before any clock"
+    tried = ([(f"at N = {supplemental.N}", at_N.verdict)] if at_N is not None else []) + [
+        (spec["studies"][name]["what"], sd.verdict) for name, sd in extra.get("studies", {}).items()]
+    return UNEXPLAINED + "".join(f"; {verdict} {what}" for what, verdict in tried)
+
+
+def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: dict | None = None,
+             studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> list[dict]:
+    """Every claim's row, decided on ``tables`` ({stem: rows of read_table}), numbered
+    (``id``); a row that re-reads an earlier row's measurement names it (``same_as``) and
+    is left out of the tally; each not-reproduced row has its ``cause``."""
+    spec = spec if spec is not None else load()
+    if studies is not None and set(studies) != set(spec["studies"]):
+        raise ClaimError(f"the studies' tables given ({', '.join(sorted(studies)) or 'none'}) are not those of "
+                         f"claims.yaml ({', '.join(sorted(spec['studies']))})")
+    rows, first = [], {}
+    for i, c in enumerate(resolve(plan, spec), 1):
+        row = decide(c, tables, plan.config, spec, plan.figures, studies)
+        row["id"] = i
+        row["same_as"] = first.get(_reading_key(c))
+        first.setdefault(_reading_key(c), i)
+        rows.append(row)
+    by_claim = {r["claim"]: r for r in rows}
+    for row in rows:
+        row["cause"] = _cause(row, by_claim, spec) if row["verdict"] == NOT_REPRODUCED else ""
+    for row in rows:
+        del row["_claim"], row["_extra"]
+    return rows
+
+
+def tally(rows: Sequence[dict]) -> dict[str, int]:
+    """The decided verdicts of the distinct claims: rows re-reading another's measurement,
+    and those not comparable, not applicable or by construction, are left out."""
+    counted = [r for r in rows if r["verdict"] in DECIDED and missing(r.get("same_as"))]
+    return {v: sum(r["verdict"] == v for r in counted) for v in DECIDED}

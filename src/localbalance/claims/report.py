@@ -1,0 +1,191 @@
+"""The tables the claims write: the claims table (``CLAIM_COLUMNS``, its caption and the
+report's front page in reStructuredText; ``write_claims`` decides and writes it) and the
+columns and caption of the claims' own quantities table; both through the one table
+writer, localbalance.files.tables."""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping, Sequence
+
+from .. import supplemental
+from ..files.atomic import write_text
+from ..files.tables import Column, missing, read_table, write_table
+from ..pipeline.plan import build_plan
+from .decide import evaluate, tally
+from .quantities import MASKS
+from .spec import REPRODUCED, load
+from .units import format_value, measured
+
+CLAIMS_STEM = "claims"    # figures/{budget}/claims.{csv,md,tex,rst}
+
+
+class _Cell(Column):
+    """A column whose value a row may lack (a claim the supplemental gives no number for, a
+    quantity a row has not): an empty CSV cell, "–" in Markdown and LaTeX."""
+
+    def value(self, row: dict) -> object:
+        return row.get(self.key)
+
+    def values(self, row: dict) -> list[object]:
+        return [row.get(k) for k in self.keys()]
+
+    def cell(self, row: dict) -> str:
+        value = row.get(self.key)
+        if missing(value):
+            return "–"
+        se = row.get(f"{self.key}_se") if self.se else None
+        return self.fmt(value) if missing(se) else f"{self.fmt(value)} ± {self.fmt(se)}"
+
+
+class _Value(_Cell):
+    """A number in the row's unit (CSV: exact)."""
+
+    def cell(self, row: dict) -> str:
+        return format_value(row.get(self.key), row["unit"], sign=row["unit"] == "pp")
+
+
+class _Measured(_Cell):
+    """``reproduced`` ± ``se`` in the row's unit (CSV: the two and the unit)."""
+
+    def keys(self) -> list[str]:
+        return ["reproduced", "se", "unit"]
+
+    def cell(self, row: dict) -> str:
+        return measured(row["reproduced"], row.get("se"), row["unit"])
+
+
+class _Link(_Cell):
+    """The id of the row whose measurement this one re-reads, as "#n"."""
+
+    def cell(self, row: dict) -> str:
+        return "–" if missing(row.get(self.key)) else f"#{int(row[self.key])}"
+
+
+CLAIM_COLUMNS = (
+    _Cell("id", "#"),
+    _Cell("claim", "claim"),
+    _Cell("group", "group"),
+    _Cell("kind", "kind"),
+    _Cell("source", "source"),
+    _Value("supplemental", "supplemental"),
+    _Measured("reproduced", "reproduced"),
+    _Cell("rule", "rule"),
+    _Cell("df", "df", lambda v: f"{v:g}"),
+    _Cell("verdict", "verdict", lambda v: v if v == REPRODUCED else f"**{v}**"),
+    _Link("same_as", "re-reads"),
+    _Cell("cause", "cause"),
+    _Cell("note", "note"),
+    _Cell("figure", "figure"),
+)
+
+
+def _in(unit: str):
+    return lambda value: format_value(value, unit)
+
+
+# The claims' own quantities table (quantities.quantity_rows): per scene its ground truths'
+# row, per render the weights over the masks
+QUANTITY_COLUMNS = (
+    _Cell("scene", "scene"),
+    _Cell("name", "render"),
+    _Cell("strategies", "strategies"),
+    _Cell("learning", "learning"),
+    _Cell("learn_spp", "M"),
+    _Cell("iterations", "K"),
+    _Cell("seeds", "seeds"),
+    _Cell("direct_light_share", "direct share of the light", _in("%"), se=True),
+    _Cell("direct_pixel_share", "share of the pixels lit mainly directly", _in("%"), se=True),
+    *(_Cell(f"pixels_{m}", f"pixels {m}") for m in ("lit", *MASKS)),
+    *(_Cell(f"alpha_{m}", f"α, {m}", _in("α"), se=True) for m in MASKS),
+    _Cell("clamp_distance_direct", "α's distance to the clamp, direct", _in("α"), se=True),
+    _Cell("alpha0_spread", "spread of α over α₀", _in("α"), se=True),
+    _Cell("weight_min", "smallest weight", lambda v: "–" if missing(v) else f"{v:.4f}"),
+)
+
+QUANTITY_CAPTION = (
+    "The claims' quantities that no figure table has. Per scene (render groundtruth): the "
+    "direct ground truth's share of the global one's light over the lit pixels of a Table 1 "
+    "surface (± first-order error from both), the share of those pixels lit mainly directly "
+    "(± binomial error), and the pixels of each mask: unlit (no direct light, D = 0), indirect "
+    "(0 < D ≤ G/2), direct (D > G/2). Per render at its largest K: its smallest weight over every seed and "
+    "iteration; for the α maps, the mean BRDF weight α over each mask (each pixel's mean over "
+    "the seeds; ± the standard error over the mask's pixels) and its distance to the clamp "
+    "over the directly lit pixels; for the convergence, the mean over the lit pixels of the "
+    "range of α over the starting α₀.")
+
+
+def rule_statement(spec: dict) -> str:
+    """How a row is decided, in two sentences (the claims table's caption and the results page)."""
+    d = spec["decision"]
+    return (f"Each row is decided on its interval value ± q·SE, q the one-sided quantile of Student's t "
+            f"at a false-alarm rate of {d['false_alarm_rate']:g} per bound with the SE's degrees of freedom "
+            f"(the seeds less one; normal for an error over a mask's pixels), so that a true claim is "
+            f"called not reproduced, or a false one reproduced, at most at that rate per bound: an ordering "
+            f"holds when the interval lies past its bound, a size when it lies within ×÷{d['size_factor']:g} "
+            f"of the supplemental's value (a wider, stated tolerance: the scenes are rebuilt and the "
+            f"supplemental timed GPUs), a weight within {d['alpha']:g}, and the row is inconclusive where "
+            f"the interval straddles a bound or has no error. A best (the captions' \"can achieve\") "
+            f"reads only the supplemental's method, chooses its render on the first seed and reports it on "
+            f"the others; the tally counts each distinct measurement once and leaves out the rows that are "
+            f"not comparable, not applicable or true by construction.")
+
+
+def assumptions(config: dict) -> str:
+    """What the run assumes where the supplemental is silent: the paper budget's value
+    (data/supplemental.yaml), this budget's where it has one, and why."""
+    budget, paper = config["budgets"][config["budget"]], config["budgets"]["paper"]
+    parts = []
+    for name, fact in supplemental.facts()["assumed"].items():
+        value = (f"{paper[name]} in the paper budget, {budget[name]} in this one" if name in paper
+                 else fact["value"])
+        parts.append(f"{name.replace('_', ' ')}, {value} ({' '.join(fact['why'].split())})")
+    return "Assumed where the supplemental is silent: " + "; ".join(parts) + "."
+
+
+def caption(config: dict, spec: dict) -> str:
+    """The claims table's caption: how the verdicts were reached."""
+    return (f"The supplemental's claims decided on this run ({config['budget']} budget). Reproduced: "
+            f"mean over the seeds ± its standard error, with its degrees of freedom (df). "
+            f"{rule_statement(spec)} Each note says where the budget renders otherwise than the "
+            f"supplemental states, and each not-reproduced row has its cause. {assumptions(config)} "
+            f"localbalance/data/claims.yaml says how each is read.")
+
+
+def _rst(text: str) -> str:
+    return re.sub(r"([\\`*|_])", r"\\\1", str(text))
+
+
+def report_page(rows: Sequence[dict], config: dict, spec: dict) -> str:
+    """The report's front-page table (reStructuredText): every claim, linked to its figure."""
+    counts = tally(rows)
+    lines = [f"{len(rows)} rows, {sum(counts.values())} distinct claims decided: "
+             + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "", _rst(caption(config, spec)), "",
+             ".. list-table::", "   :header-rows: 1", ""]
+    lines += ["   * - " + "\n     - ".join(("#", "claim", "source", "supplemental", "reproduced", "rule",
+                                             "verdict", "re-reads", "cause", "note"))]
+    column = {c.key: c for c in CLAIM_COLUMNS}
+    for r in rows:
+        cells = [str(r["id"]), _rst(r["claim"]), f"{_rst(r['source'])} (`{r['figure']}.png`_)",
+                 _rst(column["supplemental"].cell(r)), _rst(column["reproduced"].cell(r)),
+                 _rst(r["rule"]), r["verdict"] if r["verdict"] == REPRODUCED else f"**{r['verdict']}**",
+                 _rst(column["same_as"].cell(r)), _rst(r["cause"]) or "–", _rst(r["note"]) or "–"]
+        lines.append("   * - " + "\n     - ".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def write_claims(config: dict, table_paths: Mapping[str, str | os.PathLike], stem: str | os.PathLike,
+                 spec_path: str | os.PathLike | None = None,
+                 study_paths: Mapping[str, Mapping[str, str | os.PathLike]] | None = None) -> list[dict]:
+    """Decide every claim on the tables ({stem: CSV path}, the validation table's among
+    them) and the committed studies' ({study: {stem: CSV path}}, every study of the claims
+    file; None: the claims without them); write ``stem``.csv, .md, .tex and the report's
+    page ``stem``.rst."""
+    spec = load(spec_path)
+    studies = None if study_paths is None else {name: {s: read_table(p) for s, p in paths.items()}
+                                                for name, paths in study_paths.items()}
+    rows = evaluate(build_plan(config), {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
+    write_table(rows, CLAIM_COLUMNS, stem, caption(config, spec))
+    write_text(f"{os.fspath(stem)}.rst", report_page(rows, config, spec))
+    return rows

@@ -1,0 +1,322 @@
+"""The claims file, data/claims.yaml: its names (the verdicts, tables, keys and units the
+claims use), its loading, checked against its JSON schema data/claims.schema.yaml, and
+its claims resolved for a configuration (``resolve``: one ``Claim`` per row of the
+claims table).
+
+Pure Python: the DAG is built without Mitsuba, Dr.Jit or the render folders.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from importlib.resources import files
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .. import supplemental
+from ..pipeline.plan import Plan
+from ..vocabulary import Row
+
+DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
+SCHEMA_PATH = files("localbalance") / "data" / "claims.schema.yaml"
+# Decided verdicts (counted in the tally), then those that are shown but not counted
+DECIDED = ("reproduced", "not reproduced", "inconclusive")
+UNDECIDED = ("not comparable", "not applicable", "by construction")
+VERDICTS = DECIDED + UNDECIDED
+REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = DECIDED
+NOT_COMPARABLE, NOT_APPLICABLE, BY_CONSTRUCTION = UNDECIDED
+# The kinds of table a quantity reads (the schema's `table`, with `quantities`)
+FIGURE_TABLES = ("curves", "renders", "three_strategies")   # keys of config scene_settings
+KIND_TABLES = ("learners", "decomposition")                 # the one figure of that kind
+OWN_GROUP = "The artifact's own claims"                      # claims of ours, not the supplemental's
+LINKS = ("scenes", "convergence", "colormap")                # figure kinds a row may link to
+BEST = {"max": max, "min": min}
+EXTREMES = {"smallest": min, "largest": max}                 # a render's M or film, among its rows
+# A claim on ε_rel is two rows: the timed ε (the supplemental's) and the per-sample one
+PER_SAMPLE_KEY, TIMED_KEY = "epsilon_rel_per_sample", "epsilon_rel"
+VERSIONS = {TIMED_KEY: (("timed", TIMED_KEY), ("per sample", PER_SAMPLE_KEY))}
+AT_STATED_N = Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N         # per sample at the supplemental's N
+RATIO_KEYS = {"epsilon_rel", "epsilon_rel_per_sample", AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays",
+              "direct_light_share", "direct_pixel_share"}
+UNITS = {**{k: "%" for k in RATIO_KEYS}, "V": "g",
+         **{k: "α" for k in ("alpha_unlit", "alpha_indirect", "alpha_direct", "clamp_distance_direct",
+                             "alpha0_spread", "weight_min")}}
+
+
+class ClaimError(ValueError):
+    """claims.yaml or a table does not fit: the message names the claim and what is wrong."""
+
+
+def unit_of(key: str) -> str:
+    """The unit of a key's values (UNITS): ClaimError for a key the claims do not know."""
+    if key not in UNITS:
+        raise ClaimError(f"no unit for the key {key!r}; the claims' units: {', '.join(sorted(UNITS))}")
+    return UNITS[key]
+
+
+def package_path(relative: str) -> str:
+    """A path of the package's data, relative to the working directory where the package
+    lies in it (as Snakemake's inputs are), else absolute."""
+    path = os.fspath(files("localbalance") / relative)
+    return os.path.relpath(path) if not os.path.relpath(path).startswith("..") else path
+
+
+# ----------------------------------------------------------------------- the claims file
+
+@functools.cache
+def schema() -> dict:
+    """data/claims.schema.yaml, itself checked against its draft's meta-schema."""
+    loaded = yaml.safe_load(SCHEMA_PATH.read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator.check_schema(loaded)
+    return loaded
+
+
+def load(path: str | os.PathLike | None = None) -> dict:
+    """claims.yaml (the package's by default), checked against its schema: ClaimError
+    naming the entry, what is wrong and what is allowed (the file's first error)."""
+    path = Path(path) if path is not None else DEFAULT_PATH
+    spec = yaml.safe_load(path.read_text(encoding="utf-8"))
+    error = next(jsonschema.Draft202012Validator(schema()).iter_errors(spec), None)
+    if error is not None:
+        raise ClaimError(_message(error, spec, path))
+    return spec
+
+
+def _message(error: jsonschema.ValidationError, spec: dict, path: Path) -> str:
+    """One line for a schema error: the claim or study it is in, where in it, and what the
+    schema allows there (a rule's or a combination's branch says its own description)."""
+    where = list(error.absolute_path)
+    if len(where) >= 2 and where[0] == "claims" and isinstance(spec["claims"][where[1]], dict):
+        label, where = f"claim {spec['claims'][where[1]].get('claim', '?')!r}", where[2:]
+    elif len(where) >= 2 and where[0] == "studies":
+        label, where = f"study {where[1]!r}", where[2:]
+    else:
+        label = str(path)
+    field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in where).lstrip(".")
+    branch = _branch(error.absolute_schema_path)
+    if branch is not None:
+        what = branch
+    elif error.validator == "required":
+        what = "needs " + ", ".join(repr(k) for k in error.validator_value if k not in error.instance)
+    elif error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        what = f"unknown keys {sorted(set(error.instance) - set(allowed))}; allowed: {allowed}"
+    elif error.validator in ("enum", "const"):
+        allowed = error.validator_value if error.validator == "enum" else [error.validator_value]
+        what = f"{field} {error.instance!r}; allowed: {', '.join(map(str, allowed))}"
+        field = ""
+    else:
+        what = f"{field} {error.instance!r}; allowed: {error.schema.get('description', error.message)}"
+        field = ""
+    return f"{label}: {field + ': ' if field else ''}{what}"
+
+
+def _branch(schema_path) -> str | None:
+    """The description of the branch (a ``then``, or a schema holding a ``not``) that a
+    schema path runs through, None where it runs through none."""
+    root = node = schema()
+    for key in schema_path:
+        if isinstance(node, dict) and key not in node and "$ref" in node:   # the path omits a $ref
+            node = root["$defs"][node["$ref"].removeprefix("#/$defs/")]
+        if key == "not":
+            return node["description"]
+        node = node[key]
+        if key == "then" and "description" in node:
+            return node["description"]
+    return None
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """What one side of a claim reads: ``key`` of the rows of ``table`` (of each of
+    ``scenes``) that match the render; with ``best`` the best of them. A render left
+    unnamed is of the supplemental's method (Newton on V from α₀ = 0.5) unless
+    ``learner`` or ``objective`` say otherwise, at the scene's shown M unless ``M`` says
+    otherwise (any M for a best); ``film`` picks a film-study render, ``ceiling`` the
+    learners' figure's converged ceiling."""
+
+    table: str
+    scenes: tuple[str, ...]
+    key: str
+    learning: str | None = None
+    K: int | None = None
+    name: str | None = None
+    strategies: tuple[int, ...] = (2,)
+    best: str | None = None
+    M: int | str | None = None           # a number, or smallest | largest of the rows
+    learner: str | None = None
+    objective: str | None = None
+    film: str | None = None
+    ceiling: bool = False
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the claims table, resolved for a configuration."""
+
+    claim: str
+    group: str
+    source: str
+    rule: str
+    quantity: Quantity
+    figure: str                           # the catalogue's figure the row links to
+    than: float | Quantity | None = None
+    value: float | None = None
+    supplemental: float | None = None     # given by the claims file (else from `printed`)
+    version: str = ""                     # timed | per sample, for ε_rel
+    status: str | None = None             # NOT_COMPARABLE or BY_CONSTRUCTION, with its reason
+    why: str = ""
+    premise: str | None = None            # the claim (its row's words) this one rests on
+
+
+class _Keep(dict):
+    def __missing__(self, key):
+        return "{" + key + "}"
+
+
+def _fill(item, values: Mapping):
+    """``item`` with {placeholders} of its strings filled in (others kept for later)."""
+    if isinstance(item, str):
+        return item.format_map(_Keep(values))
+    if isinstance(item, list):
+        return [_fill(v, values) for v in item]
+    if isinstance(item, dict):
+        return {k: _fill(v, values) for k, v in item.items()}
+    return item
+
+
+def kind_figure(catalogue_figures: Mapping, kind: str):
+    """The catalogue's one figure of a kind (the learners', the film study's)."""
+    found = [f for f in catalogue_figures.values() if f.kind == kind]
+    if len(found) != 1:
+        raise ClaimError(f"the catalogue has {len(found)} figures of kind {kind}; the claims read one")
+    return found[0]
+
+
+def _has_table(config: dict, table: str, scene: str, catalogue_figures: Mapping) -> bool:
+    if table == "quantities":
+        return True
+    if table in KIND_TABLES:
+        fig = kind_figure(catalogue_figures, table)
+        return scene in (fig.films if table == "decomposition" else fig.renders)
+    return bool(config["scene_settings"][scene].get(table))
+
+
+def _scenes(config: dict, table: str, scene, catalogue_figures: Mapping, exclude=()) -> tuple[str, ...]:
+    """The configured scenes a quantity reads: "*" every one that has the table, else the named one."""
+    if scene == "*":
+        return tuple(s for s in config["scenes"]
+                     if _has_table(config, table, s, catalogue_figures) and s not in exclude)
+    return (scene,)
+
+
+def _quantity(config: dict, q: dict, catalogue_figures: Mapping) -> Quantity:
+    render = q["render"]
+    strategies = render.get("strategies", 3 if q["table"] == "three_strategies" else 2)
+    return Quantity(q["table"], _scenes(config, q["table"], q["scene"], catalogue_figures, q.get("exclude", ())),
+                    q["key"], render.get("learning"), int(render["K"]) if "K" in render else None,
+                    render.get("name"), tuple(strategies) if isinstance(strategies, list) else (int(strategies),),
+                    q.get("best"), render.get("M"), render.get("learner"),
+                    render.get("objective"), render.get("film"), bool(render.get("ceiling", False)))
+
+
+def _needs(entry: dict) -> set[str]:
+    """The tables of a scene that an entry reads or links to (a scene without one has no instance)."""
+    needs = {q["table"] for q in (entry["quantity"], entry.get("than")) if isinstance(q, dict)}
+    return needs | ({"renders"} if entry.get("figure") == "renders" else set())
+
+
+def _each(config: dict, entry: dict, printed: Mapping, catalogue_figures: Mapping) -> list[dict]:
+    """The placeholder values of every instance of an entry, in the order of its ``each``.
+    A size claim applies only to the scenes whose value the supplemental gives: a scene of
+    one's own gets the orderings, never a size."""
+    axes = dict(entry.get("each", {}))
+    if "scene" in axes:
+        scenes = axes["scene"]
+        if scenes == "*":
+            scenes = config["scenes"]
+        elif scenes == "convergence":
+            scenes = [config["convergence_scene"]]
+        given = entry.get("supplemental")
+        stated = set(supplemental.stated("scenes"))
+        # the configured scenes, and only where they have what the entry reads
+        axes["scene"] = [s for s in scenes if s in config["scenes"]
+                         and all(_has_table(config, t, s, catalogue_figures) for t in _needs(entry))
+                         and (entry["rule"] != "size" or s in stated
+                              and (s in given if isinstance(given, dict) else s in printed_block(entry["quantity"]["table"], printed)))]
+    return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+
+
+def printed_block(table: str, printed: Mapping) -> Mapping:
+    """The printed numbers of a table's kind: Fig. 10's for three strategies, else Figs. 6–9's."""
+    return printed["three_strategies" if table == "three_strategies" else "renders"]
+
+
+def figure_name(catalogue_figures: Mapping, config: dict, table: str, scene: str) -> str:
+    """The catalogue's figure of a scene's table kind (curves, renders, three_strategies,
+    or the one figure of a kind: learners, decomposition)."""
+    if table in KIND_TABLES:
+        return kind_figure(catalogue_figures, table).name
+    fig = config["scene_settings"][scene].get(table)
+    if fig not in catalogue_figures:
+        raise ClaimError(f"scene {scene} has no {table} figure in config scene_settings")
+    return fig
+
+
+def _link(catalogue_figures: Mapping, config: dict, entry: dict, q: Quantity) -> str:
+    role = entry.get("figure")
+    if role in LINKS:
+        return kind_figure(catalogue_figures, role).name
+    return figure_name(catalogue_figures, config, role or q.table, q.scenes[0])
+
+
+def paper_figure(name: str) -> str:
+    """"Fig. 6" of the catalogue's fig06 (the catalogue numbers the supplemental's figures so)."""
+    return f"Fig. {int(name[3:])}"
+
+
+def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
+    """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
+    claims split into their timed and per-sample rows."""
+    spec = spec if spec is not None else load()
+    config, cat = plan.config, plan.figures
+    out = []
+    for entry in spec["claims"]:
+        for values in _each(config, entry, spec["printed"], cat):
+            e = _fill(entry, values)
+            q = _quantity(config, e["quantity"], cat)
+            if not q.scenes:
+                continue
+            than = _quantity(config, e["than"], cat) if isinstance(e.get("than"), dict) else e.get("than")
+            figure = _link(cat, config, e, q)
+            given = e.get("supplemental")
+            if isinstance(given, dict):
+                given = given[values["scene"]]
+            said = "–" if given is None else (f"{100 * given:g} %" if unit_of(q.key) == "%" else f"{given:g}")
+            text = e["claim"].format_map(_Keep(supplemental=said))
+            source = e["source"].format_map(_Keep(figure=paper_figure(figure)))
+            status = NOT_COMPARABLE if "not_comparable" in e else BY_CONSTRUCTION if "by_construction" in e else None
+            base = Claim(text, e["group"], source, e["rule"], q, figure, than, e.get("value"), given,
+                         status=status, why=e.get("not_comparable", e.get("by_construction", "")),
+                         premise=e.get("premise"))
+            versions = VERSIONS.get(q.key)
+            if versions is None:
+                out.append(base)
+                continue
+            for version, key in versions:
+                if version not in e.get("versions", [v for v, _ in versions]):
+                    continue
+                out.append(replace(base, claim=f"{text}, {version}", version=version,
+                                   quantity=replace(q, key=key),
+                                   than=replace(than, key=key) if isinstance(than, Quantity) else than,
+                                   supplemental=given if version == "timed" else None))
+    names = [c.claim for c in out]
+    if len(set(names)) != len(names):
+        raise ClaimError(f"claims repeat: {sorted({n for n in names if names.count(n) > 1})}")
+    return out
