@@ -99,9 +99,9 @@ def test_the_schema_rejects_each_kind_of_bad_claim(tmp_path, change, message):
     claim, where in it and what is allowed. Caught (each tried, then reverted): the schema
     without its not-both branch, or without its versions branch (both files loaded); the
     rule size's branch dropped (a size with a than loaded); `than`'s number branch dropped
-    (the word "direct" loaded); an error inside a rule's branch reported by its validator
-    ("needs 'than'") instead of the branch's description; a list index written ".1" in
-    place of "[1]"."""
+    (the word "direct" loaded); an error inside a branch reported by its validator ("than
+    1.0; allowed: 1.0 is not of type 'object'") instead of the branch's description; a list
+    index written ".1" in place of "[1]"."""
     with pytest.raises(spec.ClaimError, match=r"claim '\{scene\}: global learning above direct") as e:
         _load_changed(tmp_path, lambda changed: change(_ordering(changed)))
     assert message in str(e.value) and "\n" not in str(e.value)
