@@ -151,7 +151,7 @@ def mitsuba_path(scenes):
 @pytest.fixture(scope="session")
 def smoke(tmp_path_factory):
     """A copy of the workflow in which `snakemake figures --cores 2` (smoke) has run, once
-    per session for tests/workflow/test_pipeline.py and tests/pipeline/test_claims.py (a fixture of a test
+    per session for tests/workflow/test_pipeline.py and tests/claims/ (a fixture of a test
     module would run once per module that imports it)."""
     from snakemake_run import copy_workflow, snakemake
 

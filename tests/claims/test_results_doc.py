@@ -48,7 +48,7 @@ def test_the_committed_results_doc_is_what_its_inputs_give():
     committed docs/results/ (a default run's claims, quantities, tables and record), and
     the README quotes that summary. After a new run: `snakemake results_doc --config
     budget=default`; then, and after a change of the doc's code, `python -m
-    localbalance.pipeline.results_doc` (which also copies the summary into the README)."""
+    localbalance.claims.results_doc` (which also copies the summary into the README)."""
     folder = ROOT / results_doc.INPUTS
     if not (ROOT / results_doc.DOC).exists():
         pytest.skip("no default run is recorded in docs/results/ yet (snakemake results_doc --config budget=default)")

@@ -99,22 +99,21 @@ def _message(error: jsonschema.ValidationError, spec: dict, path: Path) -> str:
     else:
         label = str(path)
     field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in where).lstrip(".")
+    at = f"{field}: " if field else ""
     branch = _branch(error.absolute_schema_path)
     if branch is not None:
-        what = branch
-    elif error.validator == "required":
-        what = "needs " + ", ".join(repr(k) for k in error.validator_value if k not in error.instance)
-    elif error.validator == "additionalProperties":
-        allowed = sorted(error.schema.get("properties", {}))
-        what = f"unknown keys {sorted(set(error.instance) - set(allowed))}; allowed: {allowed}"
-    elif error.validator in ("enum", "const"):
-        allowed = error.validator_value if error.validator == "enum" else [error.validator_value]
-        what = f"{field} {error.instance!r}; allowed: {', '.join(map(str, allowed))}"
-        field = ""
+        return f"{label}: {at}{branch}"
+    if error.validator == "required":
+        missing = ", ".join(repr(k) for k in error.validator_value if k not in error.instance)
+        return f"{label}: {at}needs {missing}"
+    if error.validator == "additionalProperties":
+        known = sorted(error.schema.get("properties", {}))
+        return f"{label}: {at}unknown keys {sorted(set(error.instance) - set(known))}; allowed: {known}"
+    if error.validator in ("enum", "const"):
+        allowed = ", ".join(map(str, error.validator_value if error.validator == "enum" else [error.validator_value]))
     else:
-        what = f"{field} {error.instance!r}; allowed: {error.schema.get('description', error.message)}"
-        field = ""
-    return f"{label}: {field + ': ' if field else ''}{what}"
+        allowed = error.schema.get("description", error.message)
+    return f"{label}: {field} {error.instance!r}; allowed: {allowed}"
 
 
 def _branch(schema_path) -> str | None:

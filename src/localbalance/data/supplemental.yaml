@@ -1,7 +1,7 @@
 # What the supplemental of Murray et al. (EG 2020, "On Learning the Best Local Balancing
 # Strategy") states about its own experiment, each fact with the sentence it comes from,
 # and what this artifact assumes where the supplemental is silent. The one home of both:
-# the claims' notes cite only `stated` as "(supplemental: …)" (tests/pipeline/test_claims.py checks
+# the claims' notes cite only `stated` as "(supplemental: …)" (tests/claims/test_decide.py checks
 # every note against this list), and the `paper` budget of config/config.yaml follows
 # `stated` and takes `assumed` for the rest (localbalance.supplemental).
 
