@@ -91,21 +91,6 @@ class Stat:
 STAT_KEYS = frozenset(value for name, value in vars(Stat).items() if name.isupper())
 
 
-# The kinds of figure of the pipeline's catalogue -> what its drawing shows. Each kind has
-# a plot (figures.plots.PLOTS), a plotting rule (workflow/rules/figures.smk) and a report
-# caption (workflow/report/<kind>.rst).
-FIGURE_KINDS = {
-    "scenes": "material maps, direct and global illumination",
-    "colormap": "the colour map of the weights",
-    "curves": "relative efficiency per iteration, mean and interval over the seeds",
-    "comparison": "images, weight maps, epsilon_rel and the time ratio",
-    "convergence": "convergence from every alpha0, and its animation",
-    "maps": "per-pixel relative efficiency maps",
-    "decomposition": "eq. 2's variance against the image's, and epsilon_rel against the film resolution",
-    "learners": "the learners against Newton and the converged ceiling",
-}
-
-
 class Row:
     """The keys of a row of the figures' tables and of the validation table
     (measure.analysis computes them, measure.columns formats them, the plots and the

@@ -16,7 +16,7 @@ from localbalance.pipeline.names import parse as parse_name  # Snakemake has a p
 from localbalance.pipeline.plan import BATCH_GROUPS, build_plan
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
-from localbalance.vocabulary import FIGURE_KINDS, ILLUMINATIONS
+from localbalance.vocabulary import ILLUMINATIONS
 
 min_version("9.0")
 

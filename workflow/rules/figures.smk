@@ -1,14 +1,15 @@
 # Figures as PDF and PNG, figures/BUDGET/figNN_slug.{pdf,png}: one plotting rule per
-# kind of figure (localbalance.vocabulary.FIGURE_KINDS: its drawing is
-# localbalance.figures.plots.<kind>, through workflow/scripts/plot.py, its report caption
-# workflow/report/<kind>.rst) and one target rule per figure (fig01 ...); the
+# kind of figure (localbalance.figures.kinds.FIGURE_KINDS: its module
+# localbalance/figures/kinds/<kind>.py, through workflow/scripts/plot.py, its report
+# caption workflow/report/<kind>.rst) and one target rule per figure (fig01 ...); the
 # Snakefile's `figures` (the default target) asks for them all. Each plotting rule
-# takes the content stamps of the package modules its script imports, so that a change
-# of drawing code reruns the plots and never a render.
+# takes the content stamps of the package modules its script and its kind's module
+# import, so that a change of drawing code reruns the plots and never a render. The
+# kinds' modules import matplotlib only where they draw: the DAG build loads none.
 
 from snakemake.exceptions import WorkflowError
 
-from localbalance.figures import plots
+from localbalance.figures import kinds
 
 for _fig in CATALOGUE:
 
@@ -21,10 +22,11 @@ for _fig in CATALOGUE:
 
 
 def plot_inputs(w):
-    """A figure's table, the series folders it draws from (the display's where it draws
-    pictures), and its scenes' ground truths and material ids (the display's)."""
+    """A figure's code (plot.py and its kind's module, which plot.py imports by name), table,
+    the series folders it draws from (the display's where it draws pictures), and its
+    scenes' ground truths and material ids (the display's)."""
     fig = CATALOGUE[w.fig]
-    inputs = {"code": code("plot.py")}
+    inputs = {"code": code("plot.py", f"figures.kinds.{fig.kind}")}
     if fig.renders:
         inputs["table"] = f"{FIGURES}/{fig.stem}.csv"
         inputs["folders"] = picture_jobs(w.fig) if fig.display else shown_jobs(w.fig)
@@ -43,11 +45,10 @@ PICTURE_GROUNDTRUTHS = {
 
 
 def figure_output(kind):
-    """PDF, PNG (into the HTML report) and, for the convergence, GIF of a plotting rule."""
+    """The files of a plotting rule, one per extension of its kind's FILES: the PDF, and
+    the others (PNG, GIF) into the HTML report."""
     stem = f"{FIGURES}/{{fig}}_{{slug}}"
-    files = {"pdf": f"{stem}.pdf", "png": f"{stem}.png"}
-    if kind == "convergence":
-        files["gif"] = f"{stem}.gif"
+    files = {ext: f"{stem}.{ext}" for ext in kinds.kind(kind).FILES}
     return {
         key: (
             path
@@ -64,7 +65,7 @@ def figure_output(kind):
 
 
 # Every parameter a plot may take; a plotting rule passes those its plot names
-# (localbalance.figures.plots.parameters).
+# (localbalance.figures.kinds.parameters).
 PLOT_PARAMETERS = {
     "shown": lambda w: shown(w.fig) if CATALOGUE[w.fig].renders else {},
     "pictures": lambda w: pictures(w.fig),
@@ -79,7 +80,7 @@ PLOT_PARAMETERS = {
 
 def plot_parameters(kind):
     """The params of the plotting rule of ``kind``, the parameters its plot takes."""
-    names = plots.parameters(kind)
+    names = kinds.parameters(kind)
     unknown = [n for n in names if n not in PLOT_PARAMETERS]
     if unknown:
         raise WorkflowError(
@@ -89,7 +90,7 @@ def plot_parameters(kind):
     return {n: PLOT_PARAMETERS[n] for n in names}
 
 
-for _kind, _what in FIGURE_KINDS.items():
+for _kind in kinds.FIGURE_KINDS:
 
     rule:
         name:
@@ -110,6 +111,6 @@ for _kind, _what in FIGURE_KINDS.items():
         params:
             **plot_parameters(_kind),
         message:
-            f"Plot {{wildcards.fig}}: {_what}"
+            f"Plot {{wildcards.fig}}: {kinds.kind(_kind).SHOWS}"
         script:
             "../scripts/plot.py"

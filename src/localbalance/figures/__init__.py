@@ -1,2 +1,3 @@
-"""The figures: one drawing per figure (draw), one entry point per kind of figure that the
-plotting rules call (plots), the colour map of the weights and the tone mapping."""
+"""The figures: one module per kind of figure (kinds: what it shows, its plot, its
+drawing), what their drawings share (common), the colour map of the weights and the tone
+mapping."""

@@ -26,7 +26,8 @@ from ..defaults import check_budget as check_learning_budget
 from ..defaults import check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
-from ..vocabulary import FIGURE_KINDS, LEARNED_MODES, OBJECTIVES
+from ..figures.kinds import FIGURE_KINDS
+from ..vocabulary import LEARNED_MODES, OBJECTIVES
 from .names import ALPHA_REF, NEWTON, VARIANCE, display_name, parse, render_name
 
 # the checkout's configuration and its schema (the workflow's files, not the package's data)

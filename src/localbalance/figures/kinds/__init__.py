@@ -1,0 +1,37 @@
+"""The kinds of figure, one module each (``figures/kinds/<kind>.py``, in the manner of
+Mitsuba 3's Python integrators), that the catalogue's figures name (pipeline.plan):
+
+- ``SHOWS``: what its figures show (the plotting rule's message);
+- ``FILES``: the extensions of the files it writes (pdf, png, and e.g. gif);
+- ``plot(inputs, outputs, <parameters>)``: from a figure's table and render folders to its
+  files; the parameters, by name, are those of figures.smk's PLOT_PARAMETERS it needs,
+  and its plotting rule passes exactly those (``parameters``);
+- its drawing, which imports matplotlib (figures.common) where it draws.
+
+FIGURE_KINDS lists the modules, once. A kind's module is imported by name (``kind``): the
+plan (and the claims jobs that read it) validate kind names with this registry alone, and
+a plot job imports only its own kind, whose module figures.smk adds to that job's code
+stamps. The DAG build imports every kind and no matplotlib.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+from types import ModuleType
+
+FIGURE_KINDS = ("scenes", "colormap", "curves", "comparison", "convergence", "maps", "decomposition", "learners")
+
+
+def kind(name: str) -> ModuleType:
+    """The module of the kind ``name``."""
+    if name not in FIGURE_KINDS:
+        raise ValueError(f"figure kind {name!r}: no such kind; allowed: {', '.join(FIGURE_KINDS)}")
+    return importlib.import_module(f"{__name__}.{name}")
+
+
+def parameters(name: str) -> tuple[str, ...]:
+    """The parameters that the plot of ``name`` takes besides its inputs and outputs: those
+    its plotting rule passes (workflow/rules/figures.smk), so that a parameter the plot does
+    not name, or one misspelt, fails the DAG build."""
+    return tuple(inspect.signature(kind(name).plot).parameters)[2:]
