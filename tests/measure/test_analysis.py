@@ -216,7 +216,7 @@ def test_learners_figure_draws_the_ceiling_the_catalogue_names(tmp_path):
     """A learner at a larger M than the ceiling's: the ceiling line is still the named
     render's, and a table without it is an error. Caught: the ceiling taken as the row of
     the largest M (the old figure)."""
-    from localbalance.figures import draw
+    from localbalance.figures.kinds import learners
 
     def row(name, learner, M, K, eps, objective="variance", reference=False):
         return _summary_row(**{Row.NAME: name, Row.LEARNER: learner, Row.M: M, Row.K: K, Row.OBJECTIVE: objective,
@@ -232,40 +232,47 @@ def test_learners_figure_draws_the_ceiling_the_catalogue_names(tmp_path):
     rows = [r | {Row.SCENE: "box"} for r in rows]
     weights = make_render(tmp_path / "w", 1.0, 1.0, 64, learning="global", weights=(0.3, 0.7))
     renders = {("box", r[Row.NAME]): weights for r in rows}
-    fig = draw.learners_figure(rows, renders, {"box": "s2-global-M16-K2"})
+    fig = learners.figure(rows, renders, {"box": "s2-global-M16-K2"})
     labels = [line.get_label() for line in fig.axes[0].lines]
     assert "ceiling: newton, M = 16, K = 2" in labels
     with pytest.raises(ValueError, match="no row of box's ceiling s2-global-M1024-K6"):
-        draw.learners_figure(rows, renders, {"box": "s2-global-M1024-K6"})
+        learners.figure(rows, renders, {"box": "s2-global-M1024-K6"})
 
 
 def test_plot_and_table_jobs_load_neither_mitsuba_nor_drjit():
     """Every package module the plot and table scripts import, imported in a fresh
     interpreter, loads neither Mitsuba nor Dr.Jit (a plot job stays cheap). Caught: an
     ``import mitsuba`` added to figures/tonemap.py."""
+    import os
     import subprocess
     import sys
     from pathlib import Path
 
+    from localbalance.figures.kinds import FIGURE_KINDS
     from localbalance.pipeline import provenance
 
     scripts = Path(__file__).resolve().parents[2] / "workflow/scripts"
-    modules = provenance.closure(scripts / "plot.py", scripts / "figure_table.py", scripts / "table_materials.py")
+    modules = provenance.closure(scripts / "plot.py", scripts / "figure_table.py", scripts / "table_materials.py",
+                                 *(f"figures.kinds.{k}" for k in FIGURE_KINDS))   # plot.py imports its kind by name
     names = ["localbalance" + ("" if m == "__init__" else f".{m}") for m in modules]
     code = ("import importlib, sys\n"
             f"for name in {names!r}: importlib.import_module(name)\n"
             "loaded = sorted(m for m in sys.modules if m.split('.')[0] in ('mitsuba', 'drjit'))\n"
             "assert not loaded, loaded\n")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    src = str(Path(__file__).resolve().parents[2] / "src")   # this checkout's package
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([src, os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    assert "localbalance.figures.plots" in names and "localbalance.measure.analysis" in names
+    assert "localbalance.figures.common" in names and "localbalance.measure.analysis" in names
 
 
 def test_film_panel_plots_each_mode_against_its_film(tmp_path):
     """Fig. 14's film study: per mode, ε_rel per sample at each film's width, read from the
     rows the catalogue names. Caught: the panel's x taken from the lattice (the stride's
     output width, the same for every film) instead of the film."""
-    from localbalance.figures import draw
+    from localbalance.figures.common import MODE_TITLES
+    from localbalance.figures.kinds import decomposition
+    from localbalance.vocabulary import LEARNED_MODES
 
     ref = make_render(tmp_path / "ref", 1.0, [[2.0] * 4] * 2 + [[1.0] * 4] * 2, 64)
     rows = [_summary_row(**{Row.SCENE: "statue", Row.NAME: "s2-none", Row.FILM: 16, Row.STRIDE: 4, Row.N: 64}),
@@ -280,10 +287,10 @@ def test_film_panel_plots_each_mode_against_its_film(tmp_path):
             rows.append(_summary_row(**{Row.SCENE: "statue", Row.NAME: name, Row.LEARNING: mode, Row.FILM: F,
                                         Row.STRIDE: F // 4, Row.REFERENCE: False, Row.K: 2,
                                         Row.EPSILON_REL_PER_SAMPLE: e}))
-    fig = draw.decomposition_figure(rows, {"statue": ref}, {"statue": films})
+    fig = decomposition.figure(rows, {"statue": ref}, {"statue": films})
     panel = next(ax for ax in fig.axes if "lattice (M" in ax.get_xlabel())
     lines = {c.get_label(): c.lines[0] for c in panel.containers}
-    assert set(lines) == {draw.MODE_TITLES[m] for m in draw.MODES}
-    np.testing.assert_allclose(lines[draw.MODE_TITLES["global"]].get_xdata(), [4, 8])
-    np.testing.assert_allclose(lines[draw.MODE_TITLES["global"]].get_ydata(), [110, 130])
+    assert set(lines) == {MODE_TITLES[m] for m in LEARNED_MODES}
+    np.testing.assert_allclose(lines[MODE_TITLES["global"]].get_xdata(), [4, 8])
+    np.testing.assert_allclose(lines[MODE_TITLES["global"]].get_ydata(), [110, 130])
     assert "a 4² lattice" in panel.get_xlabel()

@@ -287,13 +287,13 @@ def test_series_jobs_cover_every_render_once():
     assert {(s, seed, parse(n).series) for s, seed, n in plan.renders} == set(plan.series)
 
 
-def test_figure_kinds_are_the_vocabularys():
-    """Every figure's kind has its plot and its report caption, and nothing else has one.
+def test_figure_kinds_are_the_registrys():
+    """Every figure's kind is a module of the registry with its plot, and has its report
+    caption; the smoke catalogue draws every kind.
     Caught: a kind added to the catalogue without its plot (KeyError in the plotting job)."""
-    from localbalance.figures.plots import PLOTS
-    from localbalance.vocabulary import FIGURE_KINDS
+    from localbalance.figures.kinds import FIGURE_KINDS, kind
 
-    assert set(PLOTS) == set(FIGURE_KINDS)
+    assert all(callable(kind(k).plot) for k in FIGURE_KINDS)
     captions = {p.stem for p in (ROOT / "workflow/report").glob("*.rst")}
     assert set(FIGURE_KINDS) <= captions
     assert {f.kind for f in figures(config_for("smoke")).values()} == set(FIGURE_KINDS)

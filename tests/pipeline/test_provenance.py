@@ -15,8 +15,9 @@ def test_closure_follows_relative_absolute_and_function_level_imports():
     cli = set(provenance.closure("cli"))
     assert cli >= {"cli", "method.run", "method.integrator", "method.passes", "learning.sums", "files.scenes"}
     assert "method.integrator" not in provenance.closure(ROOT / "workflow/scripts/material_ids.py")
-    assert {"figures.draw", "measure.analysis"} <= set(provenance.closure(ROOT / "workflow/scripts/plot.py"))
-    assert "method.run" not in provenance.closure(ROOT / "workflow/scripts/plot.py")
+    plot = set(provenance.closure(ROOT / "workflow/scripts/plot.py", "figures.kinds.maps"))   # a plot job's
+    assert {"figures.kinds", "figures.kinds.maps", "figures.common", "measure.analysis"} <= plot
+    assert "method.run" not in plot
 
 
 def test_closure_has_every_package_init_on_the_way():

@@ -28,7 +28,7 @@ from snakemake.utils import update_config, validate
 from localbalance.pipeline.names import parse
 
 from localbalance.pipeline.plan import BATCH_GROUPS, Plan, build_plan, read_config
-from localbalance.vocabulary import FIGURE_KINDS
+from localbalance.figures.kinds import FIGURE_KINDS
 from snakemake_run import copy_workflow, planned, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -312,10 +312,10 @@ def test_a_plot_parameter_no_rule_provides_stops_the_dag_build(tmp_path):
     Caught: a plot's parameter taken from figures.smk's table unchecked (a KeyError naming
     only the parameter)."""
     wd = copy_workflow(tmp_path / "wf", copy_src=True)
-    plots = wd / "src/localbalance/figures/plots.py"
+    plots = wd / "src/localbalance/figures/kinds/curves.py"
     text = plots.read_text()
-    assert "def curves(inputs, outputs) -> None:" in text
-    plots.write_text(text.replace("def curves(inputs, outputs) -> None:", "def curves(inputs, outputs, smoothing) -> None:"))
+    assert "def plot(inputs, outputs) -> None:" in text
+    plots.write_text(text.replace("def plot(inputs, outputs) -> None:", "def plot(inputs, outputs, smoothing) -> None:"))
     proc = snakemake(wd, "-n", "--config", "budget=smoke", check=False)
     assert proc.returncode != 0
     message = proc.stdout + proc.stderr
@@ -490,12 +490,18 @@ def test_single_figure_target_runs_only_its_own_jobs(smoke):
 PLOTS = {f"plot_{f.kind}" for f in SMOKE.figures.values()}
 CLAIMS = {"claim_quantities", "claim_table"}   # the claims read the renders, ids and tables
 RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `figures`)
-    "figures/draw": PLOTS,
-    "figures/colormap": PLOTS,
-    "measure/analysis": PLOTS | {"figure_table", "validate", "validate_display", "claim_table"},
+    # a plot job's code: plot.py's and its own kind's module (figures.smk's plot_inputs)
+    "figures/common": PLOTS,
+    "figures/kinds/curves": {"plot_curves"},
+    "figures/colormap": {"plot_colormap", "plot_comparison", "plot_convergence", "plot_learners"},
+    # the registry: every plot, and the claims, whose plan checks the figures' kinds with it
+    "figures/kinds/__init__": PLOTS | CLAIMS,
+    # the tables, and the kinds that draw from it besides (the table's plots rerun with their table)
+    "measure/analysis": PLOTS - {"plot_scenes", "plot_colormap"}
+    | {"figure_table", "validate", "validate_display", "claim_table"},
     # Table 1 (files/materials) is written by it, and the id maps import Table 1
     "files/tables": PLOTS | {"figure_table", "validate", "validate_display", "table01", "material_ids"} | CLAIMS,
-    "files/matid": PLOTS | {"material_ids"} | CLAIMS,   # figures/draw.py colours the material ids
+    "files/matid": {"plot_scenes", "material_ids"} | CLAIMS,   # figures/kinds/scenes.py colours the material ids
     # the renders, and what reads them (the colour map reads none)
     "method/integrator": PLOTS - {"plot_colormap"} | RENDERS | {"figure_table", "validate", "validate_display"}
     | CLAIMS,

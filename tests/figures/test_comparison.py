@@ -1,11 +1,12 @@
-"""The drawing's own rules (localbalance.figures.draw): what a caption says of a row's
-standard error."""
+"""The comparison's own rules (localbalance.figures.kinds.comparison): what a caption says
+of a row's standard error."""
 
 import math
 
 import pytest
 
-from localbalance.figures import draw
+from localbalance.figures import common
+from localbalance.figures.kinds import comparison
 from localbalance.vocabulary import Row
 
 
@@ -21,9 +22,9 @@ def test_a_caption_gives_the_standard_error_a_row_has_and_no_other(se, shown):
     error is 0 shows ± 0.0, as it shows any other.
     Caught: a missing standard error drawn as 0 (the old _percent), so that an SE of 0 and
     none looked the same."""
-    caption = draw._caption(_row(se), reference=False)
+    caption = comparison.caption(_row(se), reference=False)
     assert caption.startswith("ε_rel = 125.0"), caption
     if shown is None:
-        assert "±" not in caption and math.isnan(draw._percent(_row(se), Row.EPSILON_REL)[1])
+        assert "±" not in caption and math.isnan(common.percent(_row(se), Row.EPSILON_REL)[1])
     else:
         assert caption.count(f"± {shown} %") == 2, caption
