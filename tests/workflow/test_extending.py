@@ -7,7 +7,10 @@
   learner_comparison.learners to draw it): `localbalance render --learner` runs it, and
   the smoke DAG renders it for the learners' figure;
 - a stat made up here (a name in Stat, written by method/run.py): a render's stats.json
-  holds it under that name.
+  holds it under that name;
+- a kind of figure made up here (a module of figures/kinds/ listed in its registry, a
+  report caption, and a figure of that kind in pipeline/plan.py's figures()): the smoke
+  pipeline plans and draws that figure.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import pytest
 import yaml
 
 from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
-from snakemake_run import copy_workflow, snakemake
+from snakemake_run import copy_workflow, planned, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
@@ -221,3 +224,72 @@ def test_a_made_up_stat_is_written_under_its_name(extended, tmp_path):
     names = subprocess.run([sys.executable, "-c", "from localbalance.vocabulary import STAT_KEYS; print(sorted(STAT_KEYS))"],
                            env=env, capture_output=True, text=True, timeout=120).stdout
     assert STAT_KEY in names
+
+
+# --- a kind of figure ----------------------------------------------------------------------
+
+KIND = "exposures"   # a kind made up here: each scene's exposure, as bars
+KIND_MODULE = '''"""Each scene's exposure, as bars (made up by tests/workflow/test_extending.py)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+SHOWS = "each scene's exposure"
+FILES = ("pdf", "png")
+
+
+def plot(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float]) -> None:
+    """The bars of the configured scenes' exposures."""
+    from .. import common
+
+    common.save(figure(scenes, exposure), outputs["pdf"], outputs["png"])
+
+
+def figure(scenes: Sequence[str], exposure: Mapping[str, float]):
+    """One bar per scene."""
+    from .. import common
+
+    fig, ax = common.plt.subplots(figsize=(4, 3))
+    ax.bar(list(scenes), [exposure[s] for s in scenes])
+    ax.set_ylabel("exposure")
+    return fig
+'''
+REGISTRY = '"decomposition", "learners")'
+CATALOGUE = '"fig05": Figure("fig05", "colormap", "colormap", ())}'
+
+
+@pytest.mark.slow
+def test_a_made_up_kind_of_figure_is_planned_and_drawn(tmp_path):
+    """The figure-kind checklist in a copy of the workflow and the package: the kind's
+    module (listed in the registry), its caption, and a figure of it in the catalogue
+    (fig99); the smoke pipeline plans that figure's plot alone, passes it the parameters
+    it names, draws its PDF and PNG, and the report shows its PNG with the caption.
+    Caught: the module left out of the registry (the plan refuses the figure: "kind
+    'exposures'; allowed: scenes, ..."), and the caption left out (the run draws the
+    figure; the report stops at the missing workflow/report/exposures.rst)."""
+    from PIL import Image
+
+    wd = copy_workflow(tmp_path / "wf", copy_src=True)
+    kinds = wd / "src/localbalance/figures/kinds"
+    # 1. the module, listed in the registry
+    (kinds / f"{KIND}.py").write_text(KIND_MODULE, encoding="utf-8")
+    edit(kinds / "__init__.py", REGISTRY, REGISTRY[:-1] + f', "{KIND}")')
+    # 2. its caption
+    (wd / f"workflow/report/{KIND}.rst").write_text("Each scene's exposure (a kind made up by the tests).\n")
+    # 3. a figure of that kind in the catalogue
+    edit(wd / "src/localbalance/pipeline/plan.py", CATALOGUE,
+         CATALOGUE[:-1] + f', "fig99": Figure("fig99", "{KIND}", "{KIND}", scenes)}}')
+    jobs = planned(snakemake(wd, "-n", "fig99", "--config", "budget=smoke"))
+    assert jobs == {f"plot_{KIND}": 1, "fig99": 1}, jobs
+    proc = snakemake(wd, "fig99", "--cores", "1", "--config", "budget=smoke")
+    assert "Plot fig99: each scene's exposure" in proc.stdout + proc.stderr
+    figures = wd / "figures/smoke"
+    assert (figures / f"fig99_{KIND}.pdf").read_bytes()[:5] == b"%PDF-"
+    with Image.open(figures / f"fig99_{KIND}.png") as im:
+        assert im.format == "PNG" and min(im.size) > 100
+    # the report, whose rule outputs carry the kind's caption (its front page includes the
+    # claims' table, which this test does not make: a placeholder)
+    (figures / "claims.rst").write_text("(no claims: tests/workflow/test_extending.py)\n")
+    snakemake(wd, "fig99", "--report", str(tmp_path / "report.html"), "--config", "budget=smoke")
+    assert "<p>Each scene's exposure (a kind made up by the tests).</p>" in (tmp_path / "report.html").read_text()
