@@ -80,8 +80,8 @@ def plot_job() -> dict:
 
     import snakemake.script  # noqa: F401  (what Snakemake's script preamble imports)
     lap("import snakemake.script")
-    import localbalance.figures.plots  # noqa: F401  (matplotlib)
-    lap("import localbalance.figures.plots (matplotlib)")
+    import localbalance.figures.common  # noqa: F401  (matplotlib: what a plot job draws with)
+    lap("import localbalance.figures.common (matplotlib)")
     import colour  # noqa: F401
     lap("import colour")
     parts["drjit loaded"] = "drjit" in sys.modules
