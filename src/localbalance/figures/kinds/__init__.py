@@ -1,5 +1,5 @@
-"""The kinds of figure, one module each (``figures/kinds/<kind>.py``, in the manner of
-Mitsuba 3's Python integrators), that the catalogue's figures name (pipeline.plan):
+"""The kinds of figure that the catalogue's figures name (pipeline.plan), one module each,
+``figures/kinds/<kind>.py``, holding:
 
 - ``SHOWS``: what its figures show (the plotting rule's message);
 - ``FILES``: the extensions of the files it writes (pdf, png, and e.g. gif);
