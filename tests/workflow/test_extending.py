@@ -7,7 +7,10 @@
   learner_comparison.learners to draw it): `localbalance render --learner` runs it, and
   the smoke DAG renders it for the learners' figure;
 - a stat made up here (a name in Stat, written by method/run.py): a render's stats.json
-  holds it under that name.
+  holds it under that name;
+- a kind of figure made up here (a module of figures/kinds/, a report caption, what a
+  figure of it shows in pipeline/plan.py's SHOWS and the schema's enum, and a figure of it
+  in config/config.yaml's figures): the smoke pipeline plans and draws that figure.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import pytest
 import yaml
 
 from localbalance.files.materials import EMITTER_ID, bsdf_id, load_materials
-from snakemake_run import copy_workflow, snakemake
+from snakemake_run import copy_workflow, planned, snakemake
 
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
@@ -225,3 +228,80 @@ def test_a_made_up_stat_is_written_under_its_name(extended, tmp_path):
     names = subprocess.run([sys.executable, "-c", "from localbalance.vocabulary import STAT_KEYS; print(sorted(STAT_KEYS))"],
                            env=env, capture_output=True, text=True, timeout=120).stdout
     assert STAT_KEY in names
+
+
+# --- a kind of figure ----------------------------------------------------------------------
+
+KIND = "exposures"   # a kind made up here: each scene's exposure, as bars
+KIND_MODULE = '''"""Each scene's exposure, as bars (made up by tests/workflow/test_extending.py)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+DRAWS = "each scene's exposure"
+FILES = ("pdf", "png")
+
+
+def plot(inputs, outputs, scenes: Sequence[str], exposure: Mapping[str, float]) -> None:
+    """The bars of the configured scenes' exposures."""
+    from .. import common
+
+    common.save(figure(scenes, exposure), outputs["pdf"], outputs["png"])
+
+
+def figure(scenes: Sequence[str], exposure: Mapping[str, float]):
+    """One bar per scene."""
+    from .. import common
+
+    fig, ax = common.plt.subplots(figsize=(4, 3))
+    ax.bar(list(scenes), [exposure[s] for s in scenes])
+    ax.set_ylabel("exposure")
+    return fig
+'''
+LAST_SHOW = '    "learners": Show("learners", "learners", False, _learners_figure),\n'
+SHOWS_ENUM = "enum: [scenes, curves, colormap, renders, three_strategies, convergence, maps, decomposition, learners"
+
+
+@pytest.mark.slow
+def test_a_made_up_kind_of_figure_is_planned_and_drawn(tmp_path):
+    """The figure-kind checklist in a copy of the workflow and the package: the kind's
+    module, its caption, what a figure of it shows (plan.SHOWS and the schema's enum), and
+    a figure of it in the configuration (fig99); the smoke pipeline plans that figure's plot
+    alone, passes it the parameters it names, draws its PDF and PNG, and the report shows
+    its PNG with the caption.
+    Caught: the module left out of a hand-written registry (the plan refused the figure),
+    before the registry was the folder's modules; the caption left out (the run draws the
+    figure; the report stops at the missing workflow/report/exposures.rst); the schema's
+    enum step left out (the DAG build stops: "'exposures' is not one of [...]")."""
+    from PIL import Image
+
+    wd = copy_workflow(tmp_path / "wf", copy_src=True)
+    kinds = wd / "src/localbalance/figures/kinds"
+    # 1. the module
+    (kinds / f"{KIND}.py").write_text(KIND_MODULE, encoding="utf-8")
+    # 2. its caption
+    (wd / f"workflow/report/{KIND}.rst").write_text("Each scene's exposure (a kind made up by the tests).\n")
+    # 3. what a figure of it shows: a Show of plan.SHOWS (its kind, its slug, and the
+    # Figure it makes: here one of every scene that measures no render), and the schema's enum
+    edit(wd / "src/localbalance/pipeline/plan.py", LAST_SHOW,
+         LAST_SHOW + f'    "{KIND}": Show("{KIND}", "{KIND}", False, _of_every_scene),\n')
+    edit(wd / "workflow/schemas/config.schema.yaml", SHOWS_ENUM, SHOWS_ENUM + f", {KIND}")
+    # 4. a figure of it in the configuration
+    config_path = wd / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    config["figures"]["fig99"] = {"shows": KIND}
+    config_path.write_text(yaml.safe_dump(config, sort_keys=False))
+    jobs = planned(snakemake(wd, "-n", "fig99", "--config", "budget=smoke"))
+    assert jobs == {f"plot_{KIND}": 1, "fig99": 1}, jobs
+    proc = snakemake(wd, "fig99", "--cores", "1", "--config", "budget=smoke")
+    assert "Plot fig99: each scene's exposure" in proc.stdout + proc.stderr
+    figures = wd / "figures/smoke"
+    assert (figures / f"fig99_{KIND}.pdf").read_bytes()[:5] == b"%PDF-"
+    with Image.open(figures / f"fig99_{KIND}.png") as im:
+        assert im.format == "PNG" and min(im.size) > 100
+    # the report, whose rule outputs carry the kind's caption (its front page includes the
+    # claims' table, which this test does not make: a placeholder)
+    (figures / "claims.rst").write_text("(no claims: tests/workflow/test_extending.py)\n")
+    snakemake(wd, "fig99", "--report", str(tmp_path / "report.html"), "--config", "budget=smoke")
+    assert "<p>Each scene's exposure (a kind made up by the tests).</p>" in (tmp_path / "report.html").read_text()

@@ -11,12 +11,13 @@ import sys
 from snakemake.utils import min_version, validate
 from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
+# parse_name: Snakemake has a parse of its own
 from localbalance.pipeline.names import SERIES_NAME, series_out
-from localbalance.pipeline.names import parse as parse_name  # Snakemake has a parse of its own
+from localbalance.pipeline.names import parse as parse_name
 from localbalance.pipeline.plan import BATCH_GROUPS, build_plan
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
-from localbalance.vocabulary import FIGURE_KINDS, ILLUMINATIONS
+from localbalance.vocabulary import ILLUMINATIONS
 
 min_version("9.0")
 

@@ -18,7 +18,7 @@ of its ``budgets``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -205,11 +205,17 @@ class Settings:
 
 # ----------------------------------------------------------------------- the figures
 
-# What a figure of the configuration's ``figures`` shows -> its kind of drawing
-SHOWS = {"scenes": "scenes", "curves": "curves", "colormap": "colormap", "renders": "comparison",
-         "three_strategies": "comparison", "convergence": "convergence", "maps": "maps",
-         "decomposition": "decomposition", "learners": "learners"}
-ONE_SCENE = ("curves", "renders", "three_strategies", "convergence")   # the others show every scene
+@dataclass(frozen=True)
+class Show:
+    """What a figure of the configuration's ``figures`` can show (``SHOWS``, below): its kind
+    of drawing (figures.kinds), the rest of its file names ({scene}: its scene's, with "_"
+    for "-"), whether it is a figure of one scene, and what it measures, times and draws
+    (``build(name, shows, scene, settings)``, its Figure)."""
+
+    kind: str
+    slug: str
+    one_scene: bool
+    build: Callable[..., Figure]
 
 
 @dataclass(frozen=True)
@@ -246,17 +252,14 @@ class Figure:
 
     @property
     def kind(self) -> str:
-        """Its kind of drawing (vocabulary.FIGURE_KINDS)."""
-        return SHOWS[self.shows]
+        """Its kind of drawing (figures.kinds.FIGURE_KINDS)."""
+        return SHOWS[self.shows].kind
 
     @property
     def slug(self) -> str:
-        """The rest of its file names: what it shows, and the scene of a figure of one scene."""
-        if self.shows == "convergence" or self.shows not in ONE_SCENE:
-            return {"maps": "efficiency_maps", "decomposition": "variance_decomposition"}.get(self.shows, self.shows)
-        scene = self.scenes[0].replace("-", "_")
-        return {"curves": f"efficiency_{scene}", "renders": f"renders_{scene}"}.get(self.shows,
-                                                                                    f"{scene}_{self.shows}")
+        """The rest of its file names."""
+        show = SHOWS[self.shows]
+        return show.slug.format(scene=self.scenes[0].replace("-", "_")) if show.one_scene else show.slug
 
     @property
     def stem(self) -> str:
@@ -370,40 +373,88 @@ def figures(settings: Settings) -> dict[str, Figure]:
                 raise ValueError(f"config figures.{name}: scene {scene!r} is not rendered; "
                                  f"allowed: one of scenes {list(scenes)}")
             continue
-        cat[name] = _figure(name, shows, scene, settings)
+        cat[name] = SHOWS[shows].build(name, shows, scene, settings)
     return dict(sorted(cat.items()))
 
 
-def _figure(name: str, shows: str, scene: str | None, settings: Settings) -> Figure:
-    """The Figure of one ``figures`` entry: the renders it measures, times and draws."""
+# ----------------------------------------------------------------------- what each figure shows
+
+def _of_every_scene(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """A figure of every scene that measures no render (the scenes figure)."""
+    return Figure(name, shows, settings.scenes)
+
+
+def _of_no_scene(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """A figure of no scene (the colour map)."""
+    return Figure(name, shows, ())
+
+
+def _convergence(name: str, shows: str, scene: str, settings: Settings) -> Figure:
+    """Global learning from every α₀ of the budget, at each of its K."""
+    budget = settings.budget
+    M = shown_learn_spp(budget, scene)
+    return Figure(name, shows, (scene,), {scene: [
+        render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
+
+
+def _maps(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """Both learning modes at the shown M and the largest shown K, drawn from the display."""
+    budget, K = settings.budget, max(settings.budget["shown_iterations"])
+    maps = {s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES]
+            for s in settings.scenes}
+    return Figure(name, shows, settings.scenes, maps,
+                  display={s: [render_name(2)] + names for s, names in maps.items()})
+
+
+def _decomposition(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """The renders figures' renders, and the film study's of its scenes."""
     budget, scenes = settings.budget, settings.scenes
-    if shows in ("scenes", "colormap"):
-        return Figure(name, shows, scenes if shows == "scenes" else ())
-    if shows == "convergence":
-        M = shown_learn_spp(budget, scene)
-        return Figure(name, shows, (scene,), {scene: [
-            render_name(2, "global", M, K, a0) for a0 in budget["alpha0"] for K in budget["iterations"]]})
-    if shows == "maps":
-        K = max(budget["shown_iterations"])
-        maps = {s: [render_name(2, mode, shown_learn_spp(budget, s), K) for mode in LEARNED_MODES] for s in scenes}
-        return Figure(name, shows, scenes, maps, display={s: [render_name(2)] + names for s, names in maps.items()})
-    if shows == "decomposition":
-        studied = [s for s in settings.film_study_scenes if s in scenes]
-        films = {s: _films(budget, s) for s in studied}
-        return Figure(name, shows, scenes,
-                      {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
-                      seeds=budget["film_study"]["seeds"], films=films, batch="films")
-    if shows == "learners":
-        learners = {s: _learners(settings, budget, s) for s in scenes}
-        return Figure(name, shows, scenes, {s: v[0] for s, v in learners.items()},
-                      seeds=len(budget["seeds"]["render"]), timed={s: v[1] for s, v in learners.items()},
-                      ceiling={s: v[2] for s, v in learners.items()}, batch="learners",
-                      display={s: v[3] for s, v in learners.items()})
-    renders = {"curves": _curves(budget, scene), "renders": _comparison(budget, scene),
-               "three_strategies": _comparison(budget, scene, 3, ("global",))}[shows]
+    films = {s: _films(budget, s) for s in settings.film_study_scenes if s in scenes}
+    return Figure(name, shows, scenes,
+                  {s: list(dict.fromkeys(_comparison(budget, s) + films.get(s, []))) for s in scenes},
+                  seeds=budget["film_study"]["seeds"], films=films, batch="films")
+
+
+def _learners_figure(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """Every learner against Newton and the converged ceiling, per scene (``_learners``)."""
+    learners = {s: _learners(settings, settings.budget, s) for s in settings.scenes}
+    return Figure(name, shows, settings.scenes, {s: v[0] for s, v in learners.items()},
+                  seeds=len(settings.budget["seeds"]["render"]), timed={s: v[1] for s, v in learners.items()},
+                  ceiling={s: v[2] for s, v in learners.items()}, batch="learners",
+                  display={s: v[3] for s, v in learners.items()})
+
+
+def _timed(name: str, shows: str, scene: str, renders: list[str], drawn: bool) -> Figure:
+    """A figure of one scene that times every render it shows against their reference
+    (and draws them, ``drawn``, from the display)."""
     timed = {scene: [parse(renders[0]).reference] + renders}
-    return Figure(name, shows, (scene,), {scene: renders}, timed=timed,
-                  display=timed if shows != "curves" else {})
+    return Figure(name, shows, (scene,), {scene: renders}, timed=timed, display=timed if drawn else {})
+
+
+def _curves_figure(name: str, shows: str, scene: str, settings: Settings) -> Figure:
+    return _timed(name, shows, scene, _curves(settings.budget, scene), drawn=False)
+
+
+def _renders(name: str, shows: str, scene: str, settings: Settings) -> Figure:
+    return _timed(name, shows, scene, _comparison(settings.budget, scene), drawn=True)
+
+
+def _three_strategies(name: str, shows: str, scene: str, settings: Settings) -> Figure:
+    return _timed(name, shows, scene, _comparison(settings.budget, scene, 3, ("global",)), drawn=True)
+
+
+SHOWS = {
+    "scenes": Show("scenes", "scenes", False, _of_every_scene),
+    "curves": Show("curves", "efficiency_{scene}", True, _curves_figure),
+    "colormap": Show("colormap", "colormap", False, _of_no_scene),
+    "renders": Show("comparison", "renders_{scene}", True, _renders),
+    "three_strategies": Show("comparison", "{scene}_three_strategies", True, _three_strategies),
+    "convergence": Show("convergence", "convergence", True, _convergence),
+    "maps": Show("maps", "efficiency_maps", False, _maps),
+    "decomposition": Show("decomposition", "variance_decomposition", False, _decomposition),
+    "learners": Show("learners", "learners", False, _learners_figure),
+}
+ONE_SCENE = tuple(shows for shows, show in SHOWS.items() if show.one_scene)
 
 
 def figure_of(figures_: Mapping[str, Figure], shows: str, scene: str | None = None) -> Figure | None:
