@@ -24,7 +24,8 @@ min_version("9.0")
 validate(config, "../schemas/config.schema.yaml")
 PLAN = build_plan(config)  # checks the configuration; the one plan of the DAG build
 
-SETTINGS = PLAN.settings  # the configuration by name (localbalance.pipeline.plan.Settings)
+# the configuration by name (localbalance.pipeline.plan.Settings)
+SETTINGS = PLAN.settings
 BUDGET_NAME = SETTINGS.budget_name
 BUDGET = SETTINGS.budget
 CATALOGUE = PLAN.figures
@@ -37,9 +38,7 @@ def render_threads(wildcards):
     """Threads of a render, batch or ground-truth job (config render_threads); a function,
     as workflow.cores is known only once the jobs are scheduled."""
     return (
-        workflow.cores
-        if SETTINGS.render_threads == "all"
-        else SETTINGS.render_threads
+        workflow.cores if SETTINGS.render_threads == "all" else SETTINGS.render_threads
     )
 
 
