@@ -26,5 +26,6 @@ dependencies:
       - OpenEXR>=3,<4
       - snakemake>=9,<10
       - snakemake-executor-plugin-slurm>=2,<3
+      - jsonschema>=4.18
       - snakefmt>=0.10
       - -e .

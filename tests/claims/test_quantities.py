@@ -91,7 +91,7 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
     for claim in resolved:
         for q in (claim.quantity, claim.than):
             if isinstance(q, spec.Quantity):
-                decide.read(q, tables, config, cat, claim.claim)   # raises on a missing row or key
+                decide.read(q, tables, plan.settings, cat, claim.claim)   # raises on a missing row or key
     measured = read_table(folder / f"{quantities.QUANTITIES_STEM}.csv")
     assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in measured if r["name"] != "groundtruth")
     for key in ("direct_light_share", "direct_pixel_share"):

@@ -495,8 +495,8 @@ RERUNS = {  # edited module -> exactly the rules of the jobs that rerun (with `f
     "figures/common": PLOTS,
     "figures/kinds/curves": {"plot_curves"},
     "figures/colormap": {"plot_colormap", "plot_comparison", "plot_convergence", "plot_learners"},
-    # the registry: every plot, and the claims, whose plan checks the figures' kinds with it
-    "figures/kinds/__init__": PLOTS | CLAIMS,
+    # the registry: every plot (the plan, and so the claims, import no figure code)
+    "figures/kinds/__init__": PLOTS,
     # the tables, and the kinds that draw from it besides (the table's plots rerun with their table)
     "measure/analysis": PLOTS - {"plot_scenes", "plot_colormap"}
     | {"figure_table", "validate", "validate_display", "claim_table"},

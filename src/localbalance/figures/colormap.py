@@ -1,9 +1,9 @@
-"""The colour map of the weights (the supplemental's Fig. 5).
+"""The colour map of the weights (the supplemental's, drawn by the colormap kind).
 
 Weights (w_light, w_brdf, w_uniform) map to ``w / max(w)`` as RGB: pure light sampling
 is red, pure BRDF green, pure uniform blue, equal weights white. Two strategies
 (w_uniform = 0) lie on the red–yellow–green diagonal, α = 0.5 yellow. Weights below
-the clamp (0.1) are the region the learning excludes (hatched in Fig. 5).
+the clamp (0.1) are the region the learning excludes (hatched in its figure).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fig. 5: the colour map of the weights, of three (the triangle) and of two (the bar α),
+"""The colour map of the weights, of three (the triangle) and of two (the bar α),
 the clamped region hatched."""
 
 from __future__ import annotations

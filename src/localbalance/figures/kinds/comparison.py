@@ -1,4 +1,4 @@
-"""Figs. 6–10: the reference and the learned renders of one scene, one column per shown K
+"""The reference and the learned renders of one scene, one column per shown K
 and one row per learning mode, each with its weight-map inset and its numbers."""
 
 from __future__ import annotations

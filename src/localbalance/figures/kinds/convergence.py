@@ -1,4 +1,4 @@
-"""Fig. 11: convergence of global learning from every α₀: the mean BRDF weight per
+"""Convergence of global learning from every α₀: the mean BRDF weight per
 iteration and ε_rel per sample per K, and the weight maps as an animated GIF."""
 
 from __future__ import annotations

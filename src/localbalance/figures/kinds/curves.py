@@ -1,4 +1,4 @@
-"""Figs. 2–4 (and the bathroom's): ε_rel per iteration K for each M, (a) direct and (b)
+"""ε_rel per iteration K for each M, (a) direct and (b)
 global learning, mean and band over the seeds."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fig. 14: per scene, eq. 2's variance against the jittered image's and what the
+"""Per scene, eq. 2's variance against the jittered image's and what the
 definition of V does to ε_rel; for the film study's scenes, ε_rel against the film."""
 
 from __future__ import annotations

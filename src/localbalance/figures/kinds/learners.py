@@ -1,4 +1,4 @@
-"""Fig. 15: the learners against Newton and the converged ceiling, the efficiency
+"""The learners against Newton and the converged ceiling, the efficiency
 objective against the variance objective, and the weight maps of Newton and of the best
 learner."""
 

@@ -1,4 +1,4 @@
-"""Fig. 12: per scene, the per-pixel ε_rel per sample of direct and global learning over
+"""Per scene, the per-pixel ε_rel per sample of direct and global learning over
 the reference (log scale), from the display renders."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fig. 1: per scene, its material map (labelled with Table 1's ids, in the scenes' own
+"""Per scene, its material map (labelled with Table 1's ids, in the scenes' own
 palette), its direct and its global illumination."""
 
 from __future__ import annotations
