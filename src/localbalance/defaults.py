@@ -26,7 +26,7 @@ def check_spp(spp: int) -> None:
         raise ValueError(f"must be an even number >= {MIN_SPP} (pairs of samples share a camera ray), got {spp}")
 
 
-def check_budget(spp: int, learn_spp: int, iterations: int) -> None:
+def check_learning_budget(spp: int, learn_spp: int, iterations: int) -> None:
     """ValueError unless the learning budget M·K fits in the total budget N."""
     if learn_spp * iterations > spp:
         raise ValueError(f"the total budget N = {spp} must be at least the learning budget "

@@ -5,6 +5,7 @@ rule on the smoke run (the session's `smoke` fixture, shared through conftest.py
 from __future__ import annotations
 
 import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -92,3 +93,13 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     rows[0]["verdict"] = "not reproduced" if rows[0]["verdict"] == "reproduced" else "reproduced"
     write_table(rows, report.CLAIM_COLUMNS, folder / "claims")
     assert results_doc.render(folder)[0] != doc
+
+
+def test_a_run_outside_a_git_checkout_has_no_commit_to_publish(tmp_path):
+    """A run record, and so the results doc, names its commit; a folder that is no git
+    checkout is an error naming it, never a result of an unknown commit.
+    Caught: commit() returning "unknown (not a git checkout)", as it did."""
+    with pytest.raises(ValueError, match=f"{tmp_path} is not a git checkout"):
+        results_doc.commit(tmp_path)
+    assert results_doc.commit(ROOT).split()[0] == subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True).stdout.strip()

@@ -41,7 +41,7 @@ rule claim_quantities:
     input:
         folders=list(QUANTITY_PLAN.jobs),
         groundtruths=[p for s in SCENES for p in GROUNDTRUTHS[s].values()],
-        material_ids=list(MATERIAL_IDS.values()),
+        material_ids=list(ID_MAPS.values()),
         code=code("claim_quantities.py"),
     output:
         csv=report(
@@ -62,7 +62,7 @@ rule claim_quantities:
         plan=[QUANTITY_PLAN],
         scenes={
             s: claim_reads.GroundTruths(
-                GROUNDTRUTHS[s]["direct"], GROUNDTRUTHS[s]["global"], MATERIAL_IDS[s]
+                GROUNDTRUTHS[s]["direct"], GROUNDTRUTHS[s]["global"], ID_MAPS[s]
             )
             for s in SCENES
         },

@@ -34,7 +34,7 @@ def plot_inputs(w):
         inputs["groundtruths"] = [
             p for s in SCENES for p in PICTURE_GROUNDTRUTHS[s].values()
         ]
-        inputs["ids"] = list(PICTURE_IDS.values())
+        inputs["ids"] = list(PICTURE_ID_MAPS.values())
     return inputs
 
 
@@ -72,7 +72,7 @@ PLOT_PARAMETERS = {
     "scenes": SCENES,
     "exposure": {s: SETTINGS.scene_settings[s].exposure for s in SCENES},
     "groundtruths": PICTURE_GROUNDTRUTHS,
-    "material_ids": PICTURE_IDS,
+    "material_ids": PICTURE_ID_MAPS,
     "ceiling": lambda w: CATALOGUE[w.fig].ceiling,
     "films": lambda w: CATALOGUE[w.fig].films,
 }

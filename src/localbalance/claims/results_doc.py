@@ -82,7 +82,8 @@ def busy_seconds(entries: Sequence[dict]) -> float:
 
 
 def commit(folder: str | os.PathLike = ".") -> str:
-    """The checkout's commit, with "+ local changes" when tracked files differ from it."""
+    """The checkout's commit, with "+ local changes" when tracked files differ from it;
+    ValueError where ``folder`` is no git checkout, as a published result names its commit."""
     def git(*args):
         return subprocess.run(["git", "-C", os.fspath(folder), *args], capture_output=True, text=True,
                               check=True).stdout.strip()
@@ -91,7 +92,8 @@ def commit(folder: str | os.PathLike = ".") -> str:
         head = git("rev-parse", "--short=12", "HEAD")
         dirty = git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.CalledProcessError):
-        return "unknown (not a git checkout)"
+        raise ValueError(f"{os.fspath(folder)} is not a git checkout: a run record names the commit it comes "
+                         f"from; allowed: a clone of the repository") from None
     return head + (" + local changes" if dirty else "")
 
 

@@ -114,7 +114,7 @@ class Configuration:
         if self.learning != "none" and self.learn_spp < PAIR:
             raise ConfigError("learn_spp", f"learning {self.learning} needs at least {PAIR} samples")
         try:
-            defaults.check_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
+            defaults.check_learning_budget(self.spp, self.learn_spp, self.iterations if self.learning != "none" else 0)
         except ValueError as e:
             raise ConfigError("spp", str(e)) from None
         if self.max_depth < -1 or self.max_depth == 0:

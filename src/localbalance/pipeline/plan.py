@@ -25,8 +25,7 @@ from pathlib import Path
 
 import yaml
 
-from ..defaults import check_budget as check_learning_budget
-from ..defaults import check_max_rounds, check_stride, check_weights
+from ..defaults import check_learning_budget, check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
 from ..learning.learners import LEARNERS
 from ..vocabulary import LEARNED_MODES, OBJECTIVES
