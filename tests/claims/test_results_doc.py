@@ -70,6 +70,10 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
 
     wd = tmp_path / "wf"
     shutil.copytree(smoke, wd, symlinks=True)
+    # a checkout, as a run's record names its commit (results_doc.commit)
+    subprocess.run(["git", "init", "-q", str(wd)], check=True)
+    subprocess.run(["git", "-C", str(wd), "-c", "user.name=tests", "-c", "user.email=tests@localhost", "commit",
+                    "-q", "--allow-empty", "-m", "the copied smoke run"], check=True)
     snakemake(wd, "results_doc", "--cores", "1", "--config", "budget=smoke")
     folder = wd / results_doc.INPUTS
     for name in ("claims.csv", f"{quantities.QUANTITIES_STEM}.csv", "fig06_renders_cornell_box.csv"):
@@ -89,6 +93,8 @@ def test_results_doc_rule_writes_the_doc_from_its_copied_inputs(smoke, tmp_path)
     assert record["validation"]["agree"] == record["validation"]["renders"] > 40
     for text in ("## The run", "wall time", "commit", "## What reproduces", "## Every claim"):
         assert text in doc
+    assert record["commit"] == subprocess.run(["git", "-C", str(wd), "rev-parse", "--short=12", "HEAD"],
+                                              capture_output=True, text=True).stdout.strip()
     rows = read_table(folder / "claims.csv")
     rows[0]["verdict"] = "not reproduced" if rows[0]["verdict"] == "reproduced" else "reproduced"
     write_table(rows, report.CLAIM_COLUMNS, folder / "claims")
