@@ -107,7 +107,8 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
 
     Caught: the catalogue reading the entry's figure under another key ("render" for
     "renders": no fig17 planned, and nothing else failed), before the figures had their
-    own map; since, the renders' slug left out of ``Figure.slug`` (the dry run fails)."""
+    own map; since, the renders' slug left out (of ``Figure.slug``, now in ``plan.SHOWS``: the
+    dry run fails)."""
     proc = snakemake(workflow, "-n", "figures", "--cores", "2", "--config", "budget=smoke")
     text = proc.stdout + proc.stderr
     for path in (f"results/smoke/groundtruth/{NAME}/direct", f"results/smoke/groundtruth/{NAME}/global",
