@@ -191,11 +191,12 @@ def _fill(item, values: Mapping):
 
 
 def kind_figure(catalogue_figures: Mapping, kind: str):
-    """The catalogue's one figure of a kind (the learners', the film study's)."""
-    found = [f for f in catalogue_figures.values() if f.kind == kind]
-    if len(found) != 1:
-        raise ClaimError(f"the catalogue has {len(found)} figures of kind {kind}; the claims read one")
-    return found[0]
+    """The catalogue's one figure of a kind that shows every scene or one (the learners',
+    the film study's, a linked one): plan.figure_of, the configuration having at most one."""
+    fig = figure_of(catalogue_figures, kind)
+    if fig is None:
+        raise ClaimError(f"the catalogue has no {kind} figure; the claims read one")
+    return fig
 
 
 def _has_table(settings: Settings, table: str, scene: str, catalogue_figures: Mapping) -> bool:

@@ -40,7 +40,6 @@ SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 BATCH_GROUPS = ("learners", "films")
 
 
-
 # ----------------------------------------------------------------------- the budget
 
 def _spp(budget: dict, N: int) -> int | None:
