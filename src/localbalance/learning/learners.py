@@ -14,6 +14,9 @@ samples they use:
 - pooling: ``*-pooled`` adds the neighbours' sums, cross-bilaterally weighted (pooling.py).
 - adam: the path-guiding baseline: the weights as softmax(θ) (logistic for two
   strategies), one Adam step per iteration on ∇_θ J from the iteration's samples.
+- control variate: ``*-cv`` learns the weights as its estimate does, and alongside them
+  the coefficients of optimal MIS's control variate (control.py) from the same learning
+  passes; each pass applies those of the passes before it, the final render those of all.
 
 The objective J is V (``variance``, the paper's) or, for ``efficiency``, the pixel's share of
 the image's V̄·c̄ (newton.Efficiency): c̄·V(w) + V̄·c(w), c(w) = Σ_s w_s c_s with c_s the
@@ -42,13 +45,14 @@ ESTIMATES = ("newton", "grid", "adam")
 
 @dataclass(frozen=True)
 class Spec:
-    """One learner: its estimate (one of ESTIMATES), whether it reuses earlier iterations
-    and pools neighbours, and a line for --help."""
+    """One learner: its estimate (one of ESTIMATES), whether it reuses earlier iterations,
+    pools neighbours and learns the control variate's coefficients, and a line for --help."""
 
     estimate: str
     reuse: bool = False
     pooled: bool = False
     summary: str = ""
+    control_variate: bool = False
 
     def __post_init__(self):
         if self.estimate not in ESTIMATES:
@@ -63,6 +67,8 @@ LEARNERS = {
     "grid-reuse-pooled": Spec("grid", reuse=True, pooled=True,
                               summary="the grid on every iteration's samples, pooled over similar neighbours"),
     "adam": Spec("adam", summary="Adam on softmax(θ) (Müller et al.'s BSDF-sampling fraction)"),
+    "newton-cv": Spec("newton", control_variate=True,
+                      summary="Newton's weights with optimal MIS's control variate, learned from the same samples"),
 }
 
 # Sums added over every iteration: those that do not depend on the weights (the guides,
@@ -104,7 +110,8 @@ class Learner:
     def groups(self) -> frozenset:
         """The sum groups (SUM_GROUPS) its learning passes must compute."""
         return frozenset({"grid"} if self.spec.estimate == "grid" else set()) | \
-            frozenset({"guides"} if self.spec.pooled else set())
+            frozenset({"guides"} if self.spec.pooled else set()) | \
+            frozenset({"control"} if self.spec.control_variate else set())
 
     def step(self, weights: np.ndarray, sums: dict[str, np.ndarray], M: int) -> np.ndarray:
         """The weights (P, S) after an iteration of M samples per pixel at ``weights``."""

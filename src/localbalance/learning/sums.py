@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..defaults import W_MIN
+from . import control
 
 # The per-pixel sums of a learning pass, by strategy count. Two strategies (α = w_B):
 #   F2r  = Σ F² r   = −M V'(α),   F2rr = Σ F² r² = M V''(α) / 2,   r = (p_B − p_L) / p_α.
@@ -21,10 +22,11 @@ DERIVATIVE_SUMS = {2: ("F2r", "F2rr"), 3: ("F2d1", "F2d2", "F2d1d1", "F2d1d2", "
 
 # Further sums a learner may ask a learning pass for (``sample_terms``), by group:
 #   grid:   Σ F² p_w / p_g per candidate g of ``candidates`` (the second moment at g, reused),
-#   guides: Σ normal, Σ BSDF id, Σ depth at the primary hit, Σ [light sample reached its emitter].
+#   guides: Σ normal, Σ BSDF id, Σ depth at the primary hit, Σ [light sample reached its emitter],
+#   control: Σ h hᵀ and Σ F h, the moments of the control variate's coefficients (control.py).
 # Every learning pass also sums F², Y (the luminance of F), and per strategy s the samples
 # that picked it (picks) and the rays they traced (rays).
-SUM_GROUPS = {"grid": ("grid",), "guides": ("normal", "material", "depth", "lit")}
+SUM_GROUPS = {"grid": ("grid",), "guides": ("normal", "material", "depth", "lit"), "control": ("cv_hh", "cv_Fh")}
 
 # The candidate grid's spacing: 17 values of α for two strategies, 36 weight triples for three.
 GRID_STEP = {2: 0.05, 3: 0.1}
@@ -46,6 +48,8 @@ class LearningSample:
     material: object # the BSDF's number there (integrator.material_numbers; 0 for a miss)
     depth: object    # the distance to it
     lit: object      # a light sample that reached its emitter
+    h: tuple         # the control variate's h_k per strategy (control.py; 0 where x is no mixture's)
+    F: object        # the learning integrand's RGB estimate
 
 
 def candidates(strategies: int) -> tuple[np.ndarray, np.ndarray]:
@@ -85,6 +89,8 @@ def sample_terms(sample: LearningSample, groups=frozenset()) -> dict[str, list]:
             p_g = sum(float(w) * p for w, p in zip(w_g, sample.p_s))
             grid.append(F2 * dr.select(sample.delta, 1.0, dr.select(p_g > 0, sample.p * dr.rcp(p_g), 0.0)))
         terms["grid"] = grid
+    if "control" in groups:
+        terms |= control.moment_terms(sample.h, sample.F)
     if "guides" in groups:
         terms |= {"normal": list(sample.normal), "material": [sample.material],
                   "depth": [sample.depth], "lit": [dr.select(sample.lit, 1.0, 0.0)]}

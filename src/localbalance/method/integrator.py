@@ -6,7 +6,8 @@ density, and estimates the incident radiance along the chosen direction by conti
 the path with Mitsuba's usual next-event estimation + BSDF sampling (balance heuristic).
 Per pass it returns per-pixel sums (passes.py): RGB, luminance and its square, the
 spread within pairs of samples sharing a camera ray, the rays traced by type, and the
-sums from which the learners take their steps.
+sums from which the learners take their steps. Per-pixel coefficients, where given, add
+optimal MIS's control variate to each estimate (learning/control.py).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import numpy as np
 from mitsuba.python.ad.integrators.common import ADIntegrator, mis_weight
 
 from ..defaults import MAX_LANES, MAX_WAVEFRONT, PAIR
+from ..learning import control
 from ..learning.sums import LearningSample, sample_terms
 from ..vocabulary import MODES, STRATEGIES, reference_weights
 from .passes import accumulate, sample_pixels
@@ -57,6 +59,10 @@ class LocalBalanceIntegrator(ADIntegrator):
        - Deeper vertices sample the emitters too (next-event estimation, combined with
          BSDF sampling by the balance heuristic); false: BSDF sampling only. (Default: true)
 
+    The control variate's coefficients (per pixel, strategy and RGB channel) come from
+    ``set_coefficients`` for ``render()``, or per pass from ``sample_pass``; none: a = 0,
+    the paper's estimator.
+
     Only the primary hit uses the per-pixel weights; deeper vertices use one fixed
     strategy shared by every configuration, so that configurations differ only where
     the paper's method acts.
@@ -74,6 +80,7 @@ class LocalBalanceIntegrator(ADIntegrator):
         alpha = props.get("alpha", 0.5)
         self.default_weights = (1 - alpha, alpha) if count == 2 else reference_weights(3)
         self.weights: np.ndarray | None = None
+        self.coefficients: np.ndarray | None = None
         self._emitter_scene: tuple[mi.Scene, mi.Scene] | None = None   # (scene, its emitters' scene)
         self._materials: tuple[mi.Scene, mi.Float] | None = None        # (scene, material_numbers)
         self._channels: dict[frozenset, dict[str, int]] = {}
@@ -93,6 +100,11 @@ class LocalBalanceIntegrator(ADIntegrator):
             return self.weights
         return np.tile(np.asarray(self.default_weights, np.float32), (n_pixels, 1))
 
+    def set_coefficients(self, coefficients: np.ndarray | None) -> None:
+        """The control variate's per-pixel coefficients a, shape (H·W, S, 3) in the order
+        of ``self.strategies`` (None: none, a = 0)."""
+        self.coefficients = None if coefficients is None else np.asarray(coefficients, dtype=np.float32)
+
     # ----------------------------------------------------------------- render
 
     def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
@@ -103,8 +115,12 @@ class LocalBalanceIntegrator(ADIntegrator):
         n_pixels = int(film_size[0] * film_size[1])
         spp = spp or sensor.sampler().sample_count()
         weights = self.pixel_weights(n_pixels)
+        shape = (n_pixels, len(self.strategies), control.CHANNELS)
+        if self.coefficients is not None and self.coefficients.shape != shape:
+            raise ValueError(f"coefficients: shape {self.coefficients.shape} does not match {shape}")
         # independent camera samples: pairs only serve to measure eq. 2's variance
-        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n, group=1),
+        sums = accumulate(lambda s, n: self.sample_pass(scene, sensor, weights, s, n, group=1,
+                                                        coefficients=self.coefficients),
                           spp, n_pixels, self.max_wavefront, seed, phase=0, multiple=1)
         image = (sums["rgb"] / spp).reshape(int(film_size[1]), int(film_size[0]), 3)
         return mi.TensorXf(image.astype(np.float32))
@@ -113,8 +129,10 @@ class LocalBalanceIntegrator(ADIntegrator):
 
     def sample_pass(self, scene: mi.Scene, sensor: mi.Sensor, weights: np.ndarray,
                     seed: int, spp: int, learning: str = "none", group: int = 2,
-                    jitter: bool = True, sums=frozenset(), stride: int = 1) -> dict[str, np.ndarray]:
-        """Render ``spp`` samples per lattice pixel with fixed per-pixel ``weights``: per-pixel sums.
+                    jitter: bool = True, sums=frozenset(), stride: int = 1,
+                    coefficients: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """Render ``spp`` samples per lattice pixel with fixed per-pixel ``weights`` (and the
+        control variate's fixed ``coefficients`` (P, S, 3), if given): per-pixel sums.
 
         See ``passes.sample_pixels`` (``group``, ``jitter``, ``stride``); for ``learning`` =
         direct/global the sums of ``learning.sample_terms`` over that mode's integrand
@@ -124,11 +142,17 @@ class LocalBalanceIntegrator(ADIntegrator):
         if learning not in MODES:
             raise ValueError(f"learning: must be one of {', '.join(MODES)}, got {learning!r}")
         groups = frozenset(sums)
+        control_terms = learning != "none" and "control" in groups
         weights = [mi.Float(weights[:, i]) for i in range(weights.shape[1])]
+        a_by_strategy = None if coefficients is None else \
+            [[mi.Float(coefficients[:, k, c]) for c in range(control.CHANNELS)] for k in range(coefficients.shape[1])]
 
         def estimate(sampler, ray, pixel, hit):
             w = [dr.gather(mi.Float, w_s, pixel) for w_s in weights]
-            L, sample, rays = self._sample_paths(scene, sampler, ray, hit, w, learning)
+            a = None if a_by_strategy is None else \
+                [mi.Color3f(*(dr.gather(mi.Float, a_c, pixel) for a_c in a_s)) for a_s in a_by_strategy]
+            L, sample, rays = self._sample_paths(scene, sampler, ray, hit, w, learning, a,
+                                                 control=control_terms or a is not None)
             return L, (sample_terms(sample, groups) if learning != "none" else {}), rays
 
         channels = self.channels(groups) if learning != "none" else {}
@@ -142,13 +166,18 @@ class LocalBalanceIntegrator(ADIntegrator):
             zero, no = mi.Float(0.0), mi.Bool(False)
             sample = LearningSample(F2=zero, Y=zero, r=(zero,) * (S - 1), p_s=(zero,) * S, p=zero, delta=no,
                                     pick=mi.UInt32(0), rays=zero, normal=mi.Vector3f(0.0), material=zero,
-                                    depth=zero, lit=no)
+                                    depth=zero, lit=no, h=(zero,) * S, F=mi.Color3f(0.0))
             self._channels[groups] = {k: len(v) for k, v in sample_terms(sample, groups).items()}
         return self._channels[groups]
 
-    def _sample_paths(self, scene, sampler, ray, hit, w, learning):
+    def _sample_paths(self, scene, sampler, ray, hit, w, learning, a=None, control=False):
         """Per sample: the RGB estimate, what it tells the learners (a LearningSample) and
-        the rays it traced by type (beyond the camera ray, whose primary ``hit`` it is given)."""
+        the rays it traced by type (beyond the camera ray, whose primary ``hit`` it is given).
+
+        ``a`` (a Color3f per strategy): the control variate's coefficients, subtracted as
+        Σ_k a_k (h_k − 1); ``control``: the sample's h is needed (for ``a`` or the moments),
+        so every direction a strategy produced gets its densities, whether or not f is zero
+        there (the light density traces its ray into the emitters' scene for them too)."""
         ctx = mi.BSDFContext()
         three = len(self.strategies) == 3
         w_L, w_B = w[0], w[1]
@@ -189,6 +218,11 @@ class LocalBalanceIntegrator(ADIntegrator):
         # BSDF's lobe): trace nothing for them (a continuation from a back face could be NaN).
         produced = dr.select(pick_B, (bs.pdf > 0) & ((p_B > 0) | delta),
                              dr.select(pick_L, ds_L.pdf > 0, p_U > 0))
+        # x is a mixture's and the sample one of its strategies (never uniform with two)
+        mixture = active & ~delta
+        if not three:
+            mixture &= pick_B | pick_L
+        produced &= active
         active &= produced & dr.select(delta, dr.any(bs_weight != 0.0), dr.any(f != 0.0))
 
         # ----------------------- The vertex z along ω, and p_L: the first emitter along ω
@@ -196,10 +230,21 @@ class LocalBalanceIntegrator(ADIntegrator):
         si_z = scene.ray_intersect(ray_x, active)
         traced_z = mi.Bool(active)   # a copy: `active &=` below changes it in place
         # (a delta lobe has w_L = 0: its p_L is not needed)
-        p_L, produced_L, traced_E = self._light_density(scene, si, ω, ds_L, pick_L, active & ~delta, si_z)
+        densities = (produced if control else active) & ~delta
+        p_L, produced_L, traced_E = self._light_density(scene, si, ω, ds_L, pick_L, densities, si_z, traced_z)
         p = w_B * p_B + w_L * p_L + w_U * p_U
         active &= (~pick_L | produced_L) & ((p > 0) | delta)
         β = dr.select(active, dr.select(delta, bs_weight, f * dr.rcp(p)), 0.0)
+
+        # ----------------------- The control variate's h_k (learning/control.py)
+        p_s, w_s = ((p_L, p_B, p_U), (w_L, w_B, w_U)) if three else ((p_L, p_B), (w_L, w_B))
+        if control:
+            sampled = mixture & produced & (~pick_L | produced_L) & (p > 0)
+            picked = (pick_L, pick_B, ~pick_B & ~pick_L)
+            h = tuple(dr.select(sampled, p_k * dr.rcp(p), dr.select(mixture & picked[k], dr.rcp(w_k), 0.0))
+                      for k, (p_k, w_k) in enumerate(zip(p_s, w_s)))
+        else:
+            h = (mi.Float(0.0),) * len(p_s)
 
         # ----------------------- Incident radiance along ω: emission at z, then the path
         Le_z = dr.select(active, si_z.emitter(scene).eval(si_z, active), 0.0)
@@ -222,17 +267,19 @@ class LocalBalanceIntegrator(ADIntegrator):
         valid = si.is_valid()
         facing = dr.mulsign(1.0, si.wi.z)   # the normal on the side the camera sees
         sample = LearningSample(
-            F2=dr.square(Y_learn), Y=Y_learn, r=r,
-            p_s=(p_L, p_B, p_U) if three else (p_L, p_B), p=p, delta=delta,
+            F2=dr.square(Y_learn), Y=Y_learn, r=r, p_s=p_s, p=p, delta=delta,
             pick=dr.select(pick_B, mi.UInt32(1), dr.select(pick_L, mi.UInt32(0), mi.UInt32(2))),
             rays=1.0 / PAIR + sum(rays.values()),   # the camera ray, shared by a pair, and the rest
             normal=dr.select(valid, si.sh_frame.n * facing, 0.0),
             material=dr.gather(mi.Float, self.material_numbers(scene), dr.reinterpret_array(mi.UInt32, bsdf)),
             depth=dr.select(valid, si.t, 0.0),
-            lit=pick_L & active & dr.any(Le_z > 0.0))
-        return Le_x + F_global, sample, rays
+            lit=pick_L & active & dr.any(Le_z > 0.0), h=h, F=F_learn)
+        L = Le_x + F_global
+        if a is not None:
+            L -= dr.select(mixture, sum(a_k * (h_k - 1.0) for a_k, h_k in zip(a, h)), 0.0)
+        return L, sample, rays
 
-    def _light_density(self, scene, si, ω, ds_L, pick_L, active, si_z):
+    def _light_density(self, scene, si, ω, ds_L, pick_L, active, si_z, traced_z):
         """p_L(ω) for every ω, blocked or not, whether the light sample ``ds_L`` succeeded,
         and where a ray was traced into the emitters' scene for it.
 
@@ -242,13 +289,14 @@ class LocalBalanceIntegrator(ADIntegrator):
         or nothing, that is the answer and no ray is traced (the emitters' scene holds a
         subset of the shapes). The consistency rule of docs/method.md §1: this one function
         gives p_L for the directions of every strategy, and a light sample succeeds only
-        where it gives its own emitter a non-zero density there. So a back-facing point of a
+        where it gives its own emitter a non-zero density there. ``traced_z``: the lanes
+        for which ``si_z`` was traced (the others trace into the emitters' scene). So a back-facing point of a
         one-sided emitter (where the sampler's ``ds.pdf`` is still non-zero), a grazing
         direction that misses the emitter it was aimed at, or an emitter hidden behind
         another is a failed sample, and contributes zero.
         """
         on_emitter = si_z.is_valid() & (dr.reinterpret_array(mi.UInt32, si_z.shape.emitter()) != 0)
-        traced = active & si_z.is_valid() & ~on_emitter
+        traced = active & ~(traced_z & (~si_z.is_valid() | on_emitter))
         # (p_L needs the emitter point's position and normal alone)
         si_E = self.emitter_scene(scene).ray_intersect(si.spawn_ray(ω), ray_flags=mi.RayFlags.Minimal,
                                                        coherent=False, active=traced)

@@ -26,7 +26,7 @@ import numpy as np
 from .. import defaults
 from ..defaults import MAX_DEPTH, MAX_LANES, MAX_WAVEFRONT, PAIR, STRIDE
 from ..files.outputs import Result
-from ..learning import learners
+from ..learning import control, learners
 from ..measure import metrics
 from ..vocabulary import MODES, PAPER_LEARNER, PAPER_OBJECTIVE, RAY_TYPES, STRATEGIES, Stat, reference_weights
 from . import integrator as integrator_module   # its class: looked up per call (a variant switch rebinds it)
@@ -243,19 +243,21 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
     M = config.learn_spp
 
     learner = learners.Learner(config.learner, config.strategies, (width, height), config.objective)
-
-    def passes(mode, weights):
+    # the control variate's coefficients: those of the learning passes so far, a = 0 before any
+    learned_coefficients = control.Coefficients(config.strategies, P) if learner.spec.control_variate else None
+    def passes(mode, weights, a):
         groups = learner.groups if mode != "none" else frozenset()
         return lambda seed, spp: integrator.sample_pass(scene, sensor, weights, seed, spp, mode,
                                                          jitter=config.pixel_jitter, sums=groups,
-                                                         stride=config.stride)
+                                                         stride=config.stride, coefficients=a)
 
     weights = np.tile(np.asarray(config.initial_weights, np.float32), (P, 1))
+    a, fallback = learned_coefficients.solve() if learned_coefficients else (None, None)
 
     # ----------------------- Warm-up: compile every kernel this run uses (timed apart)
     t0 = time.perf_counter()
     for mode in ({"none"} | ({config.learning} if ks[-1] else set())):
-        passes(mode, weights)(0xFFFFFFFF, PAIR)
+        passes(mode, weights, a)(0xFFFFFFFF, PAIR)
     time_compile = time.perf_counter() - t0
 
     history, learned, counts_learned = [weights], [], []
@@ -276,7 +278,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                 counts = list(counts_learned) if config.learning_in_image else []
                 rays = rays_learned
                 if N_render > 0:
-                    phases.append(accumulate(passes("none", weights), N_render, P, config.max_wavefront,
+                    phases.append(accumulate(passes("none", weights, a), N_render, P, config.max_wavefront,
                                              config.seed, phase=0, progress=meter))
                     counts.append(N_render)
                     rays = rays + phases[-1]["rays_by_type"]
@@ -290,6 +292,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                        Stat.OBJECTIVE: config.objective, Stat.T_LEARN: time_learn,
                        Stat.T_LEARN_ITERATIONS: list(time_iterations),
                        Stat.T_RENDER: time_render, Stat.T_COMPILE: time_compile, **lattice_stats},
+                    **({} if fallback is None else {Stat.CONTROL_VARIATE_FALLBACK: int(fallback.sum())}),
                     learning_in_image=config.learning_in_image,
                     weights0=list(map(float, config.initial_weights)),
                     max_depth=config.max_depth, pixel_jitter=config.pixel_jitter))
@@ -297,9 +300,12 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                 break
             # ----------------------- Learning iteration k + 1: M samples, one learner step
             t0 = time.perf_counter()
-            sums = accumulate(passes(config.learning, weights), M, P, config.max_wavefront,
+            sums = accumulate(passes(config.learning, weights, a), M, P, config.max_wavefront,
                               config.seed, phase=1 + k, progress=meter)
             weights = learner.step(weights, sums, M)
+            if learned_coefficients is not None:
+                learned_coefficients.add(sums)
+                a, fallback = learned_coefficients.solve()
             dr.sync_thread()
             time_iterations.append(time.perf_counter() - t0)
             time_learn += time_iterations[-1]
