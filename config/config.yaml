@@ -20,7 +20,7 @@ scene_settings:
 
 # Every figure, by its name: what it shows (workflow/schemas/config.schema.yaml says what
 # each draws) and, for a figure of one scene, its scene. fig01-fig10 are the
-# supplemental's numbers; fig11-fig15 go beyond it.
+# supplemental's numbers; fig11-fig16 go beyond it.
 figures:
   fig01: {shows: scenes}
   fig02: {shows: curves, scene: cornell-box}
@@ -37,11 +37,13 @@ figures:
   fig13: {shows: curves, scene: bathroom}
   fig14: {shows: decomposition}
   fig15: {shows: learners}
+  fig16: {shows: control_variate}
 
 # The learners' figure (beyond the paper): every learner fed the same learning
 # samples, per scene at `learner_strategies` strategies, against the converged ceiling;
 # and the efficiency objective of one learner against its variance objective, timed.
-# Its sample counts are each budget's `learner_comparison`.
+# Its sample counts are each budget's `learner_comparison`, and the control variate's
+# figure (Newton with and without it) has the same.
 learner_comparison:
   learners: [newton, grid, grid-reuse, grid-reuse-pooled, adam]   # newton-pooled too, at will
   objective_learner: grid-reuse-pooled

@@ -76,7 +76,7 @@ class Stat:
     SEED = "seed"
     LEARNER = "learner"                 # a name of learning.learners.LEARNERS
     OBJECTIVE = "objective"             # one of OBJECTIVES
-    CONTROL_VARIATE_FALLBACK = "control_variate_fallback_pixels"   # pixels whose a stayed 0 (learning.control)
+    CONTROL_VARIATE_FALLBACK = "control_variate_fallback_pixels"   # pixels whose a stayed 0 (learning.control); None: no control variate
     # the rest of a render's configuration, as `localbalance time` re-runs it
     SCENE = "scene"                     # the scene file, absolute path
     MAX_DEPTH = "max_depth"

@@ -62,7 +62,7 @@ def assert_unbiased(result, reference, initial):
 # below, so the renders check the rest (the weights reach the estimator as learned).
 RENDERED = {name: combo for name, combo in zip(learners.LEARNERS, [
     (2, "direct", "cornell"), (3, "global", "envmap"), (2, "global", "envmap"),
-    (3, "direct", "cornell"), (2, "global", "cornell"), (3, "global", "cornell")])}
+    (3, "direct", "cornell"), (2, "global", "cornell"), (3, "global", "cornell"), (2, "direct", "envmap")])}
 
 
 @pytest.mark.slow

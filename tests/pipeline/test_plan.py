@@ -282,10 +282,10 @@ def test_figures_follow_the_config():
     statue = {**CONFIG["figures"], "fig11": {"shows": "convergence", "scene": "statue"}}
     only = catalogue_of(config_for("smoke", scenes=["statue"], figures=statue))
     assert "fig02" not in only and "fig07" in only and list(only["fig12"].renders) == ["statue"]
-    new = config_for("smoke", scenes=["statue", "kitchen"], figures={**statue, "fig16": {"shows": "curves",
+    new = config_for("smoke", scenes=["statue", "kitchen"], figures={**statue, "fig17": {"shows": "curves",
                                                                                          "scene": "kitchen"}},
                      scene_settings={**CONFIG["scene_settings"], "kitchen": {}})
-    assert catalogue_of(new)["fig16"].stem == "fig16_efficiency_kitchen"
+    assert catalogue_of(new)["fig17"].stem == "fig17_efficiency_kitchen"
 
 
 def test_series_jobs_cover_every_render_once():
@@ -310,20 +310,20 @@ def test_figure_kinds_are_the_registrys():
 
 
 @pytest.mark.parametrize("entry, message", [
-    ({"shows": "curves", "scene": "statue"}, r"config figures.fig16: fig03 shows curves of statue too; "
+    ({"shows": "curves", "scene": "statue"}, r"config figures.fig17: fig03 shows curves of statue too; "
                                              r"allowed: one such figure"),
-    ({"shows": "learners"}, r"config figures.fig16: fig15 shows learners too"),
-    ({"shows": "convergence", "scene": "statue"}, r"config figures.fig16: fig11 shows convergence too"),
-    ({"shows": "curves"}, r"config figures.fig16: a curves figure names its scene; allowed: scene"),
+    ({"shows": "learners"}, r"config figures.fig17: fig15 shows learners too"),
+    ({"shows": "convergence", "scene": "statue"}, r"config figures.fig17: fig11 shows convergence too"),
+    ({"shows": "curves"}, r"config figures.fig17: a curves figure names its scene; allowed: scene"),
     ({"shows": "maps", "scene": "statue"}, r"a maps figure shows every scene; allowed: no scene \(it has 'statue'\)"),
-    ({"shows": "curves", "scene": "kitchen"}, r"config figures.fig16: scene 'kitchen' has no entry in scene_settings"),
+    ({"shows": "curves", "scene": "kitchen"}, r"config figures.fig17: scene 'kitchen' has no entry in scene_settings"),
 ])
 def test_a_figure_entry_that_does_not_fit_names_itself(entry, message):
     """A second figure of what another shows, a scene missing or misplaced, or unknown.
     Caught: the duplicate check keyed on the figure's name (the three duplicates then
     passed the check)."""
     with pytest.raises(ValueError, match=message):
-        catalogue_of(config_for("smoke", figures={**CONFIG["figures"], "fig16": entry}))
+        catalogue_of(config_for("smoke", figures={**CONFIG["figures"], "fig17": entry}))
 
 
 def test_budget_check_is_configurations_own():

@@ -24,7 +24,7 @@ $defs:
   learner:
     description: a learner of `localbalance render --learner` (localbalance.learning.learners.LEARNERS)
     type: string
-    enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam]
+    enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam, newton-cv]
   budget:
     type: object
     additionalProperties: false
@@ -233,9 +233,11 @@ properties:
             weight maps), three_strategies (the same with three strategies), colormap (the
             weights' colour map), convergence (global learning from every alpha0), maps
             (per-pixel efficiency maps), decomposition (the variance decomposition and the film
-            study), learners (the learners against Newton and the converged ceiling)
+            study), learners (the learners against Newton and the converged ceiling),
+            control_variate (Newton's weights with and without optimal MIS's control variate)
           type: string
-          enum: [scenes, curves, colormap, renders, three_strategies, convergence, maps, decomposition, learners]
+          enum: [scenes, curves, colormap, renders, three_strategies, convergence, maps, decomposition, learners,
+                 control_variate]
         scene: {description: its scene (a key of scene_settings), type: string}
   learner_comparison:
     description: >-

@@ -18,7 +18,7 @@ from scipy.stats import t as student_t
 
 from .. import supplemental
 from ..files.tables import missing
-from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse
+from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse, with_learner
 from ..pipeline.plan import Plan, Settings, shown_learn_spp
 from ..vocabulary import LEARNED_MODES, Row
 from .quantities import VALIDATION_STEM, in_study, table_stem
@@ -91,8 +91,12 @@ def _select(q: Quantity, rows: list[dict], cat: Mapping, settings: Settings, sho
     if q.name is not None:
         return [r for r in rows if r[Row.NAME] == q.name]
     if q.ceiling:
-        ceiling = kind_figure(cat, "learners").ceiling
-        return [r for r in rows if r[Row.NAME] == ceiling[r[Row.SCENE]]]
+        ceilings = kind_figure(cat, "learners").ceiling
+        names = {s: name if q.learner is None else with_learner(name, q.learner) for s, name in ceilings.items()}
+        return [r for r in rows if r[Row.NAME] == names[r[Row.SCENE]]]
+    if q.table in CEILING_TABLES:   # a ceiling's counts (with any learner) are no M of the compared renders
+        ceilings = kind_figure(cat, "learners").ceiling
+        rows = [r for r in rows if not _ceilings_counts(r, ceilings)]
     if q.table == "decomposition":   # the film study's renders of each scene
         films = kind_figure(cat, "decomposition").films
         rows = [r for r in rows if r[Row.NAME] in films.get(r[Row.SCENE], ())]
@@ -116,6 +120,18 @@ def _select(q: Quantity, rows: list[dict], cat: Mapping, settings: Settings, sho
     if q.K is not None and rows:
         rows = _nearest_K(rows, q.K)
     return rows
+
+
+# The tables that have the converged ceilings' rows beside the renders they are compared with.
+CEILING_TABLES = ("learners", "control_variate")
+
+
+def _ceilings_counts(row: dict, ceilings: Mapping[str, str]) -> bool:
+    """Whether a row's render has its scene's converged ceiling's M and K (any learner)."""
+    if row[Row.REFERENCE]:
+        return False
+    r, top = parse(row[Row.NAME]), parse(ceilings[row[Row.SCENE]])
+    return (r.strategies, r.learning, r.M, r.K) == (top.strategies, top.learning, top.M, top.K)
 
 
 def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Reading:

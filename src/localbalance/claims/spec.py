@@ -33,7 +33,7 @@ REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = DECIDED
 NOT_COMPARABLE, NOT_APPLICABLE, BY_CONSTRUCTION = UNDECIDED
 # The kinds of table a quantity reads (the schema's `table`, with `quantities`)
 FIGURE_TABLES = ("curves", "renders", "three_strategies")   # what a figure of one scene shows
-KIND_TABLES = ("learners", "decomposition")                 # the one figure of that kind
+KIND_TABLES = ("learners", "control_variate", "decomposition")   # the one figure of that kind
 OWN_GROUP = "The artifact's own claims"                      # claims of ours, not the supplemental's
 LINKS = ("scenes", "convergence", "colormap")                # figure kinds a row may link to
 BEST = {"max": max, "min": min}
@@ -138,7 +138,8 @@ class Quantity:
     unnamed is of the supplemental's method (Newton on V from α₀ = 0.5) unless
     ``learner`` or ``objective`` say otherwise, at the scene's shown M unless ``M`` says
     otherwise (any M for a best); ``film`` picks a film-study render, ``ceiling`` the
-    learners' figure's converged ceiling."""
+    learners' figure's converged ceiling (with ``learner``, its counts with that learner),
+    which no other quantity reads."""
 
     table: str
     scenes: tuple[str, ...]

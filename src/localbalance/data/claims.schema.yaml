@@ -43,7 +43,7 @@ $defs:
       curves, renders, three_strategies: the scene's figure of that kind in
       config/config.yaml; learners, decomposition: the one figure of that kind; quantities:
       the claims' own table of what no figure table has
-    enum: [curves, renders, three_strategies, learners, decomposition, quantities]
+    enum: [curves, renders, three_strategies, learners, control_variate, decomposition, quantities]
 
   placeholder:
     description: a {placeholder} that the claim's `each` fills in
@@ -126,7 +126,11 @@ $defs:
       learner: {type: string}
       objective: {type: string}
       film: {description: the film study's smallest | largest film, enum: [smallest, largest]}
-      ceiling: {description: "the learners' figure's converged ceiling", type: boolean}
+      ceiling:
+        description: >-
+          the learners' figure's converged ceiling (with `learner`: its counts with that
+          learner); without it, a quantity never reads a ceiling's row
+        type: boolean
 
   claim:
     type: object

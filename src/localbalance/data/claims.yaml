@@ -263,7 +263,7 @@ claims:
     by_construction: "the learners clamp every weight to [0.1, 0.9] (defaults.W_MIN)"
     figure: colormap
 
-  # --- the artifact's own claims (Figs. 14, 15), under the same rules ---------------------------
+  # --- the artifact's own claims (Figs. 14, 15, 16), under the same rules ---------------------------
   # (the learners' M: the smallest and the largest of the budget's learner_comparison)
   - claim: "{scene}: {learner} at the smallest M reaches Newton at the largest M, K = 16 (weights alone)"
     group: "The artifact's own claims"
@@ -294,6 +294,28 @@ claims:
     quantity: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: efficiency}, key: epsilon_rel_rays}
     rule: above
     than: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: variance}, key: epsilon_rel_rays}
+  - claim: "{scene}: the control variate beats the best α (the converged ceiling) at the largest M, K = 16 (final render alone)"
+    group: "The artifact's own claims"
+    source: "Fig. 16 (ours), panel a"
+    each: {scene: "*"}
+    quantity: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: newton-cv}, key: epsilon_rel_weights}
+    rule: above
+    than: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], ceiling: true}, key: epsilon_rel_weights}
+  - claim: "{scene}: the control variate beats the best α at convergence (both at the ceiling's M and K, final render alone)"
+    group: "The artifact's own claims"
+    source: "Fig. 16 (ours), panel a"
+    each: {scene: "*"}
+    quantity: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], ceiling: true, learner: newton-cv}, key: epsilon_rel_weights}
+    rule: above
+    than: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], ceiling: true}, key: epsilon_rel_weights}
+  - claim: "{scene}: the control variate above the same weights without it, at the largest M, K = 16"
+    group: "The artifact's own claims"
+    source: "Fig. 16 (ours), panel b"
+    each: {scene: "*"}
+    versions: [timed]
+    quantity: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: newton-cv}, key: epsilon_rel}
+    rule: above
+    than: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: newton}, key: epsilon_rel}
   - claim: "{scene}: the gain of {learning} learning grows with the film resolution (largest film above smallest, per sample)"
     group: "The artifact's own claims"
     source: "Fig. 14 (ours), the film study"

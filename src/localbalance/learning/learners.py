@@ -59,6 +59,9 @@ class Spec:
             raise ValueError(f"learner estimate: must be one of {', '.join(ESTIMATES)}, got {self.estimate!r}")
 
 
+# The paper's learner with the control variate: the figure of the control variate compares the two.
+CONTROL_VARIATE = "newton-cv"
+
 LEARNERS = {
     "newton": Spec("newton", summary="the paper's Newton step, per pixel, on the iteration's samples"),
     "newton-pooled": Spec("newton", pooled=True, summary="Newton on the sums pooled over similar neighbours"),
@@ -67,8 +70,8 @@ LEARNERS = {
     "grid-reuse-pooled": Spec("grid", reuse=True, pooled=True,
                               summary="the grid on every iteration's samples, pooled over similar neighbours"),
     "adam": Spec("adam", summary="Adam on softmax(θ) (Müller et al.'s BSDF-sampling fraction)"),
-    "newton-cv": Spec("newton", control_variate=True,
-                      summary="Newton's weights with optimal MIS's control variate, learned from the same samples"),
+    CONTROL_VARIATE: Spec("newton", control_variate=True,
+                          summary="Newton's weights with optimal MIS's control variate, learned from the same samples"),
 }
 
 # Sums added over every iteration: those that do not depend on the weights (the guides,

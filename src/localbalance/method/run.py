@@ -292,7 +292,7 @@ def run_series(scene: mi.Scene, config: Configuration, iterations: Sequence[int]
                        Stat.OBJECTIVE: config.objective, Stat.T_LEARN: time_learn,
                        Stat.T_LEARN_ITERATIONS: list(time_iterations),
                        Stat.T_RENDER: time_render, Stat.T_COMPILE: time_compile, **lattice_stats},
-                    **({} if fallback is None else {Stat.CONTROL_VARIATE_FALLBACK: int(fallback.sum())}),
+                    **{Stat.CONTROL_VARIATE_FALLBACK: None if fallback is None else int(fallback.sum())},
                     learning_in_image=config.learning_in_image,
                     weights0=list(map(float, config.initial_weights)),
                     max_depth=config.max_depth, pixel_jitter=config.pixel_jitter))

@@ -96,6 +96,11 @@ def render_name(strategies: int, learning: str = "none", M: int | None = None, K
     return str(RenderName(strategies, learning, M, K, alpha0, learner, objective, spp, film))
 
 
+def with_learner(name: str, learner: str) -> str:
+    """A render's name with another learner (the same counts, weights and film)."""
+    return str(replace(parse(name), learner=learner))
+
+
 def display_name(name: str) -> str:
     """A render's name on the display lattice: without its N part (the display has one N)."""
     return str(replace(parse(name), spp=None))

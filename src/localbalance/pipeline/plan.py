@@ -27,7 +27,7 @@ import yaml
 
 from ..defaults import check_learning_budget, check_max_rounds, check_stride, check_weights
 from ..files.scenes import parse_resolution
-from ..learning.learners import LEARNERS
+from ..learning.learners import CONTROL_VARIATE, LEARNERS
 from ..vocabulary import LEARNED_MODES, OBJECTIVES
 from .names import ALPHA_REF, NEWTON, VARIANCE, display_name, parse, render_name
 
@@ -326,6 +326,26 @@ def _learners(settings: Settings, budget: dict, scene: str):
     return names, [render_name(S, spp=N_timed)] + timed, top, maps
 
 
+def _control_variate(settings: Settings, budget: dict, scene: str):
+    """The control variate's figure of one scene: Newton's weights with and without it
+    (``newton-cv`` and ``newton``, the same learning samples, so the same weights) at
+    each of the learners' M and K and at the converged ceiling; timed, against their
+    reference, at the largest M; and the ceiling's name."""
+    counts = budget["learner_comparison"]
+    S = settings.scene_settings[scene].learner_strategies
+    K_max, M_max = max(counts["iterations"]), max(counts["learn_spp"])
+    pair = (NEWTON, CONTROL_VARIATE)
+    names = [render_name(S, "global", M, K, learner=learner, spp=_learners_spp(budget, M, K_max))
+             for learner in pair for M in counts["learn_spp"] for K in counts["iterations"]]
+    ceiling = counts["ceiling"]
+    tops = [render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"], learner=learner)
+            for learner in pair]
+    N_timed = _learners_spp(budget, M_max, K_max)
+    timed = [render_name(S, spp=N_timed)] + [render_name(S, "global", M_max, K, learner=learner, spp=N_timed)
+                                              for learner in pair for K in counts["iterations"]]
+    return names + tops, timed, tops[0]
+
+
 def _check_figures(settings: Settings) -> None:
     """ValueError naming the ``figures`` entry that has a scene where it shows every scene
     or none where it shows one, a scene without settings, or what another entry shows."""
@@ -422,6 +442,15 @@ def _learners_figure(name: str, shows: str, scene: None, settings: Settings) -> 
                   display={s: v[3] for s, v in learners.items()})
 
 
+def _control_variate_figure(name: str, shows: str, scene: None, settings: Settings) -> Figure:
+    """Newton's weights with and without the control variate, per scene (``_control_variate``);
+    its maps come from the measured renders themselves (their first seed)."""
+    pairs = {s: _control_variate(settings, settings.budget, s) for s in settings.scenes}
+    return Figure(name, shows, settings.scenes, {s: v[0] for s, v in pairs.items()},
+                  seeds=len(settings.budget["seeds"]["render"]), timed={s: v[1] for s, v in pairs.items()},
+                  ceiling={s: v[2] for s, v in pairs.items()}, batch="learners")
+
+
 def _timed(name: str, shows: str, scene: str, renders: list[str], drawn: bool) -> Figure:
     """A figure of one scene that times every render it shows against their reference
     (and draws them, ``drawn``, from the display)."""
@@ -451,6 +480,7 @@ SHOWS = {
     "maps": Show("maps", "efficiency_maps", False, _maps),
     "decomposition": Show("decomposition", "variance_decomposition", False, _decomposition),
     "learners": Show("learners", "learners", False, _learners_figure),
+    "control_variate": Show("control_variate", "control_variate", False, _control_variate_figure),
 }
 ONE_SCENE = tuple(shows for shows, show in SHOWS.items() if show.one_scene)
 
