@@ -229,6 +229,41 @@ def test_a_best_is_chosen_on_the_first_seed_and_reported_on_the_others(tmp_path)
     assert rows["cornell-box: global learning can achieve about 130 %, timed"]["reproduced"] == pytest.approx(1.25)
 
 
+def test_a_ceiling_is_read_by_the_claims_that_name_it_alone(tmp_path):
+    """The learners' and the control variate's tables hold the converged ceilings (Newton at a
+    larger M) beside the renders compared: "Newton at the largest M" reads the learners' M,
+    and a ceiling with a learner reads that learner's ceiling. Made-up ε_rel (weights alone):
+    1 everywhere, the ceilings 5 (Newton) and 7 (the control variate), Newton at M = 128,
+    K = 16 2, and the control variate there 3. Caught: the ceiling's M = 1024 taken as the
+    largest M (the reaches row read 1/5, not 1/2), which the committed results of 2e0f2e3 had."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path)
+    plan = build_plan(config)
+    top = plan.figures["fig15"].ceiling["cornell-box"]
+    top_cv = names.with_learner(top, "newton-cv")
+    def at_largest_M(fig, learner):
+        return next(n for s_, n in plan.figures[fig].rows() if s_ == "cornell-box"
+                    and (names.parse(n).learner, names.parse(n).M, names.parse(n).K) == (learner, 128, 16))
+
+    for fig, stem in (("fig15", "fig15_learners"), ("fig16", "fig16_control_variate")):
+        _set(paths[stem], SUMMARY_COLUMNS, {"scene": "cornell-box", "name": top}, epsilon_rel_weights=5.0)
+        _set(paths[stem], SUMMARY_COLUMNS, {"scene": "cornell-box", "name": at_largest_M(fig, "newton")},
+             epsilon_rel_weights=2.0)
+    cv = paths["fig16_control_variate"]
+    _set(cv, SUMMARY_COLUMNS, {"scene": "cornell-box", "name": top_cv}, epsilon_rel_weights=7.0)
+    _set(cv, SUMMARY_COLUMNS, {"scene": "cornell-box", "name": at_largest_M("fig16", "newton-cv")},
+         epsilon_rel_weights=3.0)
+    rows = _verdicts(config, paths, tmp_path)
+    reaches = rows["cornell-box: grid-reuse at the smallest M reaches Newton at the largest M, K = 16 (weights alone)"]
+    assert reaches["reproduced"] == pytest.approx(0.5)
+    at_M = rows["cornell-box: the control variate beats the best α (the converged ceiling) at the largest M, "
+                "K = 16 (final render alone)"]
+    assert at_M["reproduced"] == pytest.approx(3.0 - 5.0) and at_M["verdict"] == spec.NOT_REPRODUCED
+    converged = rows["cornell-box: the control variate beats the best α at convergence (both at the ceiling's "
+                     "M and K, final render alone)"]
+    assert converged["reproduced"] == pytest.approx(7.0 - 5.0) and converged["verdict"] == spec.REPRODUCED
+
+
 def test_a_missing_quantity_is_an_error_naming_the_claim(tmp_path):
     """Caught: a missing column read as NaN (an 'inconclusive' that hides a renamed key)."""
     config = config_for("default")

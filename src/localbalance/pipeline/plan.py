@@ -370,9 +370,9 @@ def figures(settings: Settings) -> dict[str, Figure]:
     """Every figure of the configured scenes, by name (fig01 ...), in name order: the
     configuration's ``figures``, less those of a scene that is not rendered.
 
-    The numbers are the supplemental's; fig11 to fig15 go beyond it (convergence video,
+    The numbers are the supplemental's; fig11 to fig16 go beyond it (convergence video,
     per-pixel efficiency maps, the bathroom's curves, the variance decomposition and the
-    film study, the learners).
+    film study, the learners, the control variate).
     """
     scenes = settings.scenes
     unknown = [s for s in scenes if s not in settings.scene_settings]
