@@ -84,7 +84,8 @@ def test_back_facing_light_samples_fail(scenes):
     si = scene.ray_intersect(mi.Ray3f(origin, mi.Vector3f(0, 1, 0)))
     ds, _ = scene.sample_emitter_direction(si, sampler.next_2d(), False)
     si_z = scene.ray_intersect(si.spawn_ray(ds.d))
-    p_L, produced, _ = integ.LocalBalanceIntegrator()._light_density(scene, si, ds.d, ds, mi.Bool(True), True, si_z)
+    p_L, produced, _ = integ.LocalBalanceIntegrator()._light_density(scene, si, ds.d, ds, mi.Bool(True), True, si_z,
+                                                                     mi.Bool(True))
     ceiling = si.is_valid().numpy() & (si.p.y.numpy() > 0.995)
     back = ceiling & (ds.pdf.numpy() > 0) & (scene.pdf_emitter_direction(si, ds).numpy() == 0)
     assert back.sum() > n // 2, "the ceiling should see the light's back"
@@ -100,8 +101,8 @@ class MixedDensities(integ.LocalBalanceIntegrator):
     def emitter_scene(self, scene):
         return scene
 
-    def _light_density(self, scene, si, ω, ds_L, pick_L, active, si_z):
-        p_L, _, traced = super()._light_density(scene, si, ω, ds_L, pick_L, active, si_z)
+    def _light_density(self, scene, si, ω, ds_L, pick_L, active, si_z, traced_z):
+        p_L, _, traced = super()._light_density(scene, si, ω, ds_L, pick_L, active, si_z, traced_z)
         return p_L, pick_L & (scene.pdf_emitter_direction(si, ds_L, active) > 0), traced
 
 

@@ -32,7 +32,7 @@ from snakemake_run import copy_workflow, planned, snakemake
 ROOT = Path(__file__).resolve().parents[2]
 NAME = "made-up-room"                    # the scene made up here, nowhere in the repository
 SETTINGS = {"exposure": 0.5}
-CURVES, RENDERS = "fig16", "fig17"       # its own figures
+CURVES, RENDERS = "fig17", "fig18"       # its own figures
 FIGURES = {CURVES: {"shows": "curves", "scene": NAME}, RENDERS: {"shows": "renders", "scene": NAME}}
 SLUG = NAME.replace("-", "_")
 
@@ -106,7 +106,7 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
     (its curves and renders as named in its entry) and its places in Figs. 1, 12, 14 and 15.
 
     Caught: the catalogue reading the entry's figure under another key ("render" for
-    "renders": no fig17 planned, and nothing else failed), before the figures had their
+    "renders": no fig18 planned, and nothing else failed), before the figures had their
     own map; since, the renders' slug left out (of ``Figure.slug``, now in ``plan.SHOWS``: the
     dry run fails)."""
     proc = snakemake(workflow, "-n", "figures", "--cores", "2", "--config", "budget=smoke")
@@ -153,7 +153,7 @@ def test_the_smoke_pipeline_of_a_made_up_scene_runs_to_its_figures(workflow, tmp
 
 LEARNER = "grid-made-up"   # a learner made up here: the grid's estimate, pooled
 LEARNER_SPEC = f'    "{LEARNER}": Spec("grid", pooled=True, summary="made up by tests/workflow/test_extending.py"),\n'
-SCHEMA_ENUM = "enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam]"
+SCHEMA_ENUM = "enum: [newton, newton-pooled, grid, grid-reuse, grid-reuse-pooled, adam, newton-cv]"
 # a stat made up here, and where method/run.py's measure writes it
 STAT_NAME, STAT_KEY = "MADE_UP", "made_up_stat"
 STAT_WRITTEN = "        Stat.V: V, Stat.V_IMAGE: V_img, Stat.V_RENDER: V_render,\n"
