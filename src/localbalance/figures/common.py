@@ -90,6 +90,27 @@ def percent(row: dict, key: str) -> tuple[float, float]:
     return 100 * row[key], np.nan if se is None else 100 * se
 
 
+def ceiling_line(ax: plt.Axes, row: dict, color: str, ls: str = "-") -> None:
+    """A converged ceiling's ε_rel per sample of its final render (``row``) as a line across
+    the axes, with its band of ± one standard error."""
+    value, se = percent(row, Row.EPSILON_REL_WEIGHTS)
+    ax.axhline(value, color=color, lw=1.2, ls=ls,
+               label=f"ceiling: {row[Row.LEARNER]}, M = {row[Row.M]}, K = {row[Row.K]}")
+    if np.isfinite(se):
+        ax.axhspan(value - se, value + se, color=color, alpha=0.1, lw=0)
+
+
+def per_iteration(ax: plt.Axes, ylabel: str) -> None:
+    """Axes of ε_rel (%) per iteration K: the reference's 100 %, integer K, a grid."""
+    from matplotlib.ticker import MaxNLocator
+
+    ax.axhline(100, color="0.5", lw=0.8, ls="--")
+    ax.set_ylabel(ylabel)
+    ax.set_xlabel("iterations K")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.grid(alpha=0.3)
+
+
 def pm(se: float) -> str:
     """`` ± se`` where a row has a standard error, else nothing."""
     return f" ± {se:.1f}" if np.isfinite(se) else ""

@@ -41,7 +41,6 @@ def figure(rows: Sequence[dict], render_of: Callable[[dict], RenderFolder], ceil
     M and K, first seed. Bands and bars: ± one standard error over the seeds (and of the
     time ratio, timed)."""
     from matplotlib.colors import LogNorm
-    from matplotlib.ticker import MaxNLocator
 
     from .. import common
 
@@ -70,17 +69,8 @@ def figure(rows: Sequence[dict], render_of: Callable[[dict], RenderFolder], ceil
                 mean, se = (np.array(v) for v in zip(*(common.percent(r, Row.EPSILON_REL_WEIGHTS) for r in pts)))
                 ax.plot(k, mean, ls=ls, marker=marker, ms=3, color=color, label=f"{label}, M = {M}")
                 ax.fill_between(k, mean - se, mean + se, color=color, alpha=0.12, lw=0)
-            top = table[tops[learner]]
-            value, value_se = common.percent(top, Row.EPSILON_REL_WEIGHTS)
-            ax.axhline(value, color=color, lw=1.2, ls=":",
-                       label=f"ceiling: {top[Row.LEARNER]}, M = {top[Row.M]}, K = {top[Row.K]}")
-            if np.isfinite(value_se):
-                ax.axhspan(value - value_se, value + value_se, color=color, alpha=0.1, lw=0)
-        ax.axhline(100, color="0.5", lw=0.8, ls="--")
-        ax.set_ylabel(f"{scene}, {compared[0][Row.STRATEGIES]} strategies\nε_rel per sample, final render (%)")
-        ax.set_xlabel("iterations K")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.grid(alpha=0.3)
+            common.ceiling_line(ax, table[tops[learner]], color, ls=":")
+        common.per_iteration(ax, f"{scene}, {compared[0][Row.STRATEGIES]} strategies\nε_rel per sample, final render (%)")
 
         # ------------------- (b) timed, at the largest M
         ax = axes[i, 1]
@@ -105,11 +95,9 @@ def figure(rows: Sequence[dict], render_of: Callable[[dict], RenderFolder], ceil
         ratio = np.divide(with_cv.variance, without.variance, out=np.full(without.variance.shape, np.nan),
                           where=without.variance > 0)
         shown = ratio[np.isfinite(ratio) & (ratio > 0)]
-        image = ax.imshow(np.where(np.isfinite(ratio) & (ratio > 0), ratio, np.nan), cmap="RdBu_r",
-                          norm=LogNorm(vmin=0.1, vmax=10.0), interpolation="nearest")
-        ax.set_xticks([])
-        ax.set_yticks([])
-        fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
+        common.imshow(ax, np.where(np.isfinite(ratio) & (ratio > 0), ratio, np.nan), cmap="RdBu_r",
+                      norm=LogNorm(vmin=0.1, vmax=10.0))
+        fig.colorbar(ax.images[-1], ax=ax, fraction=0.046, pad=0.04)
         ax.set_title(f"V with / without, M = {counts[-1]}, K = {K_max}", fontsize=9)
         ax.set_xlabel(f"median {np.median(shown):.3g}" if shown.size else "no pixel with a variance",
                       fontsize=8)

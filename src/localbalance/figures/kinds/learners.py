@@ -40,8 +40,6 @@ def figure(rows: Sequence[dict], renders: Mapping[tuple, RenderFolder], ceilings
     objective; (c, d) the weight maps of Newton and of the best other learner at the
     largest M and K. Bands and bars: ± one standard error over the seeds (and of the time
     ratio, timed)."""
-    from matplotlib.ticker import MaxNLocator
-
     from .. import common
 
     scenes = list(dict.fromkeys(r[Row.SCENE] for r in rows))
@@ -71,16 +69,8 @@ def figure(rows: Sequence[dict], renders: Mapping[tuple, RenderFolder], ceilings
                 ax.plot(k, mean, ls=ls, marker="o", ms=3, color=colors[learner],
                         label=f"{learner}, M = {M}")
                 ax.fill_between(k, mean - se, mean + se, color=colors[learner], alpha=0.12, lw=0)
-        top, top_se = common.percent(ceiling, Row.EPSILON_REL_WEIGHTS)
-        ax.axhline(top, color="k", lw=1.2, label=f"ceiling: {ceiling[Row.LEARNER]}, M = {ceiling[Row.M]}, "
-                                                f"K = {ceiling[Row.K]}")
-        if np.isfinite(top_se):
-            ax.axhspan(top - top_se, top + top_se, color="k", alpha=0.1, lw=0)
-        ax.axhline(100, color="0.5", lw=0.8, ls="--")
-        ax.set_ylabel(f"{scene}, {ceiling[Row.STRATEGIES]} strategies\nε_rel per sample, weights alone (%)")
-        ax.set_xlabel("iterations K")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.grid(alpha=0.3)
+        common.ceiling_line(ax, ceiling, "k")
+        common.per_iteration(ax, f"{scene}, {ceiling[Row.STRATEGIES]} strategies\nε_rel per sample, weights alone (%)")
 
         # ------------------- (b) the efficiency objective against the variance objective, timed
         ax = axes[i, 1]
