@@ -30,7 +30,7 @@ set-resources:
   render:
     slurm_partition: gpu
     gpu: 1
-    runtime: 4372
+    runtime: 5980
     mem_mb: 1000
   render_batch:
     slurm_partition: gpu
@@ -40,7 +40,7 @@ set-resources:
   groundtruth:
     slurm_partition: gpu
     gpu: 1
-    runtime: 860
+    runtime: 1209
     mem_mb: 26112
   groundtruth_film:
     slurm_partition: gpu
@@ -50,6 +50,6 @@ set-resources:
   timing:
     slurm_partition: gpu
     gpu: 1
-    runtime: 158725
+    runtime: 163943
     mem_mb: 1000
     slurm_extra: "'--exclusive'"

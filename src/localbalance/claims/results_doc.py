@@ -177,7 +177,7 @@ def summary(claims: Sequence[dict], run: dict) -> str:
              f"{_counted(of(paper, 'ordering, timed'))}; the sizes {_counted(of(paper, 'size, timed'))}."]
     own = [r for r in claims if r["group"] == OWN_GROUP]
     if own:
-        lines.append(f"- The artifact's own claims (Figs. 14, 15): {_counted(tally(own))}.")
+        lines.append(f"- The artifact's own claims (Figs. 14–16): {_counted(tally(own))}.")
     lines.append("")
     for group in dict.fromkeys(r["group"] for r in claims):
         counts = tally([r for r in claims if r["group"] == group])
