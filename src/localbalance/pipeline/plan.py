@@ -297,6 +297,13 @@ def _films(budget, scene):
             for F in study["films"] for mode in LEARNED_MODES]
 
 
+def _ceiling(budget: dict, strategies: int, learner: str = NEWTON) -> str:
+    """The converged ceiling's render (the budget's ``learner_comparison.ceiling`` counts,
+    global learning), with ``learner``."""
+    ceiling = budget["learner_comparison"]["ceiling"]
+    return render_name(strategies, "global", ceiling["learn_spp"], ceiling["iterations"], learner=learner)
+
+
 def _learners(settings: Settings, budget: dict, scene: str):
     """The learners' figure of one scene: every learner at each M and K, the converged
     ceiling (Newton at a large M), the efficiency objective of one learner (its timed
@@ -314,8 +321,7 @@ def _learners(settings: Settings, budget: dict, scene: str):
 
     names = [render_name(S, "global", M, K, learner=learner, spp=N(learner, M))
              for learner in settings.learners for M in counts["learn_spp"] for K in counts["iterations"]]
-    ceiling = counts["ceiling"]
-    top = render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"])
+    top = _ceiling(budget, S)
     N_timed = _learners_spp(budget, M_timed, K_max)
     timed = [render_name(S, "global", M_timed, K, learner=settings.objective_learner,
                          objective=objective, spp=N_timed) for objective in OBJECTIVES for K in counts["iterations"]]
@@ -337,9 +343,7 @@ def _control_variate(settings: Settings, budget: dict, scene: str):
     pair = (NEWTON, CONTROL_VARIATE)
     names = [render_name(S, "global", M, K, learner=learner, spp=_learners_spp(budget, M, K_max))
              for learner in pair for M in counts["learn_spp"] for K in counts["iterations"]]
-    ceiling = counts["ceiling"]
-    tops = [render_name(S, "global", ceiling["learn_spp"], ceiling["iterations"], learner=learner)
-            for learner in pair]
+    tops = [_ceiling(budget, S, learner) for learner in pair]
     N_timed = _learners_spp(budget, M_max, K_max)
     timed = [render_name(S, spp=N_timed)] + [render_name(S, "global", M_max, K, learner=learner, spp=N_timed)
                                               for learner in pair for K in counts["iterations"]]
