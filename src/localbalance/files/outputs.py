@@ -4,8 +4,9 @@ A folder of `localbalance render` or `groundtruth` holds:
 
 - ``image.exr``: the RGB mean;
 - ``variance.exr``: per-pixel per-sample variances of the luminance, channel ``Y`` for
-  eq. 2's (at a fixed primary hit, what the weights change) and ``image`` for the
-  jittered image's (metrics.py says how both are measured);
+  eq. 2's (at a fixed primary hit, what the weights change), ``image`` for the
+  jittered image's (metrics.py says how both are measured) and, where the run has a
+  final render, ``render`` for eq. 2's of that render alone (the learned weights');
 - ``weights.exr``: the final weights, one channel per strategy (vocabulary.STRATEGIES);
 - ``weights_history.npz``: ``weights`` (K+1, H, W, S), before and after every iteration;
 - ``stats.json``: V, T, ε and the rest of ``method.run``'s measurements; written last.
@@ -32,7 +33,7 @@ from .exr import read_exr, read_rgb, write_exr, write_rgb
 
 FILES = IMAGE, VARIANCE, WEIGHTS, HISTORY, STATS = ("image.exr", "variance.exr", "weights.exr",
                                                    "weights_history.npz", "stats.json")
-CHANNEL_V_EQ2, CHANNEL_V_IMAGE = "Y", "image"          # the channels of variance.exr
+CHANNEL_V_EQ2, CHANNEL_V_IMAGE, CHANNEL_V_RENDER = "Y", "image", "render"   # the channels of variance.exr
 
 
 @dataclass
@@ -46,6 +47,7 @@ class Result:
     history: np.ndarray
     strategies: tuple[str, ...]
     stats: dict = field(default_factory=dict)
+    variance_render: np.ndarray | None = None   # eq. 2's of the final render alone; None: no final render
 
 
 def check_targets(out_dirs: Sequence[str]) -> None:
@@ -129,7 +131,10 @@ def _make_parents(folder: str) -> list[str]:
 
 def _write_folder(result: Result, folder: str, extra_stats: dict | None) -> None:
     write_rgb(os.path.join(folder, IMAGE), result.image)
-    write_exr(os.path.join(folder, VARIANCE), {CHANNEL_V_EQ2: result.variance, CHANNEL_V_IMAGE: result.variance_image})
+    channels = {CHANNEL_V_EQ2: result.variance, CHANNEL_V_IMAGE: result.variance_image}
+    if result.variance_render is not None:
+        channels[CHANNEL_V_RENDER] = result.variance_render
+    write_exr(os.path.join(folder, VARIANCE), channels)
     if result.strategies:
         write_exr(os.path.join(folder, WEIGHTS),
                   {name: result.weights[..., i] for i, name in enumerate(result.strategies)})
@@ -170,6 +175,15 @@ class RenderFolder:
     def variance_image(self) -> np.ndarray:
         """(H, W) the jittered image's per-sample variance of the luminance."""
         return self._variances[CHANNEL_V_IMAGE]
+
+    @property
+    def variance_render(self) -> np.ndarray:
+        """(H, W) eq. 2's per-sample variance of the final render alone (stats V_RENDER is
+        its mean); KeyError naming the folder where the run had no final render."""
+        if CHANNEL_V_RENDER not in self._variances:
+            raise KeyError(f"{self._file(VARIANCE)} has no channel {CHANNEL_V_RENDER!r}: the run had no final "
+                           "render of at least 4 samples")
+        return self._variances[CHANNEL_V_RENDER]
 
     @cached_property
     def weights(self) -> np.ndarray | None:

@@ -159,8 +159,9 @@ def result_of(phases: list[dict], counts: list[int], N: int, T: float, size: tup
     image = sum(p["rgb"] for p in phases) / N_image
     V_eq2, V_image = metrics.variances(phases, counts)
     V, V_img = float(V_eq2.mean()), float(V_image.mean())
-    V_render = (float(metrics.variances(phases[-1:], counts[-1:])[0].mean())
-                if rendered and counts and counts[-1] >= 4 else None)
+    V_render_map = (metrics.variances(phases[-1:], counts[-1:])[0]
+                    if rendered and counts and counts[-1] >= 4 else None)
+    V_render = None if V_render_map is None else float(V_render_map.mean())
     if rays is not None:
         per_type = rays.mean(axis=0) / N
         stats = {Stat.RAYS_PER_SAMPLE: float(per_type.sum()),
@@ -183,6 +184,7 @@ def result_of(phases: list[dict], counts: list[int], N: int, T: float, size: tup
     S = len(strategies)
     return Result(image=image.reshape(height, width, 3), variance=V_eq2.reshape(height, width),
                   variance_image=V_image.reshape(height, width),
+                  variance_render=None if V_render_map is None else V_render_map.reshape(height, width),
                   weights=np.zeros((height, width, 0)) if weights is None else weights.reshape(height, width, S),
                   history=np.zeros((0, height, width, 0)) if history is None
                   else np.stack(history).reshape(len(history), height, width, S),
