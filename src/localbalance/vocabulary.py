@@ -95,9 +95,13 @@ STAT_KEYS = frozenset(value for name, value in vars(Stat).items() if name.isuppe
 class Row:
     """The keys of a row of the figures' tables and of the validation table
     (measure.analysis computes them, measure.columns formats them, the plots and the
-    claims read them); a summarised value ``k`` has its standard error in ``k + SE``."""
+    claims read them); a summarised value ``k`` has its standard error in ``k + SE``, the
+    error's degrees of freedom in ``k + DF``, and, where a best is read from it, those of
+    its mean over the seeds after the first in ``k + HELD_OUT + SE`` and ``+ DF``."""
 
     SE = "_se"                                  # suffix: standard error over the seeds
+    DF = "_df"                                  # suffix: its degrees of freedom
+    HELD_OUT = "_held_out"                      # infix: over the seeds after the first
     SCENE = "scene"
     NAME = "name"                               # the render's name (pipeline.names)
     STRATEGIES = "strategies"                   # their count

@@ -19,6 +19,7 @@ from localbalance.files.tables import read_table, write_table
 from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.pipeline import names
 from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.vocabulary import Row
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = read_config()
@@ -86,13 +87,15 @@ def test_a_rule_with_a_wrong_direction_fails_its_test():
 # --- made-up tables ---------------------------------------------------------------------------
 
 def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
-    """Every table the claims read, with made-up numbers (ε_rel 1 ± 0.01, α 0.5 ± 0.01 ...),
+    """Every table the claims read, with made-up numbers (ε_rel 1 ± 0.01 of 40 degrees of
+    freedom, α 0.5 ± 0.01 ...),
     written by the pipeline's own write_table, and the validation table's per-seed rows
     (ε_rel per sample 1 on every seed); {stem: CSV path}."""
     plan = build_plan(config)
     cat = plan.figures
     paths, per_seed = {}, {}
     ratios = ("epsilon_rel", "epsilon_rel_per_sample", spec.AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays")
+    held_out = [k + Row.HELD_OUT for k in ("epsilon_rel_per_sample", spec.AT_STATED_N)]
     for stem in quantities.figure_tables(plan, spec.resolve(plan, SPEC)):
         fig = next(f for f in cat.values() if f.stem == stem)
         rows = []
@@ -102,8 +105,9 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
             rows.append({"scene": scene, "name": name, "strategies": r.strategies, "learning": r.learning,
                          "learn_spp": r.M or 0, "iterations": r.K or 0, "reference": r.learning == "none",
                          "film_resolution": r.film or parse_resolution(config["budgets"][config["budget"]]["resolution"])[0], "seeds": len(seeds),
-                         **{k: 1.0 for k in (*ratios, "V", "time_ratio")},
-                         **{f"{k}_se": 0.01 for k in (*ratios, "V", "time_ratio")}})
+                         **{k: 1.0 for k in (*ratios, *held_out, "V", "time_ratio")},
+                         **{f"{k}_se": 0.01 for k in (*ratios, *held_out, "V", "time_ratio")},
+                         **{f"{k}_df": 40.0 for k in (*ratios, *held_out, "V", "time_ratio")}})
             for seed in seeds:
                 per_seed[scene, name, seed] = {"scene": scene, "name": name, "seed": seed,
                                                "epsilon_rel_per_sample": 1.0, spec.AT_STATED_N: 1.0}
@@ -207,26 +211,33 @@ def test_a_budget_that_lacks_a_K_reads_the_nearest_below_and_says_so(tmp_path):
 
 def test_a_best_is_chosen_on_the_first_seed_and_reported_on_the_others(tmp_path):
     """The captions' "can achieve": the render of the supplemental's method with the largest
-    ε_rel on the first seed, reported as the mean of the other seeds (one degree of freedom
-    for two), so that the noise that made it the best on seed 1 does not count. A render of
-    another learner never wins. Caught: the value of the seed that chose it reported (1.9
-    for 1.3), and a best over every learner (the grid's 9.0)."""
+    ε_rel on the first seed, reported as the summary's mean of the other seeds, with its
+    error and degrees of freedom (1.25 ± 0.05, 30), so that the noise that made it the best
+    on seed 1 does not count; timed over a ratio of 1.0 ± 0.02 of 4 degrees of freedom,
+    Welch–Satterthwaite's. A render of another learner never wins. Caught: the value of
+    the seed that chose it reported (1.9 for 1.3), a best over every learner (the grid's
+    9.0), and the held-out degrees of freedom taken as the seeds less one (1)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     stem = "fig02_efficiency_cornell_box"
+    held = "epsilon_rel_per_sample" + Row.HELD_OUT
     v = paths[quantities.VALIDATION_STEM]
     for seed, value in ((1, 1.9), (2, 1.3), (3, 1.2)):
         _set(v, None, {"scene": "cornell-box", "name": "s2-global-M128-K8", "seed": seed},
              epsilon_rel_per_sample=value)
-    _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M128-K8"}, time_ratio=1.0, time_ratio_se=0.0)
+    _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M128-K8"}, time_ratio=1.0, time_ratio_se=0.02,
+         time_ratio_df=4, **{held: 1.25, held + "_se": 0.05, held + "_df": 30})
     grid = next(n for s_, n in build_plan(config).figures["fig15"].rows()
                 if s_ == "cornell-box" and "-grid-" in n)
     _set(v, None, {"scene": "cornell-box", "name": grid}, epsilon_rel_per_sample=9.0)
     rows = _verdicts(config, paths, tmp_path)
     row = rows["cornell-box: global learning can achieve about 130 %, per sample"]
-    assert row["reproduced"] == pytest.approx(1.25) and row["se"] == pytest.approx(0.05) and row["df"] == 1
+    assert row["reproduced"] == pytest.approx(1.25) and row["se"] == pytest.approx(0.05) and row["df"] == 30
     assert "best: cornell-box M = 128, K = 8, chosen on seed 1, reported on 2 other seeds" in row["note"]
-    assert rows["cornell-box: global learning can achieve about 130 %, timed"]["reproduced"] == pytest.approx(1.25)
+    timed = rows["cornell-box: global learning can achieve about 130 %, timed"]
+    errors = (0.04, 0.02)
+    assert timed["reproduced"] == pytest.approx(1.25) and timed["se"] == pytest.approx(1.25 * math.hypot(*errors))
+    assert timed["df"] == pytest.approx((0.04 ** 2 + 0.02 ** 2) ** 2 / (0.04 ** 4 / 30 + 0.02 ** 4 / 4))
 
 
 def test_a_ceiling_is_read_by_the_claims_that_name_it_alone(tmp_path):

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from localbalance.files.outputs import RenderFolder, Result, write
-from localbalance.measure.analysis import (MeasuredRender, efficiency_map, mean_weights, pooled_variance, summarise,
-                                           table_row, table_rows, time_ratio, with_time_ratio, z_score, z_threshold)
+from localbalance.measure.analysis import (MeasuredRender, efficiency_map, mean_weights, pooled_variance,
+                                           table_row, table_rows, time_ratio, TimeRatio, with_time_ratio, z_score,
+                                           z_threshold)
 from localbalance.measure.metrics import luminance_weights
 from localbalance.files.materials import material_rows
 from localbalance.files.tables import Column, read_table, write_table
@@ -37,7 +38,8 @@ def make_render(path, luminance, variance, spp, time_s=1.0, learning="none", ray
     rgb = np.repeat(lum[..., None], 3, axis=-1) / luminance_weights().sum()
     w = np.zeros((4, 4, 0)) if weights is None else np.broadcast_to(np.asarray(weights, np.float32), (4, 4, 2))
     history = np.zeros((0, 4, 4, 0)) if weights is None else np.stack([np.full((4, 4, 2), 0.5), w])
-    write([Result(rgb, var, var, w, history, ("light", "brdf") if weights is not None else (), stats)], [str(path)])
+    write([Result(rgb, var, var, w, history, ("light", "brdf") if weights is not None else (), stats,
+                  variance_render=var * (stats[Stat.V_RENDER] / V))], [str(path)])
     return RenderFolder(path)
 
 
@@ -98,30 +100,54 @@ def test_a_missing_stats_key_is_an_error(tmp_path):
     assert r is not None
 
 
-def test_summary_and_timing_combine_their_standard_errors():
-    """Three seeds of ε_rel per sample 1.4, 1.5, 1.6 (mean 1.5, standard error 0.1/√3) over
-    a time ratio of 1.2 ± 0.024: timed 1.25, its relative error the two relative errors in
-    quadrature. Caught: the timed standard error taken over the seeds alone."""
-    rows = [{Row.SCENE: "s", Row.NAME: "n", Row.LEARNING: "global", Row.SEED: i, Row.Z: z, Row.VALID: True,
-             **{k: 1.0 for k in (Row.V, Row.V_IMAGE, Row.T_JOB_CLOCK, Row.RAYS, Row.EPSILON_REL_WEIGHTS,
-                                 Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N, Row.EPSILON_REL_RAYS, Row.EPSILON_REL_JOB_CLOCK)},
-             Row.EPSILON_REL_PER_SAMPLE: e, Row.EPSILON_REL_IMAGE_PER_SAMPLE: e}
-            for i, (e, z) in enumerate(((1.4, 0.5), (1.5, -2.0), (1.6, 1.0)), 1)]
-    (row,) = summarise(rows)
-    se = 0.1 / math.sqrt(3)
+def test_summary_reads_the_error_pixel_by_pixel_and_the_timing_combines_it(tmp_path):
+    """Three seeds of ε_rel per sample 1.6, 1.4, 1.5 (seeds 1, 2, 3, listed 3, 1, 2),
+    the reference's V 2 in every pixel of a 4x4 image and the render's 2/ε_rel: the seeds'
+    deviation u = N·(2 − R·v_s) is the same in each pixel, so Var(R_s) = 16·s²_u / (16·N·v̄)²
+    with Satterthwaite's 16·2 = 32 degrees of freedom; the seeds after the first (1.4, 1.5)
+    alike. Over a time ratio of 1.2 ± 0.024 of 5 rounds: timed ε_rel 1.25, the relative
+    errors in quadrature, Welch–Satterthwaite's degrees of freedom. Caught: the held-out
+    mean over the seeds after the first listed (not the first seed), the timed error over
+    the seeds alone."""
+    gt = make_render(tmp_path / "gt", 1.0, 1.0, 4096)
+    specs = []
+    for seed, e in ((3, 1.5), (1, 1.6), (2, 1.4)):
+        make_render(tmp_path / f"ref{seed}", 1.0, 2.0, 64, seed=seed)
+        make_render(tmp_path / f"r{seed}", 1.0, 2.0 / e, 64, learning="global", seed=seed)
+        specs.append(MeasuredRender("s", "s2-global-M8-K2", seed, str(tmp_path / f"r{seed}"), str(tmp_path / f"ref{seed}"),
+                                    [str(tmp_path / f"ref{seed}")], str(gt.path), None, None))
+    (row,) = table_rows(specs, 6.3e-5, summarised=True)
+
+    def pixelwise(values):
+        R = np.mean(values)
+        v = 2.0 / np.asarray(values)
+        u = 64 * (2.0 - R * v)
+        return math.sqrt(16 * u.var(ddof=1) / len(values)) / (16 * 64 * v.mean())
+
+    se = pixelwise([1.6, 1.4, 1.5])
     assert row[Row.EPSILON_REL_PER_SAMPLE] == pytest.approx(1.5) and row[Row.SEEDS] == 3
-    assert row[Row.EPSILON_REL_PER_SAMPLE + Row.SE] == pytest.approx(se)
-    assert row[Row.Z_MAX] == -2.0 and Row.SEED not in row
-    timed = with_time_ratio(row, (1.2, 0.024))
+    assert row[Row.EPSILON_REL_PER_SAMPLE + Row.SE] == pytest.approx(se, rel=1e-5)
+    assert row[Row.EPSILON_REL_PER_SAMPLE + Row.DF] == pytest.approx(32)
+    held = Row.EPSILON_REL_PER_SAMPLE + Row.HELD_OUT
+    assert row[held] == pytest.approx(1.45)
+    assert row[held + Row.SE] == pytest.approx(pixelwise([1.4, 1.5]), rel=1e-5)
+    assert row[held + Row.DF] == pytest.approx(16)
+    assert row[Row.T_JOB_CLOCK + Row.DF] == 2 and Row.SEED not in row   # a clock: the seeds' spread
+    timed = with_time_ratio(row, TimeRatio(1.2, 0.024, 4))
+    errors = (se / 1.5, 0.02)
     assert timed[Row.EPSILON_REL] == pytest.approx(1.25) and timed[Row.TIMED]
-    assert timed[Row.EPSILON_REL + Row.SE] == pytest.approx(1.25 * math.hypot(se / 1.5, 0.02))
+    assert timed[Row.EPSILON_REL + Row.SE] == pytest.approx(1.25 * math.hypot(*errors), rel=1e-5)
+    assert timed[Row.EPSILON_REL + Row.DF] == pytest.approx(
+        sum(e * e for e in errors) ** 2 / (errors[0] ** 4 / 32 + errors[1] ** 4 / 4), rel=1e-4)
     untimed = with_time_ratio(row, None)
     assert untimed[Row.EPSILON_REL] is None and untimed[Row.TIME_RATIO] is None and not untimed[Row.TIMED]
+    assert untimed[Row.EPSILON_REL + Row.DF] is None
 
 
 def test_time_ratio_of_a_folder_and_of_a_folder_it_did_not_time():
-    timing = {"folders": {"results/a/K8": {"time_ratio": 1.1, "time_ratio_se": 0.01}}}
-    assert time_ratio(timing, "results/a//K8") == (1.1, 0.01)
+    """Caught: the ratio's degrees of freedom taken as the rounds (not the rounds less one)."""
+    timing = {"rounds": 5, "folders": {"results/a/K8": {"time_ratio": 1.1, "time_ratio_se": 0.01}}}
+    assert time_ratio(timing, "results/a//K8") == TimeRatio(1.1, 0.01, 4)
     with pytest.raises(KeyError, match="no folder 'results/b'"):
         time_ratio(timing, "results/b")
 
@@ -144,7 +170,7 @@ def test_table_rows_of_a_figure_read_the_timing(tmp_path):
         make_render(tmp_path / f"big{seed}", 1.0, 4.0, 192, seed=seed)
         make_render(tmp_path / f"r{seed}", 1.0, 1.0 + 0.5 * (seed - 1), 64, learning="global", seed=seed)
     timing = tmp_path / "timing.json"
-    timing.write_text(json.dumps({"folders": {str(tmp_path / "ref1"): {"time_ratio": 1.0, "time_ratio_se": 0.0},
+    timing.write_text(json.dumps({"rounds": 5, "folders": {str(tmp_path / "ref1"): {"time_ratio": 1.0, "time_ratio_se": 0.0},
                                               str(tmp_path / "r1"): {"time_ratio": 2.0, "time_ratio_se": 0.1}}}))
     for name, folder in (("s2-none", "ref"), ("s2-global-M8-K2", "r")):
         for seed in (1, 2):
@@ -170,7 +196,8 @@ def test_mean_weights_over_a_mask():
 
 
 def _summary_row(**values):
-    row = {c.key: 0.5 for c in SUMMARY_COLUMNS} | {c.key + Row.SE: 0.01 for c in SUMMARY_COLUMNS if c.se}
+    row = ({c.key: 0.5 for c in SUMMARY_COLUMNS} | {c.key + Row.SE: 0.01 for c in SUMMARY_COLUMNS if c.se}
+           | {c.key + Row.DF: 2.0 for c in SUMMARY_COLUMNS if c.df})
     return row | {Row.SCENE: "statue", Row.NAME: "s2-none", Row.LEARNING: "none", Row.REFERENCE: True,
                   Row.VALID: True} | values
 

@@ -18,6 +18,7 @@ from scipy.stats import t as student_t
 
 from .. import supplemental
 from ..files.tables import missing
+from ..measure.replication import welch_satterthwaite
 from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse, with_learner
 from ..pipeline.plan import Plan, Settings, shown_learn_spp
 from ..vocabulary import LEARNED_MODES, Row
@@ -38,7 +39,7 @@ MASK_OF = {"alpha_unlit": "unlit", "alpha_indirect": "indirect", "alpha_direct":
 @dataclass(frozen=True)
 class Reading:
     """A quantity's value and standard error (None: the table has no error for it) with
-    its degrees of freedom (the seeds less one; inf for an error over many pixels), the
+    its degrees of freedom (the table's; inf for an error over many pixels), the
     row it came from, the K the quantity asked for, and, for a best, how it was chosen."""
 
     value: float
@@ -137,8 +138,9 @@ def _ceilings_counts(row: dict, ceilings: Mapping[str, str]) -> bool:
 def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Reading:
     """A best without the winner's curse: the row chosen on the first seed alone (its
     per-seed value, from the validation table), its value reported on the other seeds
-    (their mean ± standard error, with their count less one degrees of freedom). A timed
-    ε_rel is each seed's per-sample one over the row's time ratio."""
+    (the summary's held-out mean, with its pixel-wise standard error and degrees of
+    freedom). A timed ε_rel is that over the row's time ratio, Welch–Satterthwaite's
+    degrees of freedom."""
     timed = q.key == TIMED_KEY
     base = PER_SAMPLE_KEY if timed else q.key
     if base not in (PER_SAMPLE_KEY, AT_STATED_N):
@@ -157,17 +159,17 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
 
     first = min(seeds[rows[0]["scene"], rows[0]["name"]])
     row = BEST[q.best](rows, key=lambda r: seeds[r[Row.SCENE], r[Row.NAME]][first] / ratio(r))
-    rest = [v for s, v in sorted(seeds[row[Row.SCENE], row[Row.NAME]].items()) if s != first]
-    chosen = f"chosen on seed {first}, reported on {len(rest)} other seed{'s' * (len(rest) != 1)}"
+    rest = len(seeds[row[Row.SCENE], row[Row.NAME]]) - 1
+    chosen = f"chosen on seed {first}, reported on {rest} other seed{'s' * (rest != 1)}"
     if not rest:
         return Reading(math.nan, math.nan, row, q.K, chosen=chosen + ": none left")
-    mean = sum(rest) / len(rest)
-    se = (math.sqrt(sum((v - mean) ** 2 for v in rest) / (len(rest) - 1) / len(rest))
-          if len(rest) > 1 else math.nan)
+    held = base + Row.HELD_OUT
+    mean, se, df = _number(row[held]), _number(row[held + Row.SE]), _number(row[held + Row.DF])
     if timed:
-        t, t_se = ratio(row), _number(row[Row.TIME_RATIO + Row.SE])
-        mean, se = mean / t, mean / t * math.hypot(se / mean, t_se / t)
-    return Reading(mean, se, row, q.K, df=len(rest) - 1, chosen=chosen)
+        t, t_se, t_df = ratio(row), _number(row[Row.TIME_RATIO + Row.SE]), _number(row[Row.TIME_RATIO + Row.DF])
+        errors = (se / mean, t_se / t)
+        mean, se, df = mean / t, mean / t * math.hypot(*errors), welch_satterthwaite(errors, (df, t_df))
+    return Reading(mean, se, row, q.K, df=df, chosen=chosen)
 
 
 def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, cat: Mapping, claim: str = "",
@@ -196,8 +198,8 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, cat:
         raise ClaimError(f"claim {claim!r}: {len(rows)} rows match {q} "
                          f"({', '.join(r[Row.NAME] for r in rows)}); name one, or take the best")
     row = rows[0]
-    seeds = row.get(Row.SEEDS)
-    df = math.inf if q.table == "quantities" or not seeds else seeds - 1
+    df_key = q.key + Row.DF
+    df = _number(row[df_key]) if df_key in row else math.inf   # an error over many pixels (quantities)
     return Reading(_number(row[q.key]), _number(row[se_key]) if se_key in row else None, row, q.K, df)
 
 
@@ -369,15 +371,19 @@ def bounds(claim: Claim, supplemental_: float | None, decision: dict, unit: str 
 
 def _combine(claim: Claim, left: Reading, right: Reading | None) -> tuple[float, float | None, float]:
     """(x, se, df) of a row: its quantity, or the difference (``reaches``: the ratio) of
-    its two, with the smaller of their degrees of freedom."""
+    its two, with Welch–Satterthwaite's degrees of freedom (the two taken independent)."""
     if right is None:
         return left.value, left.se, left.df
-    se = None if left.se is None or right.se is None else (left.se, right.se)
-    df = min(left.df, right.df)
+    if left.se is None or right.se is None:
+        x = left.value / right.value if claim.rule == "reaches" else left.value - right.value
+        return x, None, min(left.df, right.df)
+    dfs = (left.df, right.df)
     if claim.rule == "reaches":
         x = left.value / right.value
-        return x, None if se is None else x * math.hypot(se[0] / left.value, se[1] / right.value), df
-    return left.value - right.value, None if se is None else math.hypot(*se), df
+        errors = (left.se / left.value, right.se / right.value)
+        return x, x * math.hypot(*errors), welch_satterthwaite(errors, dfs)
+    errors = (left.se, right.se)
+    return left.value - right.value, math.hypot(*errors), welch_satterthwaite(errors, dfs)
 
 
 @dataclass(frozen=True)

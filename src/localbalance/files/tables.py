@@ -20,7 +20,8 @@ class Column:
     """A table column: row key, header, and how its values read in Markdown and LaTeX.
 
     With ``se`` the row also holds ``<key>_se``, its standard error: a CSV column of its
-    own, and "value ± se" in Markdown and LaTeX (the value alone when NaN, one seed).
+    own, and "value ± se" in Markdown and LaTeX (the value alone when NaN, one seed);
+    with ``df`` also ``<key>_df``, that error's degrees of freedom (a CSV column alone).
     ``absent`` is what a None value reads as (a timed quantity of an untimed render);
     without it a None value, like a missing key, is an error.
     """
@@ -30,9 +31,10 @@ class Column:
     fmt: Callable[[object], str] = str
     se: bool = False
     absent: str | None = None
+    df: bool = False
 
     def keys(self) -> list[str]:
-        return [self.key, self.key + Row.SE] if self.se else [self.key]
+        return [self.key] + [self.key + Row.SE] * self.se + [self.key + Row.DF] * self.df
 
     def value(self, row: dict) -> object:
         """The row's value; ValueError naming the column and the row when it has none."""
@@ -43,7 +45,7 @@ class Column:
 
     def values(self, row: dict) -> list[object]:
         """The row's value and, with ``se``, its standard error (the CSV's cells)."""
-        return [self.value(row), row[self.key + Row.SE]] if self.se else [self.value(row)]
+        return [self.value(row), *(row[k] for k in self.keys()[1:])]
 
     def cell(self, row: dict) -> str:
         value = self.value(row)
@@ -54,7 +56,7 @@ class Column:
         return text if missing(se) else f"{text} ± {self.fmt(se)}"
 
     def without_se(self) -> Column:
-        return replace(self, se=False)
+        return replace(self, se=False, df=False)
 
 
 def missing(value: object) -> bool:
