@@ -1,5 +1,5 @@
 """State the core keeps between calls, and the errors it lets through: the emitter-scene
-cache across scenes whose ids are reused, and scene-load errors (Mitsuba's) apart from
+cache across scenes whose ids may be reused, and scene-load errors (Mitsuba's) apart from
 bugs of ours."""
 
 import gc
@@ -22,24 +22,15 @@ def lights(count):
            for i in range(count)}})
 
 
-COUNTS = (1, 2, 2, 1)   # light counts in turn: ids come back for scenes of other counts
-
-
-def test_ids_of_collected_scenes_are_reused():
-    """The hazard itself: scenes created one after another, each collected before the next,
-    take the ids of earlier ones, including of scenes with other lights."""
-    first_count, stale = {}, 0
-    for i in range(16):
-        count = COUNTS[i % 4]
-        key = id(lights(count))   # collected at once
-        gc.collect()
-        stale += first_count.setdefault(key, count) != count
-    assert stale > 0
+# light counts in turn: CPython may give a collected scene's id to the next scene, of
+# another count
+COUNTS = (1, 2, 2, 1)
 
 
 def test_the_emitter_scene_follows_the_scene_not_its_id():
-    """The same sequence of scenes (ids reused across light counts, as the test above
-    shows): the emitter scene always has the scene's own lights.
+    """Scenes of 1 and 2 lights in turn, each collected before the next (so that a new
+    scene may take the id of a collected one of another count): the emitter scene always
+    has the scene's own lights.
 
     Caught: the cache keyed by id(scene) alone (a 2-light scene got the emitter scene of a
     collected 1-light one, and the other way round)."""
