@@ -9,9 +9,9 @@ import shutil
 import pytest
 import yaml
 
+from localbalance.files.scenes import parse_resolution
 from localbalance.pipeline import cluster
 from localbalance.pipeline.plan import build_plan, read_config
-from localbalance.files.scenes import parse_resolution
 
 CONFIG = read_config()
 SECONDS = {"render": 3600.0, "render_batch": 7200.0, "groundtruth": 1800.0, "groundtruth_film": 900.0,
@@ -21,7 +21,8 @@ SECONDS = {"render": 3600.0, "render_batch": 7200.0, "groundtruth": 1800.0, "gro
 def record_of(budget: str, cores: int = 4) -> dict:
     """A run's record (docs/results/run.json's keys that the estimate reads) of ``budget``
     whose render rules took SECONDS."""
-    return {"budget": budget, "commit": "0123abc", "by_rule": {r: {"jobs": 1, "seconds": s} for r, s in SECONDS.items()},
+    return {"budget": budget, "commit": "0123abc",
+            "by_rule": {r: {"jobs": 1, "seconds": s} for r, s in SECONDS.items()},
             "machine": {"cores": cores, "processor": "a test CPU"}, "software": {"variant": "llvm_ad_rgb"}}
 
 
