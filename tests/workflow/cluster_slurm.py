@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from localbalance.files.exr import read_exr
 from localbalance.files.outputs import RenderFolder
@@ -43,26 +44,44 @@ CLUSTER_RULES = RENDERS | {"material_ids"}
 # a job of the smoke budget that runs the CLI for some seconds
 CANCELLED = "results/smoke/renders/bathroom/seed1/learners"
 CANCELLED_LOG = "logs/smoke/renders/bathroom/seed1/learners.log"
-# a ground truth far above the smoke budget's count, so that its first attempt outlives a
-# 1-minute limit (SLURM looks at the limits every 30 s: its first attempt ran 75 s): 500 M
-# samples, 165 s at the 3 M samples/s of this test's first runs on 2 cores. The retry's
-# limit is 10 minutes.
-SLOW_SPP = 1_966_080
+# a ground truth whose first attempt cannot finish within its 1-minute limit on any host: the
+# CLI process of that attempt (alone) sleeps OVERTIME_BLOCK_S before it starts, by a
+# sitecustomize.py on the run's PYTHONPATH (overtime_hook); the retry's limit is 10 minutes
 SLOW = "results/smoke/groundtruth/cornell-box/direct"
 SLOW_LIMIT = "groundtruth:runtime=1 if attempt == 1 else 10"
-# --config parses its values as strings: the count comes in a file, after the profile's own
-SLOW_CONFIG = f"budgets: {{smoke: {{groundtruth_spp: {SLOW_SPP}}}}}\n"
+# 5 minutes: far past the limit and SLURM's look at it (every 30 s) and its KillWait (5 s),
+# but short of the finish()'s timeout, should SLURM not end the job at all
+OVERTIME_BLOCK_S = 300
+# what SLURM may take to end a job of a 1-minute limit: the limit, a 30-s period of its
+# checks, KillWait, and a minute of slack (the first runs took 75 s)
+OVERTIME_ENDED_S = 150
+OVERTIME_HOOK = """\
+# the first `python -m localbalance groundtruth` inside a SLURM job sleeps; written by
+# tests/workflow/cluster_slurm.py (test_a_job_over_its_time_limit_is_retried)
+import os, sys, time
+
+if "SLURM_JOB_ID" in os.environ and sys.orig_argv[1:4] == ["-m", "localbalance", "groundtruth"]:
+    try:
+        fd = os.open({marker!r}, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        pass   # a later attempt: it renders
+    else:
+        os.write(fd, os.environ["SLURM_JOB_ID"].encode())
+        os.close(fd)
+        time.sleep({seconds})
+"""
 
 pytestmark = pytest.mark.skipif("SLURM_CONF" not in os.environ,
                                 reason="needs a SLURM: `make slurm` starts one (tools/slurm-local.sh)")
 
 
-def start(workdir: Path, *args: str) -> tuple[subprocess.Popen, Path]:
+def start(workdir: Path, *args: str, pythonpath: tuple[Path, ...] = ()) -> tuple[subprocess.Popen, Path]:
     """`snakemake ARGS` in ``workdir`` in the background, as tests/workflow/test_pipeline.py's
-    snakemake() runs it (the package of workdir/src); its output goes to workdir/run-N.log."""
+    snakemake() runs it (the package of workdir/src, then the folders of ``pythonpath``); its
+    output goes to workdir/run-N.log."""
     log = workdir / f"run-{len(list(workdir.glob('run-*.log')))}.log"
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), env.get("PYTHONPATH", "")])
+    env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), *map(str, pythonpath), env.get("PYTHONPATH", "")])
     env["PATH"] = os.pathsep.join(p for p in env["PATH"].split(os.pathsep) if p != os.path.dirname(sys.executable))
     with open(log, "w") as f:
         proc = subprocess.Popen([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
@@ -85,8 +104,8 @@ def finish(proc: subprocess.Popen, log: Path, timeout: float = 1800) -> str:
     return text
 
 
-def run(workdir: Path, *args: str) -> str:
-    return finish(*start(workdir, *args))
+def run(workdir: Path, *args: str, pythonpath: tuple[Path, ...] = ()) -> str:
+    return finish(*start(workdir, *args, pythonpath=pythonpath))
 
 
 def sacct(text: str) -> list[dict]:
@@ -202,39 +221,70 @@ def test_a_job_cancelled_mid_run_is_retried(tmp_path, smoke):
     assert "Nothing to be done" in run(wd, *args)
 
 
+def overtime_hook(workdir: Path) -> Path:
+    """A folder with a sitecustomize.py (OVERTIME_HOOK) that makes the first ground-truth CLI
+    process of a SLURM job sleep OVERTIME_BLOCK_S, once (its marker: workdir/first-attempt)."""
+    folder = workdir / "overtime-hook"
+    folder.mkdir()
+    marker = str(workdir / "first-attempt")
+    (folder / "sitecustomize.py").write_text(OVERTIME_HOOK.format(marker=marker, seconds=OVERTIME_BLOCK_S))
+    return folder
+
+
 def test_a_job_over_its_time_limit_is_retried(tmp_path):
-    """A ground truth that outlives its 1-minute limit: SLURM ends it (TIMEOUT, its log says
-    why), the run names the job and submits it again with the retry's limit, and the folder
-    it leaves is whole, at the count asked; the same command then has nothing to do.
-    Caught: `OverTimeLimit=5` in the slurm.conf of tools/slurm-local.sh (the first attempt
-    ran 3.5 minutes past its 1-minute limit and completed)."""
+    """A ground truth that outlives its 1-minute limit: SLURM ends it (TIMEOUT, within
+    OVERTIME_ENDED_S; its log says why), the run names the job and submits it again with
+    the retry's limit, and the folder it leaves is whole, at the budget's count; the same
+    command then has nothing to do.
+    It outlives its limit by construction, not by the host's speed: the job goes through
+    sbatch, the plugin's job step and the rule's shell command as any other, but the CLI
+    process of its first attempt sleeps 5 minutes before it starts (a sitecustomize.py on the
+    run's PYTHONPATH, overtime_hook: in a SLURM job, `-m localbalance groundtruth`, the first
+    time only), a wall-clock wait that a host ten times faster waits as long; the retry
+    renders the smoke budget's count, seconds on any host, within its 10 minutes. (Before, a
+    count of 500 M samples was slow only at 3 M samples/s, and completed within the limit
+    on a faster host.)
+    Caught: `OverTimeLimit=5` in the slurm.conf of tools/slurm-local.sh (with the count of
+    before: the first attempt ran 3.5 minutes past its 1-minute limit and completed). Not
+    tried with the sleeping attempt: it would complete 5 minutes in, before SLURM's 6; a
+    smaller OverTimeLimit would fail the bound on the time it ran."""
     wd = copy_workflow(tmp_path / "wf", copy_src=True)
-    (wd / "slow.yaml").write_text(SLOW_CONFIG)
-    args = (SLOW, *PROFILE, *SMOKE, "--configfile", "profiles/slurm-local/cluster.yaml", "slow.yaml",
-            "--set-resources", SLOW_LIMIT)
-    text = run(wd, *args)
+    hook = (overtime_hook(wd),)
+    args = (SLOW, *PROFILE, *SMOKE, "--set-resources", SLOW_LIMIT)
+    text = run(wd, *args, pythonpath=hook)
     jobs = sacct(text)
     assert [(j["state"], j["limit"]) for j in jobs] == [("TIMEOUT", "00:01:00"), ("COMPLETED", "00:10:00")]
+    assert (wd / "first-attempt").read_text() == jobs[0]["id"]   # the attempt that slept
+    elapsed = subprocess.run(["sacct", "-X", "-n", "-P", "-j", jobs[0]["id"], "-o", "ElapsedRaw"],
+                             capture_output=True, text=True, check=True).stdout.split()
+    assert 60 <= int(elapsed[0]) <= OVERTIME_ENDED_S, elapsed
     assert f"SLURM-job '{jobs[0]['id']}' failed, SLURM status is: 'TIMEOUT'" in text
     slurm_log = re.search(rf"(\S+/slurm_logs/\S+/{jobs[0]['id']}\.log)", text)[1]
     assert "DUE TO TIME LIMIT" in Path(slurm_log).read_text()
     folder = RenderFolder(wd / SLOW)
-    assert folder.stats["spp"] == SLOW_SPP and folder.image.shape == (16, 16, 3)
-    assert "Nothing to be done" in run(wd, *args)
+    spp = yaml.safe_load((wd / "config/config.yaml").read_text())["budgets"]["smoke"]["groundtruth_spp"]
+    assert folder.stats["spp"] == spp and folder.image.shape == (16, 16, 3)
+    assert "Nothing to be done" in run(wd, *args, pythonpath=hook)
 
 
 def test_the_script_refuses_without_root():
     """Run by `nobody`, tools/slurm-local.sh says in one line that it needs root, with exit
-    status 2, and writes nothing.
+    status 2, and writes nothing. `nobody` runs a copy of the script in a folder of mode
+    0777 (and from there), so that the test holds where the checkout lies in a folder
+    `nobody` cannot read (root's home, mode 0700: there bash could not read the script,
+    exit status 1, and the root check was never reached).
     Caught: the root check left out of `start` (the script refused for another reason,
     /etc/slurm/slurm.conf of the running SLURM)."""
     top = Path(tempfile.mkdtemp())
     try:
         top.chmod(0o777)
-        proc = subprocess.run(["runuser", "-u", "nobody", "--", str(ROOT / "tools/slurm-local.sh"), "start",
-                               str(top / "slurm")], capture_output=True, text=True, timeout=60)
-        assert (proc.returncode, proc.stdout) == (2, "")
-        assert proc.stderr.count("\n") == 1 and "needs root" in proc.stderr
+        script = top / "slurm-local.sh"
+        shutil.copy(ROOT / "tools/slurm-local.sh", script)
+        script.chmod(0o755)
+        proc = subprocess.run(["runuser", "-u", "nobody", "--", str(script), "start", str(top / "slurm")],
+                              cwd=top, capture_output=True, text=True, timeout=60)
+        assert (proc.returncode, proc.stdout) == (2, ""), proc.stderr
+        assert proc.stderr.count("\n") == 1 and "needs root" in proc.stderr, proc.stderr
         assert not any((top / "slurm").iterdir())
     finally:
         shutil.rmtree(top)
@@ -268,8 +318,6 @@ def test_the_site_profile_and_the_doc_are_the_scripts():
     localbalance.pipeline.cluster --write` writes from the record and the measurements now.
     Caught: a runtime typed into the profile (render: 120)."""
     import json
-
-    import yaml
 
     from localbalance.pipeline import cluster
 
