@@ -95,7 +95,7 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
     cat = plan.figures
     paths, per_seed = {}, {}
     ratios = ("epsilon_rel", "epsilon_rel_per_sample", spec.AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays")
-    held_out = [k + Row.HELD_OUT for k in ("epsilon_rel_per_sample", spec.AT_STATED_N)]
+    held_out = [k + Row.HELD_OUT for k in ("epsilon_rel_per_sample", spec.AT_STATED_N, "epsilon_rel_rays")]
     for stem in quantities.figure_tables(plan, spec.resolve(plan, SPEC)):
         fig = next(f for f in cat.values() if f.stem == stem)
         rows = []
@@ -110,11 +110,13 @@ def fake_tables(config: dict, folder: Path) -> dict[str, Path]:
                          **{f"{k}_df": 40.0 for k in (*ratios, *held_out, "V", "time_ratio")}})
             for seed in seeds:
                 per_seed[scene, name, seed] = {"scene": scene, "name": name, "seed": seed,
-                                               "epsilon_rel_per_sample": 1.0, spec.AT_STATED_N: 1.0}
+                                               "epsilon_rel_per_sample": 1.0, spec.AT_STATED_N: 1.0,
+                                               "epsilon_rel_rays": 1.0}
         write_table(rows, [c for c in SUMMARY_COLUMNS if c.key in rows[0]], folder / stem)
         paths[stem] = folder / f"{stem}.csv"
     write_table(list(per_seed.values()), [c for c in VALIDATION_COLUMNS if c.key in
-                                          ("scene", "name", "seed", "epsilon_rel_per_sample", spec.AT_STATED_N)],
+                                          ("scene", "name", "seed", "epsilon_rel_per_sample", spec.AT_STATED_N,
+                                           "epsilon_rel_rays")],
                 folder / quantities.VALIDATION_STEM)
     paths[quantities.VALIDATION_STEM] = folder / f"{quantities.VALIDATION_STEM}.csv"
     plan = quantities.quantity_plan(build_plan(config), "R")
@@ -184,15 +186,44 @@ def test_made_up_tables_give_each_verdict_of_an_ordering(tmp_path, globals_, dir
     (1.27, math.nan, 1, spec.INCONCLUSIVE),
 ])
 def test_made_up_tables_give_each_verdict_of_a_size(tmp_path, x, se, seeds, expected):
-    """Caught: a band that does not depend on the supplemental's value (3.0 reproduced)."""
+    """A value not reproduced says on which side of the band it lies; an inconclusive one
+    with an error, the bound it lies within q·SE of. Caught: a band that does not depend
+    on the supplemental's value (3.0 reproduced), the direction of a size read as that of
+    an ordering ("below" for 3.0)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     _set(paths["fig06_renders_cornell_box"], SUMMARY_COLUMNS,
-         {"learning": "global", "iterations": 16, "learn_spp": 128}, epsilon_rel=x, epsilon_rel_se=se, seeds=seeds)
+         {"learning": "global", "iterations": 16, "learn_spp": 128}, epsilon_rel=x, epsilon_rel_se=se, seeds=seeds,
+         epsilon_rel_df=2 if seeds > 1 else "")
     row = _verdicts(config, paths, tmp_path)[SIZE]
     assert row["verdict"] == expected and row["supplemental"] == pytest.approx(1.2734)
     assert ("no standard error" in row["note"]) == (seeds == 1)
     assert "N = 8192 (supplemental: 32768)" in row["note"]
+    assert row["direction"] == ("above" if expected == spec.NOT_REPRODUCED else "")
+    if expected == spec.INCONCLUSIVE and seeds > 1:
+        q = decide.quantile(0.01, 2)
+        assert f"within q·SE = {100 * q * se:.1f} % (q = {q:.2f}) of the bound" in row["note"]
+
+
+def test_where_the_printed_numbers_disagree_the_row_is_decided_against_both(tmp_path):
+    """Fig. 9's bathroom, direct learning, K = 1: its printed ε_rel 89.45 % (per sample 89.2 %)
+    and its printed V and T (V_ref/V 49.0 %) disagree. Per sample 0.89 ± 0.01 is reproduced
+    against the one and not against the other: "readings differ", outside the tally, with
+    both values in the note; 3.0 ± 0.01 is not reproduced against both, and keeps that
+    verdict. Caught: the row decided against the printed ε_rel alone (reproduced, and
+    counted)."""
+    config = config_for("default")
+    claim = "bathroom: ε_rel of direct learning, K = 1, per sample"
+    for x, expected in ((0.89, spec.READINGS_DIFFER), (3.0, spec.NOT_REPRODUCED)):
+        paths = fake_tables(config, tmp_path / str(x))
+        _set(paths["fig09_renders_bathroom"], None, {"learning": "direct", "iterations": 1, "learn_spp": 128},
+             epsilon_rel_per_sample=x, epsilon_rel_per_sample_se=0.01)
+        rows = _verdicts(config, paths, tmp_path / str(x))
+        row = rows[claim]
+        assert row["verdict"] == expected, row["note"]
+        assert "against the printed V and T (49.0 %)" in row["note"] and "printed ε_rel (89.2 %)" in row["note"]
+        counted = [r for r in rows.values() if r["verdict"] in spec.DECIDED and r["same_as"] is None]
+        assert (row in counted) == (expected != spec.READINGS_DIFFER)
 
 
 def test_a_budget_that_lacks_a_K_reads_the_nearest_below_and_says_so(tmp_path):
@@ -214,9 +245,10 @@ def test_a_best_is_chosen_on_the_first_seed_and_reported_on_the_others(tmp_path)
     ε_rel on the first seed, reported as the summary's mean of the other seeds, with its
     error and degrees of freedom (1.25 ± 0.05, 30), so that the noise that made it the best
     on seed 1 does not count; timed over a ratio of 1.0 ± 0.02 of 4 degrees of freedom,
-    Welch–Satterthwaite's. A render of another learner never wins. Caught: the value of
-    the seed that chose it reported (1.9 for 1.3), a best over every learner (the grid's
-    9.0), and the held-out degrees of freedom taken as the seeds less one (1)."""
+    Welch–Satterthwaite's; by rays, its own held-out mean, against the caption's number.
+    A render of another learner never wins. Caught: the value of the seed that chose it
+    reported (1.9 for 1.3), a best over every learner (the grid's 9.0), and the held-out
+    degrees of freedom taken as the seeds less one (1)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     stem = "fig02_efficiency_cornell_box"
@@ -230,14 +262,19 @@ def test_a_best_is_chosen_on_the_first_seed_and_reported_on_the_others(tmp_path)
     grid = next(n for s_, n in build_plan(config).figures["fig15"].rows()
                 if s_ == "cornell-box" and "-grid-" in n)
     _set(v, None, {"scene": "cornell-box", "name": grid}, epsilon_rel_per_sample=9.0)
+    _set(v, None, {"scene": "cornell-box", "name": "s2-global-M128-K8", "seed": 1}, epsilon_rel_rays=1.9)
+    rays = "epsilon_rel_rays" + Row.HELD_OUT
+    _set(paths[stem], SUMMARY_COLUMNS, {"name": "s2-global-M128-K8"}, **{rays: 1.1, rays + "_se": 0.02, rays + "_df": 20})
     rows = _verdicts(config, paths, tmp_path)
-    row = rows["cornell-box: global learning can achieve about 130 %, per sample"]
-    assert row["reproduced"] == pytest.approx(1.25) and row["se"] == pytest.approx(0.05) and row["df"] == 30
-    assert "best: cornell-box M = 128, K = 8, chosen on seed 1, reported on 2 other seeds" in row["note"]
+    assert "cornell-box: global learning can achieve about 130 %, per sample" not in rows   # a caption's: timed
     timed = rows["cornell-box: global learning can achieve about 130 %, timed"]
     errors = (0.04, 0.02)
     assert timed["reproduced"] == pytest.approx(1.25) and timed["se"] == pytest.approx(1.25 * math.hypot(*errors))
     assert timed["df"] == pytest.approx((0.04 ** 2 + 0.02 ** 2) ** 2 / (0.04 ** 4 / 30 + 0.02 ** 4 / 4))
+    assert "best: cornell-box M = 128, K = 8, chosen on seed 1, reported on 2 other seeds" in timed["note"]
+    by_rays = rows["cornell-box: global learning can achieve about 130 %, by rays"]
+    assert (by_rays["reproduced"], by_rays["se"], by_rays["df"]) == pytest.approx((1.1, 0.02, 20))
+    assert by_rays["supplemental"] == timed["supplemental"] == pytest.approx(1.3)
 
 
 def test_a_ceiling_is_read_by_the_claims_that_name_it_alone(tmp_path):
@@ -349,9 +386,11 @@ def test_the_printed_numbers_that_disagree_are_flagged():
 
 def test_undecided_rows_and_rereadings_stay_out_of_the_tally(tmp_path):
     """An empty mask is not applicable, an absolute V of a rebuilt scene not comparable, the
-    clamp true by construction; "global above the reference" re-reads the size row of the
-    same ε_rel. None of them is counted. Caught: the tally counting every row with a
-    decided verdict (re-readings twice), and an empty mask's NaN left 'inconclusive'."""
+    clamp true by construction: none of them is counted. "Global above the reference" is
+    an ordering on the same ε_rel as a size row: two claims, both counted. Caught: the
+    tally counting every row with a decided verdict, an empty mask's NaN left
+    'inconclusive', and the ordering taken as a re-reading of the size (its rule left out
+    of what a row claims)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     q = paths[quantities.QUANTITIES_STEM]
@@ -368,7 +407,7 @@ def test_undecided_rows_and_rereadings_stay_out_of_the_tally(tmp_path):
         spec.BY_CONSTRUCTION
     size = rows["cornell-box: ε_rel of global learning, K = 16, per sample"]
     above = rows["cornell-box: global learning above the reference, K = 16, per sample"]
-    assert above["same_as"] == size["id"] and size["same_as"] is None
+    assert above["same_as"] is None and size["same_as"] is None
     assert above["verdict"] == size["verdict"] == spec.REPRODUCED
     counted = [r for r in rows.values() if r["verdict"] in spec.DECIDED and r["same_as"] is None]
     assert sum(decide.tally(list(rows.values())).values()) == len(counted) < len(rows) - 10

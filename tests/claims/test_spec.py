@@ -22,8 +22,10 @@ def config_for(budget: str) -> dict:
 
 def test_the_claims_file_covers_the_supplemental():
     """Every claim the issue lists is in the file, once per configured scene where it says
-    so; ε_rel claims come as a timed and a per-sample row. Caught: only the timed row of each
-    ε_rel claim kept."""
+    so; ε_rel claims come as per-sample, timed and by-rays rows, a caption's (its number
+    timed) as the last two; Fig. 6's α claims, stated for the Cornell box, are the
+    artifact's own on the other scenes. Caught: only the timed row of each ε_rel claim
+    kept, and `stated_for` ignored (the statue's α rows in Fig. 6's group)."""
     rows = spec.resolve(build_plan(config_for("default")), SPEC)
     text = [c.claim for c in rows]
     assert len(text) == len(set(text))
@@ -34,9 +36,17 @@ def test_the_claims_file_covers_the_supplemental():
                   "Convergence from every α₀ and the clamp", "The scenes"):
         assert group in groups, group
     eps = [c for c in rows if c.quantity.key in spec.VERSIONS or c.version]
-    assert {c.version for c in eps} == {"timed", "per sample"}
+    assert {c.version for c in eps} == {"timed", "per sample", "by rays"}
     paper = [c for c in eps if c.group != spec.OWN_GROUP]
-    assert sum(c.version == "timed" for c in paper) == sum(c.version == "per sample" for c in paper)
+    assert sum(c.version == "timed" for c in paper) == sum(c.version == "by rays" for c in paper)
+    # a caption's number is timed: no per-sample row; Figs. 6–10's numbers convert, so they have one
+    assert not any(c.group == "Captions of Figs. 2–4" and c.version == "per sample" for c in rows)
+    assert "cornell-box: ε_rel of global learning, K = 16, per sample" in text
+    alpha = [c for c in rows if c.quantity.key.startswith("alpha_") and c.quantity.table == "quantities"
+             and "α₀" not in c.claim]
+    assert {c.quantity.scenes for c in alpha if c.group == "The α maps (Fig. 6, caption)"} == {("cornell-box",)}
+    own = [c for c in alpha if c.group == spec.OWN_GROUP]
+    assert own and all("stated for cornell-box: ours on this scene" in c.source for c in own)
     # our efficiency objective claims the clock, not the samples (it trades V for rays)
     assert not any("efficiency objective" in c.claim and c.version == "per sample" for c in rows)
     for scene in CONFIG["scenes"]:
@@ -85,7 +95,7 @@ def test_a_bad_claims_file_names_the_claim_and_what_is_allowed(tmp_path, change,
      "either not_comparable or by_construction, not both"),
     (lambda e: e["quantity"].update(key="V") or e.update(versions=["timed"]),
      "only a claim on epsilon_rel has versions"),
-    (lambda e: e.update(versions=["timed", "at N"]), "versions[1] 'at N'; allowed: timed, per sample"),
+    (lambda e: e.update(versions=["timed", "at N"]), "versions[1] 'at N'; allowed: per sample, timed, by rays"),
     (lambda e: e.update(rule="reaches", than=1.0), "rule reaches takes a quantity as than"),
     (lambda e: e.update(rule="size"), "rule size takes neither than nor value"),
     (lambda e: e.update(than="direct"), "than 'direct'; allowed: a number or a quantity"),

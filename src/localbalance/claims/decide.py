@@ -23,9 +23,9 @@ from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse, with_learner
 from ..pipeline.plan import Plan, Settings, shown_learn_spp
 from ..vocabulary import LEARNED_MODES, Row
 from .quantities import VALIDATION_STEM, in_study, table_stem
-from .spec import (AT_STATED_N, BEST, DECIDED, EXTREMES, FIGURE_TABLES, INCONCLUSIVE,
-                   NOT_APPLICABLE, NOT_REPRODUCED, PER_SAMPLE_KEY, REPRODUCED, TIMED_KEY, Claim, ClaimError,
-                   Quantity, kind_figure, load, printed_block, resolve, unit_of)
+from .spec import (AT_STATED_N, BEST, DECIDED, EXTREMES, FIGURE_TABLES, INCONCLUSIVE, NOT_APPLICABLE,
+                   NOT_REPRODUCED, PER_SAMPLE, PER_SAMPLE_KEY, RAYS_KEY, READINGS_DIFFER, REPRODUCED, TIMED_KEY,
+                   Claim, ClaimError, Quantity, kind_figure, load, printed_block, resolve, unit_of)
 from .units import format_value, measured
 
 UNEXPLAINED = "unexplained"    # the cause of a not-reproduced row that nothing measured explains
@@ -143,8 +143,8 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
     degrees of freedom."""
     timed = q.key == TIMED_KEY
     base = PER_SAMPLE_KEY if timed else q.key
-    if base not in (PER_SAMPLE_KEY, AT_STATED_N):
-        raise ClaimError(f"a best reads ε_rel (timed, per sample or at the supplemental's N), not {q.key!r}")
+    if base not in (PER_SAMPLE_KEY, AT_STATED_N, RAYS_KEY):
+        raise ClaimError(f"a best reads ε_rel (timed, per sample, by rays or at the supplemental's N), not {q.key!r}")
     seeds: dict[tuple, dict[int, float]] = {}
     for r in per_seed:
         seeds.setdefault((r[Row.SCENE], r[Row.NAME]), {})[int(r[Row.SEED])] = _number(r[base])
@@ -205,13 +205,21 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, cat:
 
 # ----------------------------------------------------------------------- the supplemental's values
 
-def _printed_value(key: str, entry: dict, printed_ref: dict) -> float | None:
-    """A printed column's value of a key: ε_rel as printed; per sample ε_rel·T/T_ref (its
-    3–4 printed digits, where V_ref/V has 2); V as printed."""
-    if key == TIMED_KEY:
-        return entry["epsilon_rel"] / 100.0 if entry is not printed_ref else 1.0
+def _printed_value(key: str, entry: dict, printed_ref: dict, from_VT: bool = False) -> float | None:
+    """A printed column's value of a key: ε_rel as printed (timed, and by rays: the
+    supplemental's cost is its clock); per sample ε_rel·T/T_ref (its 3–4 printed digits,
+    where V_ref/V has 2); V as printed. ``from_VT``: ε_rel read from the printed V and T
+    instead, V_ref·T_ref/(V·T), and per sample V_ref/V."""
+    if entry is printed_ref and key in (TIMED_KEY, RAYS_KEY, PER_SAMPLE_KEY, AT_STATED_N):
+        return 1.0
+    if key in (TIMED_KEY, RAYS_KEY):
+        if from_VT:
+            return printed_ref["V"] * printed_ref["T"] / (entry["V"] * entry["T"])
+        return entry["epsilon_rel"] / 100.0
     if key in (PER_SAMPLE_KEY, AT_STATED_N):
-        return entry["epsilon_rel"] / 100.0 * entry["T"] / printed_ref["T"] if entry is not printed_ref else 1.0
+        if from_VT:
+            return printed_ref["V"] / entry["V"]
+        return entry["epsilon_rel"] / 100.0 * entry["T"] / printed_ref["T"]
     if key == "V":
         return entry["V"]
     return None
@@ -247,13 +255,14 @@ def _printed_entries(q: Quantity, printed: Mapping) -> list[tuple[dict, dict]] |
     return out
 
 
-def paper_value(q: Quantity, printed: Mapping) -> float | None:
+def paper_value(q: Quantity, printed: Mapping, from_VT: bool = False) -> float | None:
     """The supplemental's value of a quantity from the numbers Figs. 6–10 print (a curves
-    table reads those of the scene's renders figure); None where it prints none."""
+    table reads those of the scene's renders figure; ``from_VT``: ε_rel from the printed
+    V and T); None where it prints none."""
     entries = _printed_entries(q, printed)
     if not entries:
         return None
-    values = [_printed_value(q.key, e, ref) for e, ref in entries]
+    values = [_printed_value(q.key, e, ref, from_VT) for e, ref in entries]
     if None in values:
         return None
     if q.best is None and len(values) != 1:
@@ -261,21 +270,31 @@ def paper_value(q: Quantity, printed: Mapping) -> float | None:
     return BEST[q.best](values) if q.best else values[0]
 
 
-def supplemental_value(claim: Claim, printed: Mapping) -> float | None:
+def supplemental_value(claim: Claim, printed: Mapping, from_VT: bool = False) -> float | None:
     """The supplemental's value of the row: of its quantity, or of the difference (the
-    ratio, for ``reaches``) of its two."""
-    left = claim.supplemental if claim.supplemental is not None else paper_value(claim.quantity, printed)
+    ratio, for ``reaches``) of its two (``from_VT``: read from the printed V and T)."""
+    left = claim.supplemental if claim.supplemental is not None else paper_value(claim.quantity, printed, from_VT)
     if isinstance(claim.than, Quantity):
-        right = paper_value(claim.than, printed)
+        right = paper_value(claim.than, printed, from_VT)
         return None if left is None or right is None else left - right
     return left
+
+
+def _printed_disagrees(claim: Claim, printed: Mapping) -> bool:
+    """Whether a printed column the row reads has a V and T that disagree with its
+    printed ε_rel beyond rounding (then the row is decided against both readings)."""
+    return claim.supplemental is None and any(
+        entry is not reference and printed_disagreement(entry, reference) is not None
+        for q in (claim.quantity, claim.than) if isinstance(q, Quantity) and not q.best
+        and q.key in (TIMED_KEY, PER_SAMPLE_KEY, RAYS_KEY, AT_STATED_N)
+        for entry, reference in _printed_entries(q, printed) or ())
 
 
 def _printed_note(claim: Claim, printed: Mapping) -> list[str]:
     """Where the printed V and T of a column the row reads disagree with its printed ε_rel."""
     notes = []
     for q in (claim.quantity, claim.than):
-        if not isinstance(q, Quantity) or q.best or q.key not in (TIMED_KEY, PER_SAMPLE_KEY):
+        if not isinstance(q, Quantity) or q.best or q.key not in (TIMED_KEY, PER_SAMPLE_KEY, RAYS_KEY):
             continue
         for entry, reference in _printed_entries(q, printed) or ():
             if entry is not reference and (from_VT := printed_disagreement(entry, reference)) is not None:
@@ -388,7 +407,8 @@ def _combine(claim: Claim, left: Reading, right: Reading | None) -> tuple[float,
 
 @dataclass(frozen=True)
 class Decision:
-    """A row's value, its error, degrees of freedom and verdict."""
+    """A row's value, its error, degrees of freedom and verdict, with the bounds it was
+    decided against (``bounds``) and the quantile q of its interval x ± q·SE."""
 
     x: float
     se: float | None
@@ -397,6 +417,33 @@ class Decision:
     rule: str            # the rule in words (bounds)
     left: Reading
     right: Reading | None
+    kind: str = "band"
+    low: float = -math.inf
+    high: float = math.inf
+    q: float = math.nan
+
+    def direction(self) -> str:
+        """Where a value that is not reproduced lies: "above" or "below" the claim's band
+        or bound; "" for any other verdict."""
+        if self.verdict != NOT_REPRODUCED:
+            return ""
+        if self.kind in ("above", "at_least"):
+            return "below"
+        if self.kind == "below":
+            return "above"
+        return "above" if self.x > self.high else "below"
+
+    def straddled(self, unit: str) -> str:
+        """For an inconclusive row with an error: the bounds its interval x ± q·SE holds,
+        in words (that the value lies within q·SE of them)."""
+        if self.verdict != INCONCLUSIVE or missing(self.se) or math.isnan(self.x) or math.isnan(self.q):
+            return ""
+        a, b = self.x - self.q * self.se, self.x + self.q * self.se
+        held = [bound for bound in dict.fromkeys((self.low, self.high)) if math.isfinite(bound) and a < bound <= b]
+        if not held:
+            return ""
+        return (f"within q·SE = {format_value(self.q * self.se, unit)} (q = {self.q:.2f}) of the bound "
+                + " and ".join(format_value(bound, unit) for bound in held))
 
 
 def _decide(claim: Claim, tables: Mapping, settings: Settings, decision: dict, supplemental_: float | None,
@@ -406,8 +453,8 @@ def _decide(claim: Claim, tables: Mapping, settings: Settings, decision: dict, s
     x, se, df = _combine(claim, left, right)
     unit = _row_unit(claim)
     kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
-    return Decision(x, se, df, verdict(kind, x, se, quantile(decision["false_alarm_rate"], df), low, high),
-                    rule, left, right)
+    q = quantile(decision["false_alarm_rate"], df)
+    return Decision(x, se, df, verdict(kind, x, se, q, low, high), rule, left, right, kind, low, high, q)
 
 
 def _row_unit(claim: Claim) -> str:
@@ -429,7 +476,9 @@ def _at_stated_N(claim: Claim) -> Claim | None:
 def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, spec: dict, cat: Mapping,
            studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> dict:
     """The claims table's row of one claim (``cat``: the plan's figures; ``studies``:
-    {study: its tables}, read for the claims of their scenes)."""
+    {study: its tables}, read for the claims of their scenes). Where the supplemental's
+    printed ε_rel and its printed V and T disagree, the row is decided against both and,
+    where the two verdicts differ, it is READINGS_DIFFER (outside the tally)."""
     decision = spec["decision"]
     supplemental_ = supplemental_value(claim, spec["printed"])
     d = _decide(claim, tables, settings, decision, supplemental_, cat)
@@ -450,6 +499,15 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, s
         notes.append("no value (not measured)")
     elif result == INCONCLUSIVE and missing(d.se) and claim.rule != "at_least":
         notes.append("no standard error (a single seed)")
+    elif d.straddled(unit):
+        notes.append(d.straddled(unit))
+    if claim.status is None and _printed_disagrees(claim, spec["printed"]):
+        from_VT = supplemental_value(claim, spec["printed"], from_VT=True)
+        other = _decide(claim, tables, settings, decision, from_VT, cat)
+        notes.append(f"against the printed V and T ({format_value(from_VT, unit)}): {other.verdict}; against the "
+                     f"printed ε_rel ({format_value(supplemental_, unit)}): {d.verdict}")
+        if other.verdict != d.verdict:
+            result = READINGS_DIFFER
     if claim.status is not None:
         result = claim.status
         notes.insert(0, claim.why)
@@ -468,22 +526,22 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, s
                          f"seed{'s' * (study['seeds'] != 1)}): "
                          f"{measured(sd.x, sd.se, unit)} ({sd.verdict})")
     return {"claim": claim.claim, "group": claim.group, "source": claim.source, "kind": _kind(claim),
-            "supplemental": supplemental_, "reproduced": d.x, "se": d.se,
+            "reading": claim.reading, "supplemental": supplemental_, "reproduced": d.x, "se": d.se,
             "df": d.df if math.isfinite(d.df) else None, "rule": d.rule,
-            "verdict": result, "note": "; ".join(notes), "figure": cat[claim.figure].stem, "unit": unit,
+            "verdict": result, "direction": d.direction() if result == NOT_REPRODUCED else "",
+            "note": "; ".join(notes), "figure": cat[claim.figure].stem, "unit": unit,
             "_claim": claim, "_extra": extra}
 
 
 def _kind(claim: Claim) -> str:
-    """What a row decides, for the headline: an ordering or a size, per sample or timed."""
-    kind = "size" if claim.rule == "size" else "ordering"
-    return f"{kind}, timed" if claim.version == "timed" else kind
+    """What a row decides, for the headline: an ordering or a size (its reading apart)."""
+    return "size" if claim.rule == "size" else "ordering"
 
 
 def _reading_key(claim: Claim) -> tuple:
-    """What a row measures: its quantities and, for a difference or ratio, how they combine."""
-    return (claim.quantity, claim.than if isinstance(claim.than, Quantity) else None,
-            claim.rule if claim.rule == "reaches" else None)
+    """What a row claims of a measurement: its quantities, how they combine, and its rule,
+    so that an ordering and a size on the same measurement are two claims."""
+    return (claim.quantity, claim.than if isinstance(claim.than, Quantity) else None, claim.rule)
 
 
 def _cause(row: dict, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
@@ -503,13 +561,14 @@ def _cause(row: dict, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
         raise ClaimError(f"claim {claim.claim!r}: its premise {claim.premise!r} is no row of the table")
     if premise is not None and premise["verdict"] == NOT_REPRODUCED:
         return f"its premise is not reproduced in the rebuilt scene: #{premise['id']}, {premise['claim']}"
-    if claim.version == "timed":
-        twin = rows_by_claim.get(claim.claim.removesuffix(", timed") + ", per sample")
+    if claim.reading != PER_SAMPLE:
+        twin = rows_by_claim.get(claim.claim.removesuffix(f", {claim.reading}") + f", {PER_SAMPLE}")
+        cost = ("the clock: the time ratios are this run's machine's, not the supplemental's GPUs"
+                if claim.version == "timed" else "the cost in rays, where the supplemental's is its GPUs' time")
         if twin is not None and twin["verdict"] == REPRODUCED:
-            return (f"the clock: per sample it reproduces (#{twin['id']}); the time ratios are this "
-                    f"run's machine's, not the supplemental's GPUs")
+            return f"{cost}; per sample it reproduces (#{twin['id']})"
         if twin is not None and twin["verdict"] == NOT_REPRODUCED:
-            return f"as per sample (#{twin['id']}): the samples' variance, before any clock"
+            return f"as per sample (#{twin['id']}, {twin['direction']}): the samples' variance, before any cost"
     tried = ([(f"at N = {supplemental.N}", at_N.verdict)] if at_N is not None else []) + [
         (spec["studies"][name]["what"], sd.verdict) for name, sd in extra.get("studies", {}).items()]
     return UNEXPLAINED + "".join(f"; {verdict} {what}" for what, verdict in tried)

@@ -63,22 +63,43 @@ class _Link(_Cell):
         return "–" if missing(row.get(self.key)) else f"#{int(row[self.key])}"
 
 
+class _Verdict(_Cell):
+    """The verdict, with the direction of a value that is not reproduced (CSV: apart)."""
+
+    def keys(self) -> list[str]:
+        return ["verdict", "direction"]
+
+    def cell(self, row: dict) -> str:
+        v = row["verdict"]
+        text = v if missing(row.get("direction")) else f"{v} ({row['direction']})"
+        return text if v == REPRODUCED else f"**{text}**"
+
+
+def _df(value: object) -> str:
+    """Degrees of freedom, to 2 significant digits ("∞": an error over many pixels)."""
+    return "∞" if missing(value) else f"{float(value):.2g}" if float(value) < 10 else f"{float(value):.0f}"
+
+
 CLAIM_COLUMNS = (
     _Cell("id", "#"),
     _Cell("claim", "claim"),
     _Cell("group", "group"),
     _Cell("kind", "kind"),
+    _Cell("reading", "reading"),
     _Cell("source", "source"),
     _Value("supplemental", "supplemental"),
-    _Measured("reproduced", "reproduced"),
+    _Measured("reproduced", "ours"),
+    _Cell("df", "df", _df),
+    _Verdict("verdict", "verdict"),
     _Cell("rule", "rule"),
-    _Cell("df", "df", lambda v: f"{v:g}"),
-    _Cell("verdict", "verdict", lambda v: v if v == REPRODUCED else f"**{v}**"),
     _Link("same_as", "re-reads"),
     _Cell("cause", "cause"),
     _Cell("note", "note"),
     _Cell("figure", "figure"),
 )
+# The columns at a glance (the report's page, docs/results.md); the rest is folded per row
+GLANCE = ("id", "claim", "supplemental", "reproduced", "df", "verdict")
+FOLDED = ("source", "rule", "same_as", "cause", "note")
 
 
 def _in(unit: str):
@@ -121,15 +142,22 @@ def rule_statement(spec: dict) -> str:
     d = spec["decision"]
     return (f"Each row is decided on its interval value ± q·SE, q the one-sided quantile of Student's t "
             f"at a false-alarm rate of {d['false_alarm_rate']:g} per bound with the SE's degrees of freedom "
-            f"(the seeds less one; normal for an error over a mask's pixels), so that a true claim is "
+            f"(df: the SE over the seeds is read pixel by pixel, each pixel's spread between the seeds, "
+            f"with Satterthwaite's effective degrees of freedom; a clock's over the seeds, the seeds less "
+            f"one; a time ratio's its rounds less one; a combined error Welch–Satterthwaite's; normal, ∞, "
+            f"for an error over a mask's pixels), so that a true claim is "
             f"called not reproduced, or a false one reproduced, at most at that rate per bound: an ordering "
             f"holds when the interval lies past its bound, a size when it lies within ×÷{d['size_factor']:g} "
             f"of the supplemental's value (a wider, stated tolerance: the scenes are rebuilt and the "
             f"supplemental timed GPUs), a weight within {d['alpha']:g}, and the row is inconclusive where "
             f"the interval straddles a bound or has no error. A best (the captions' \"can achieve\") "
             f"reads only the supplemental's method, chooses its render on the first seed and reports it on "
-            f"the others; the tally counts each distinct measurement once and leaves out the rows that are "
-            f"not comparable, not applicable or true by construction.")
+            f"the others, with the same pixel-wise error over those. Each ε_rel is read three ways: per "
+            f"sample (the method, free of any clock), timed (this machine's clock) and by rays (a cost "
+            f"free of the machine); a caption's number, timed, has no per-sample row. The tally counts "
+            f"each distinct claim once (an ordering and a size on one measurement are two) and leaves "
+            f"out the rows that are not comparable, not applicable, true by construction, or whose "
+            f"verdict differs between the supplemental's own printed ε_rel and its printed V and T.")
 
 
 def assumptions(settings: Settings) -> str:
@@ -157,21 +185,30 @@ def _rst(text: str) -> str:
     return re.sub(r"([\\`*|_])", r"\\\1", str(text))
 
 
-def report_page(rows: Sequence[dict], settings: Settings, spec: dict) -> str:
-    """The report's front-page table (reStructuredText): every claim, linked to its figure."""
-    counts = tally(rows)
-    lines = [f"{len(rows)} rows, {sum(counts.values())} distinct claims decided: "
-             + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "", _rst(caption(settings, spec)), "",
-             ".. list-table::", "   :header-rows: 1", ""]
-    lines += ["   * - " + "\n     - ".join(("#", "claim", "source", "supplemental", "reproduced", "rule",
-                                             "verdict", "re-reads", "cause", "note"))]
+def glance_and_folded(rows: Sequence[dict]) -> tuple[list, list[tuple[dict, list[tuple[str, str]]]]]:
+    """The claims table at a glance (GLANCE's columns) and, per row, its folded cells
+    (FOLDED's: title, text), those with something to say."""
     column = {c.key: c for c in CLAIM_COLUMNS}
+    folded = [(r, [(column[k].title, column[k].cell(r)) for k in FOLDED if column[k].cell(r) != "–"]) for r in rows]
+    return [column[k] for k in GLANCE], folded
+
+
+def report_page(rows: Sequence[dict], settings: Settings, spec: dict) -> str:
+    """The report's front page (reStructuredText): the claims at a glance, each row's
+    source, rule, cause and note below it, linked to its figure."""
+    counts = tally(rows)
+    glance, folded = glance_and_folded(rows)
+    lines = [f"{len(rows)} rows, {sum(counts.values())} distinct claims: "
+             + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "", _rst(caption(settings, spec)), "",
+             ".. list-table::", "   :header-rows: 1", "   :widths: 4 50 12 16 6 12", ""]
+    lines += ["   * - " + "\n     - ".join(c.title for c in glance)]
     for r in rows:
-        cells = [str(r["id"]), _rst(r["claim"]), f"{_rst(r['source'])} (`{r['figure']}.png`_)",
-                 _rst(column["supplemental"].cell(r)), _rst(column["reproduced"].cell(r)),
-                 _rst(r["rule"]), r["verdict"] if r["verdict"] == REPRODUCED else f"**{r['verdict']}**",
-                 _rst(column["same_as"].cell(r)), _rst(r["cause"]) or "–", _rst(r["note"]) or "–"]
-        lines.append("   * - " + "\n     - ".join(cells))
+        lines.append("   * - " + "\n     - ".join(_rst(c.cell(r)) if c.key != "verdict" else c.cell(r)
+                                                    for c in glance))
+    lines += ["", "**Each row's source, rule, cause and note**", ""]
+    for r, cells in folded:
+        lines.append(f"**#{r['id']}** (`{r['figure']}.png`_) " + "; ".join(f"*{t}*: {_rst(v)}" for t, v in cells))
+        lines.append("")
     return "\n".join(lines) + "\n"
 
 

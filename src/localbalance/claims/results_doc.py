@@ -30,8 +30,8 @@ from ..measure.columns import SUMMARY_COLUMNS
 from ..vocabulary import Row, Stat
 from .decide import tally
 from .quantities import QUANTITIES_STEM
-from .report import CLAIM_COLUMNS, CLAIMS_STEM, rule_statement
-from .spec import DECIDED, OWN_GROUP, load
+from .report import CLAIMS_STEM, glance_and_folded, rule_statement
+from .spec import BY_RAYS, INCONCLUSIVE, NOT_REPRODUCED, OWN_GROUP, PER_SAMPLE, REPRODUCED, TIMED, load
 
 DOC, SUMMARY, INPUTS = "docs/results.md", "docs/summary.md", "docs/results"
 # the README quotes docs/summary.md between these lines (readme_with_summary)
@@ -149,35 +149,43 @@ def _duration(seconds: float) -> str:
 
 
 def _counted(counts: dict[str, int]) -> str:
-    """"a of n reproduced, b not reproduced, c inconclusive" (the verdicts that occur)."""
+    """"d of n decided (a reproduced, b not reproduced), c inconclusive": decided is
+    reproduced or not reproduced."""
     n = sum(counts.values())
-    parts = [f"{counts['reproduced']} of {n} reproduced"] + [f"{counts[v]} {v}" for v in DECIDED[1:] if counts[v]]
-    return ", ".join(parts)
+    decided = counts[REPRODUCED] + counts[NOT_REPRODUCED]
+    parts = [f"{counts[REPRODUCED]} reproduced"] + [f"{counts[NOT_REPRODUCED]} not reproduced"] * bool(
+        counts[NOT_REPRODUCED])
+    text = f"{decided} of {n} decided ({', '.join(parts)})"
+    return text + (f", {counts[INCONCLUSIVE]} inconclusive" if counts[INCONCLUSIVE] else "")
 
 
 def summary(claims: Sequence[dict], run: dict) -> str:
-    """What reproduces: the distinct claims' verdicts, per sample first (the same bits on
-    every run), timed second (this run's machine), the artifact's own apart; then per group."""
+    """What reproduces: the distinct claims' verdicts per reading, per sample first (the
+    method, free of any clock), timed (this run's machine) and by rays; the artifact's own
+    apart; then per group."""
     m = run["machine"]
     paper = [r for r in claims if r["group"] != OWN_GROUP]
-    decided = tally(paper)
-    left_out = len(paper) - sum(decided.values())
+    left_out = len(paper) - sum(tally(paper).values())
 
-    def of(rows, *kinds):
-        return tally([r for r in rows if r["kind"] in kinds])
+    def of(rows, reading, kind=None):
+        return tally([r for r in rows if r["reading"] == reading and kind in (None, r["kind"])])
+
+    def line(reading, what):
+        counts = of(paper, reading)
+        return (f"- {what}: {_counted(counts)}; the orderings {_counted(of(paper, reading, 'ordering'))}, "
+                f"the sizes {_counted(of(paper, reading, 'size'))}.")
 
     lines = [f"On the `{run['budget']}` budget (run of {run['last_end'][:10]}, commit {run['commit']}; "
-             f"{_duration(run['span_s'])} on {m['cores']} cores of {m['processor']}), "
-             f"{sum(decided.values())} distinct claims of the supplemental are decided: "
-             f"{_counted(decided)} ({left_out} of its {len(paper)} rows re-read another row's measurement, "
-             f"or are not comparable, not applicable or true by construction, and are not counted).", "",
-             f"- Per sample, the same bits on every run: the orderings {_counted(of(paper, 'ordering'))}; "
-             f"the sizes {_counted(of(paper, 'size'))}.",
-             f"- Timed, on this run's {m['processor']} (time ratios move between runs): the orderings "
-             f"{_counted(of(paper, 'ordering, timed'))}; the sizes {_counted(of(paper, 'size, timed'))}."]
+             f"{_duration(run['span_s'])} on {m['cores']} cores of {m['processor']}), the supplemental's "
+             f"distinct claims, by how their cost is read ({left_out} of its {len(paper)} rows re-read "
+             f"another row's claim, or are not comparable, not applicable, true by construction or read "
+             f"two ways by the supplemental's own numbers, and are not counted):", "",
+             line(PER_SAMPLE, "Per sample, the method free of any clock"),
+             line(TIMED, f"Timed, by this run's {m['processor']} (time ratios move between runs)"),
+             line(BY_RAYS, "By rays, a cost free of the machine")]
     own = [r for r in claims if r["group"] == OWN_GROUP]
     if own:
-        lines.append(f"- The artifact's own claims (Figs. 14–16): {_counted(tally(own))}.")
+        lines.append(f"- The artifact's own claims: {_counted(tally(own))}.")
     lines.append("")
     for group in dict.fromkeys(r["group"] for r in claims):
         counts = tally([r for r in claims if r["group"] == group])
@@ -224,10 +232,13 @@ def render(folder: str | os.PathLike) -> tuple[str, str]:
         "this artifact assumes where it is silent: `src/localbalance/data/supplemental.yaml`; the "
         f"quantities that no figure table has: [results/{QUANTITIES_STEM}.csv](results/{QUANTITIES_STEM}.csv).", "",
     ]
-    columns = [c for c in CLAIM_COLUMNS if c.key not in ("group", "figure", "kind", "df")]
     for group in dict.fromkeys(r["group"] for r in claims):
+        glance, folded = glance_and_folded([r for r in claims if r["group"] == group])
         lines += [f"### {group}", ""]
-        lines += markdown_table([r for r in claims if r["group"] == group], columns) + [""]
+        lines += markdown_table([r for r, _ in folded], glance) + [""]
+        lines += ["<details><summary>Each row's source, rule, cause and note</summary>", ""]
+        lines += [f"- **#{r['id']}** " + "; ".join(f"*{t}*: {v}" for t, v in cells) for r, cells in folded]
+        lines += ["", "</details>", ""]
     lines += ["## The figures' tables", "",
               "Mean ± standard error over the seeds (ε_rel over the reference of the same seed).", ""]
     for stem, rows in tables.items():

@@ -25,12 +25,13 @@ from ..vocabulary import Row
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"
 SCHEMA_PATH = files("localbalance") / "data" / "claims.schema.yaml"
-# Decided verdicts (counted in the tally), then those that are shown but not counted
+# The verdicts counted in the tally (the first two are "decided"), then those shown but not
+# counted ("readings differ": the supplemental's own printed numbers give two verdicts)
 DECIDED = ("reproduced", "not reproduced", "inconclusive")
-UNDECIDED = ("not comparable", "not applicable", "by construction")
+UNDECIDED = ("not comparable", "not applicable", "by construction", "readings differ")
 VERDICTS = DECIDED + UNDECIDED
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = DECIDED
-NOT_COMPARABLE, NOT_APPLICABLE, BY_CONSTRUCTION = UNDECIDED
+NOT_COMPARABLE, NOT_APPLICABLE, BY_CONSTRUCTION, READINGS_DIFFER = UNDECIDED
 # The kinds of table a quantity reads (the schema's `table`, with `quantities`)
 FIGURE_TABLES = ("curves", "renders", "three_strategies")   # what a figure of one scene shows
 KIND_TABLES = ("learners", "control_variate", "decomposition")   # the one figure of that kind
@@ -38,9 +39,12 @@ OWN_GROUP = "The artifact's own claims"                      # claims of ours, n
 LINKS = ("scenes", "convergence", "colormap")                # figure kinds a row may link to
 BEST = {"max": max, "min": min}
 EXTREMES = {"smallest": min, "largest": max}                 # a render's M or film, among its rows
-# A claim on ε_rel is two rows: the timed ε (the supplemental's) and the per-sample one
-PER_SAMPLE_KEY, TIMED_KEY = "epsilon_rel_per_sample", "epsilon_rel"
-VERSIONS = {TIMED_KEY: (("timed", TIMED_KEY), ("per sample", PER_SAMPLE_KEY))}
+# A claim on ε_rel is three rows, one per reading of the cost: per sample (the method, free
+# of any clock), timed (this machine's clock; the supplemental's ε are timed) and by rays
+# (the rays traced, a cost free of the machine). Every other claim reads per sample.
+PER_SAMPLE_KEY, TIMED_KEY, RAYS_KEY = "epsilon_rel_per_sample", "epsilon_rel", "epsilon_rel_rays"
+READINGS = PER_SAMPLE, TIMED, BY_RAYS = "per sample", "timed", "by rays"
+VERSIONS = {TIMED_KEY: ((PER_SAMPLE, PER_SAMPLE_KEY), (TIMED, TIMED_KEY), (BY_RAYS, RAYS_KEY))}
 AT_STATED_N = Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N         # per sample at the supplemental's N
 RATIO_KEYS = {"epsilon_rel", "epsilon_rel_per_sample", AT_STATED_N, "epsilon_rel_weights", "epsilon_rel_rays",
               "direct_light_share", "direct_pixel_share"}
@@ -169,10 +173,15 @@ class Claim:
     than: float | Quantity | None = None
     value: float | None = None
     supplemental: float | None = None     # given by the claims file (else from `printed`)
-    version: str = ""                     # timed | per sample, for ε_rel
+    version: str = ""                     # one of READINGS, for ε_rel
     status: str | None = None             # NOT_COMPARABLE or BY_CONSTRUCTION, with its reason
     why: str = ""
     premise: str | None = None            # the claim (its row's words) this one rests on
+
+    @property
+    def reading(self) -> str:
+        """How the row's cost is read: its version for ε_rel, else per sample (no clock)."""
+        return self.version or PER_SAMPLE
 
 
 class _Keep(dict):
@@ -284,7 +293,9 @@ def paper_figure(name: str) -> str:
 
 def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
     """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
-    claims split into their timed and per-sample rows."""
+    claims split into a row per reading (VERSIONS; a given value is the supplemental's
+    timed one, which the by-rays row reads too), an instance beyond the scenes it is
+    ``stated_for`` made one of the artifact's own."""
     spec = spec if spec is not None else load()
     settings, cat = plan.settings, plan.figures
     out = []
@@ -303,7 +314,11 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
             text = e["claim"].format_map(_Keep(supplemental=said))
             source = e["source"].format_map(_Keep(figure=paper_figure(figure)))
             status = NOT_COMPARABLE if "not_comparable" in e else BY_CONSTRUCTION if "by_construction" in e else None
-            base = Claim(text, e["group"], source, e["rule"], q, figure, than, e.get("value"), given,
+            group = e["group"]
+            stated = e.get("stated_for")
+            if stated is not None and values.get("scene") not in stated:   # the claim carried beyond its scenes
+                group, source = OWN_GROUP, f"{source}, stated for {', '.join(stated)}: ours on this scene"
+            base = Claim(text, group, source, e["rule"], q, figure, than, e.get("value"), given,
                          status=status, why=e.get("not_comparable", e.get("by_construction", "")),
                          premise=e.get("premise"))
             versions = VERSIONS.get(q.key)
@@ -316,7 +331,7 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
                 out.append(replace(base, claim=f"{text}, {version}", version=version,
                                    quantity=replace(q, key=key),
                                    than=replace(than, key=key) if isinstance(than, Quantity) else than,
-                                   supplemental=given if version == "timed" else None))
+                                   supplemental=given if version != PER_SAMPLE else None))
     names = [c.claim for c in out]
     if len(set(names)) != len(names):
         raise ClaimError(f"claims repeat: {sorted({n for n in names if names.count(n) > 1})}")

@@ -170,12 +170,20 @@ $defs:
       premise: {description: "the row (its words) the claim rests on: its failure is the claim's cause", type: string}
       versions:
         description: >-
-          of an ε_rel claim (key epsilon_rel), the rows it makes: some of timed (ε_rel,
-          1/(V·T)) and per sample (ε_rel_per_sample, 1/(V·N)); both by default
+          of an ε_rel claim (key epsilon_rel), the rows it makes: some of per sample
+          (ε_rel_per_sample, 1/(V·N)), timed (ε_rel, 1/(V·T)) and by rays (ε_rel_rays, rays
+          as the cost); all three by default
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [timed, per sample]}
+        items: {enum: [per sample, timed, by rays]}
+      stated_for:
+        description: >-
+          the scenes the supplemental states the claim for; its instances on other scenes
+          are the artifact's own (their group), the source saying so
+        type: array
+        minItems: 1
+        items: {type: string}
       figure:
         description: the figure the report links the row to, when it is not the table's
         enum: [renders, scenes, convergence, colormap]

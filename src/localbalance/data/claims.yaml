@@ -5,10 +5,14 @@
 # The grammar of this file, each key and what it means: claims.schema.yaml beside it (a
 # JSON schema, checked on every load).
 #
-# A quantity whose key is epsilon_rel gives two rows: timed (epsilon_rel, 1/(V·T)) and per
-# sample (epsilon_rel_per_sample, 1/(V·N)). The supplemental's ε are timed; its per-sample
-# values follow from what it prints, ε_rel·T/T_ref at the same N. A per-sample row is also
-# read at the supplemental's N from the run's own phases (its note).
+# A quantity whose key is epsilon_rel gives a row per reading of the cost: per sample
+# (epsilon_rel_per_sample, 1/(V·N): the method, free of any clock), timed (epsilon_rel,
+# 1/(V·T): this machine's clock) and by rays (epsilon_rel_rays: the rays traced, a cost
+# free of the machine). The supplemental's ε are timed, and the by-rays row reads the same
+# number; its per-sample values follow from what it prints, ε_rel·T/T_ref at the same N,
+# so a claim whose number the supplemental gives only timed (a caption's) has no
+# per-sample row (`versions`). A per-sample row is also read at the supplemental's N from
+# the run's own phases (its note).
 #
 # A quantity's K is the supplemental's; where the budget does not render that K, the row
 # reads the budget's largest K below it and its note says so, as it does for every
@@ -95,6 +99,7 @@ claims:
   - claim: "{scene}: global learning can achieve about {supplemental}"
     group: "Captions of Figs. 2–4"
     source: "{figure}, caption"
+    versions: [timed, by rays]
     each: {scene: [cornell-box, statue, cornell-indirect]}
     quantity: {table: curves, scene: "{scene}", render: {learning: global}, key: epsilon_rel, best: max}
     rule: size
@@ -102,6 +107,7 @@ claims:
   - claim: "{scene}: direct learning (Lu et al., Sbert et al.) achieves only about {supplemental}"
     group: "Captions of Figs. 2–4"
     source: "{figure}, caption"
+    versions: [timed, by rays]
     each: {scene: [cornell-box, statue, cornell-indirect]}
     quantity: {table: curves, scene: "{scene}", render: {learning: direct}, key: epsilon_rel, best: max}
     rule: size
@@ -109,6 +115,7 @@ claims:
   - claim: "{scene}: direct learning is less efficient than the balance heuristic"
     group: "Captions of Figs. 2–4"
     source: "{figure}, caption"
+    versions: [timed, by rays]
     each: {scene: [cornell-box]}
     quantity: {table: curves, scene: "{scene}", render: {learning: direct}, key: epsilon_rel, best: max}
     rule: below
@@ -207,6 +214,7 @@ claims:
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (top part)"
     each: {scene: "*"}
+    stated_for: [cornell-box]
     quantity: {table: quantities, scene: "{scene}", render: {learning: direct, K: 16}, key: alpha_unlit}
     rule: near
     value: 0.5
@@ -216,6 +224,7 @@ claims:
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (top part)"
     each: {scene: "*"}
+    stated_for: [cornell-box]
     quantity: {table: quantities, scene: "{scene}", render: {learning: direct, K: 16}, key: clamp_distance_direct}
     rule: near
     value: 0.0
@@ -224,6 +233,7 @@ claims:
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (bottom part)"
     each: {scene: "*"}
+    stated_for: [cornell-box]
     quantity: {table: quantities, scene: "{scene}", render: {learning: global, K: 16}, key: alpha_unlit}
     rule: above
     than: 0.5
@@ -232,6 +242,7 @@ claims:
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (bottom part)"
     each: {scene: "*"}
+    stated_for: [cornell-box]
     quantity: {table: quantities, scene: "{scene}", render: {learning: global, K: 16}, key: alpha_indirect}
     rule: above
     than: 0.5
@@ -240,6 +251,7 @@ claims:
     group: "The α maps (Fig. 6, caption)"
     source: "Fig. 6, caption (bottom part)"
     each: {scene: "*"}
+    stated_for: [cornell-box]
     quantity: {table: quantities, scene: "{scene}", render: {learning: global, K: 16}, key: alpha_direct}
     rule: below
     than: 0.5
@@ -283,17 +295,10 @@ claims:
     group: "The artifact's own claims"
     source: "Fig. 15 (ours), panel b"
     each: {scene: "*"}
-    versions: [timed]
+    versions: [timed, by rays]
     quantity: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: efficiency}, key: epsilon_rel}
     rule: above
     than: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: variance}, key: epsilon_rel}
-  - claim: "{scene}: the efficiency objective above the variance objective, K = 16, by rays"
-    group: "The artifact's own claims"
-    source: "Fig. 15 (ours), panel b"
-    each: {scene: "*"}
-    quantity: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: efficiency}, key: epsilon_rel_rays}
-    rule: above
-    than: {table: learners, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: grid-reuse-pooled, objective: variance}, key: epsilon_rel_rays}
   - claim: "{scene}: the control variate beats the best α (the converged ceiling) at the largest M, K = 16 (final render alone)"
     group: "The artifact's own claims"
     source: "Fig. 16 (ours), panel a"
@@ -312,7 +317,7 @@ claims:
     group: "The artifact's own claims"
     source: "Fig. 16 (ours), panel b"
     each: {scene: "*"}
-    versions: [timed]
+    versions: [timed, by rays]
     quantity: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: newton-cv}, key: epsilon_rel}
     rule: above
     than: {table: control_variate, scene: "{scene}", render: {strategies: [2, 3], learning: global, M: largest, K: 16, learner: newton}, key: epsilon_rel}

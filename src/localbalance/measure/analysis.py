@@ -150,7 +150,7 @@ SUMMARISED = (Row.V, Row.V_IMAGE, Row.T_JOB_CLOCK, Row.RAYS, *PER_SAMPLE, Row.EP
               Row.EPSILON_REL_RAYS, Row.EPSILON_REL_JOB_CLOCK)
 _PER_SEED = (Row.SEED, Row.Z)
 # The keys a best is read from: also reported over the seeds after the first (Row.HELD_OUT)
-HELD_OUT = (Row.EPSILON_REL_PER_SAMPLE, Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N)
+HELD_OUT = (Row.EPSILON_REL_PER_SAMPLE, Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N, Row.EPSILON_REL_RAYS)
 
 
 @dataclass(frozen=True)

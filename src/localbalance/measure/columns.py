@@ -50,6 +50,8 @@ MEASURED = (
     Column(Row.EPSILON_REL_PER_SAMPLE_AT_STATED_N + Row.HELD_OUT,
            "ε_rel at the supplemental's N, the seeds after the first", _percent, se=True, df=True),
     Column(Row.EPSILON_REL_RAYS, "ε_rel, rays as the cost", _percent, se=True, df=True),
+    Column(Row.EPSILON_REL_RAYS + Row.HELD_OUT, "ε_rel, rays as the cost, the seeds after the first", _percent,
+           se=True, df=True),
     Column(Row.EPSILON_REL_JOB_CLOCK, "ε_rel (the job's own clock)", _percent, se=True, df=True),
     Column(Row.TIME_RATIO, "T/T_ref (timing stage)", formatter(".3f"), se=True, df=True, absent=NOT_TIMED),
     Column(Row.V, "V (eq. 2)", formatter(".3g"), se=True, df=True),
