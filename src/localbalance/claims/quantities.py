@@ -77,13 +77,16 @@ def in_study(claim: Claim, study: dict) -> bool:
 
 def study_tables(spec: dict, plan: Plan, claims: Sequence[Claim]) -> dict[str, str]:
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
-    the claims of their configured scenes read (the same stems as the run's own tables)."""
+    the claims of their configured scenes read (the same stems as the run's own tables),
+    with the study's validation table where one of them takes a best of a figure table
+    (chosen on the first seed's per-seed rows, decide.read)."""
     settings, cat = plan.settings, plan.figures
     out = {}
     for name, study in spec["studies"].items():
-        stems = {table_stem(cat, settings, q.table, s) for c in claims
-                 for q in (c.quantity, c.than) if isinstance(q, Quantity) and in_study(c, study)
-                 for s in q.scenes}
+        read = [q for c in claims if in_study(c, study) for q in (c.quantity, c.than) if isinstance(q, Quantity)]
+        stems = {table_stem(cat, settings, q.table, s) for q in read for s in q.scenes}
+        if any(q.best is not None and q.table != "quantities" for q in read):
+            stems.add(VALIDATION_STEM)
         folder = package_path(study["folder"])
         out[name] = {stem: os.path.join(folder, f"{stem}.csv") for stem in sorted(stems)}
     return out
