@@ -134,8 +134,10 @@ def record(plan, commit: str, cmd: list[str]) -> dict:
                 f"{SCENE} with its light at y = {ORIGINAL:g}: every render and seed of the study against its "
                 f"reference of the same seed and the ground truth (z: image mean luminance, agrees when "
                 f"|z| < {z_threshold(rate):.2f}); benchmarks/studies/{HERE.name}/study.py")
+    (OUT / f"{VALIDATION_STEM}.tex").unlink()   # the tables' CSV and Markdown, as the others
     share = next(r for r in tables["claim_quantities"] if r["scene"] == SCENE and r["name"] == "groundtruth")
-    summary = [r for stem, t in tables.items() if stem != "claim_quantities" for r in t]
+    summary = list({(r["scene"], r["name"]): r for stem, t in tables.items() if stem != "claim_quantities"
+                    for r in t}.values())   # each render once (Fig. 8's are among Fig. 4's)
     relative = [cmd[0] if i == 0 else str(Path(a).relative_to(ROOT)) if a.startswith(str(ROOT)) else a
                 for i, a in enumerate(cmd)]
     run = {
