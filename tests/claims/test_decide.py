@@ -374,6 +374,24 @@ def test_undecided_rows_and_rereadings_stay_out_of_the_tally(tmp_path):
     assert sum(decide.tally(list(rows.values())).values()) == len(counted) < len(rows) - 10
 
 
+def _bathroom_at_M512(tables: dict[str, Path]) -> None:
+    """Made-up bathroom tables at M = 512, the bathroom study's shown M (in place)."""
+    for table in ("fig09_renders_bathroom", "fig10_bathroom_three_strategies"):
+        rows = read_table(tables[table])
+        for r in rows:
+            if r["learn_spp"] == 128:
+                r["learn_spp"], r["name"] = 512, r["name"].replace("-M128", "-M512")
+        write_table(rows, [c for c in SUMMARY_COLUMNS if c.key in rows[0]], tables[table].with_suffix(""))
+
+
+def _study_paths(config: dict, tables: dict[str, Path]) -> dict[str, dict[str, Path]]:
+    """{study: {stem: made-up table}}: the stems each study of claims.yaml has for the
+    configuration (quantities.study_tables), from one set of made-up tables."""
+    plan = build_plan(config)
+    return {name: {stem: tables[stem] for stem in stems}
+            for name, stems in quantities.study_tables(SPEC, plan, spec.resolve(plan, SPEC)).items()}
+
+
 def test_a_departure_measured_in_the_run_or_a_study_is_the_cause(tmp_path):
     """Bathroom, global K = 16, per sample: 3.0 in the run (not reproduced against the
     supplemental's 1.75), 1.75 at N = 32768 from its phases → cause "N"; with the value at
@@ -390,16 +408,9 @@ def test_a_departure_measured_in_the_run_or_a_study_is_the_cause(tmp_path):
     rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c")}
     assert rows[claim]["verdict"] == spec.NOT_REPRODUCED and rows[claim]["cause"].startswith("N: ")
     _set(paths[stem], None, match, **{spec.AT_STATED_N: 3.0})
-    for table in (stem, "fig10_bathroom_three_strategies"):   # the study's shown M is 512
-        rows_study = read_table(study[table])
-        for r in rows_study:
-            if r["learn_spp"] == 128:
-                r["learn_spp"], r["name"] = 512, r["name"].replace("-M128", "-M512")
-        write_table(rows_study, [c for c in SUMMARY_COLUMNS if c.key in rows_study[0]], tmp_path / "study" / table)
+    _bathroom_at_M512(study)
     _set(study[stem], None, {**match, "learn_spp": 512}, epsilon_rel_per_sample=1.75)
-    studies = {"bathroom_counts": {stem: study[stem], "fig10_bathroom_three_strategies":
-                                   study["fig10_bathroom_three_strategies"]},
-               "indirect_light": {quantities.QUANTITIES_STEM: study[quantities.QUANTITIES_STEM]}}
+    studies = _study_paths(config, study)
     rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
     assert rows[claim]["cause"].startswith("at the supplemental's M = 512 and N = 32768 it is reproduced (the "
                                            "committed study bathroom_counts")
@@ -408,3 +419,39 @@ def test_a_departure_measured_in_the_run_or_a_study_is_the_cause(tmp_path):
     rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
     assert rows[claim]["cause"] == (f"{decide.UNEXPLAINED}; not reproduced at N = 32768; not reproduced "
                                     f"at the supplemental's M = 512 and N = 32768")
+
+
+def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_path):
+    """The indirect box's per-sample ε rows, its scene rows and its α maps are also decided
+    on the study's tables (Figs. 4 and 8, the quantities; not the timed rows, nor a row of
+    another scene), a caption's best chosen on the study's own per-seed rows; a row the
+    run does not reproduce and the study does names the study as its cause. Caught: the
+    study's tables without its validation table (a best read the run's seeds), and the
+    study read for Fig. 8's rows alone (its tables list without curves)."""
+    config = config_for("default")
+    paths = fake_tables(config, tmp_path / "run")
+    study = fake_tables(config, tmp_path / "study")
+    _bathroom_at_M512(study)
+    studies = _study_paths(config, study)
+    assert set(studies["indirect_light"]) == {quantities.QUANTITIES_STEM, quantities.VALIDATION_STEM,
+                                              "fig04_efficiency_cornell_indirect", "fig08_renders_cornell_indirect"}
+    direct = "cornell-indirect: ε_rel of direct learning, K = 1, per sample"   # the supplemental's 54.3 %
+    match = {"learning": "direct", "iterations": 1, "learn_spp": 128}
+    _set(paths["fig08_renders_cornell_indirect"], None, match, epsilon_rel_per_sample=1.18)
+    _set(study["fig08_renders_cornell_indirect"], None, match, epsilon_rel_per_sample=0.55)
+    best = "cornell-indirect: global learning can achieve about 200 %, per sample"
+    held = "epsilon_rel_per_sample" + Row.HELD_OUT
+    _set(paths["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 1.6})
+    _set(study["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 2.4})
+    rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
+    what = SPEC["studies"]["indirect_light"]["what"]
+    assert rows[direct]["verdict"] == spec.NOT_REPRODUCED
+    assert rows[direct]["cause"] == f"{what} it is reproduced (the committed study indirect_light; see the note)"
+    assert f"{what} (the committed study indirect_light, 3 seeds): 55.0 ± 1.0 % (reproduced)" in rows[direct]["note"]
+    assert rows[best]["verdict"] == spec.NOT_REPRODUCED and "indirect_light" in rows[best]["cause"]
+    assert "240.0 ± 1.0 % (reproduced)" in rows[best]["note"]
+    cited = {c for c, r in rows.items() if "committed study indirect_light" in r["note"]}
+    assert all(c.startswith("cornell-indirect") and not c.endswith(", timed") for c in cited)
+    assert {"cornell-indirect: indirect illumination dominates (light share)", direct, best,
+            "cornell-indirect, global learning: where light arrives mainly indirectly, BRDF sampling wins "
+            "(α above 0.5)"} <= cited

@@ -67,11 +67,15 @@ printed:
       reference: {V: 5.72, T: 889}
       global: {1: {epsilon_rel: 139.04, V: 4.10, T: 893}, 8: {epsilon_rel: 143.01, V: 4.02, T: 885}, 16: {epsilon_rel: 135.01, V: 4.24, T: 888}}
 
-# Committed runs that measure a departure of the default budget from the supplemental's
-# counts: the claims of their scenes (per sample) are also decided on their tables, and
-# a row they reproduce names them as its cause. `folder`: in the package (its tables and
-# record); benchmarks/studies/<name>/ has the run's configuration and the script that
-# copies them; `tables`, `names`: the tables it has, and the renders (null: every one).
+# Committed runs that measure a departure of the default run from the supplemental (the
+# default budget's counts, or one choice of a rebuilt scene), each changing one thing:
+# the claims of their scenes (per sample) are also decided on their tables, and a row they
+# reproduce names them as its cause. `folder`: in the package (its tables and record,
+# run.json: the clean commit it was rendered from and the command that reruns it);
+# benchmarks/studies/<name>/ has the run's configuration, the script that records it and
+# its README (the question and the answer); `tables`, `names`: the tables it has, and the
+# renders (null: every one). A study whose claims take a best of a figure table (the
+# captions' "can achieve") also has the per-seed rows of its renders (validation.csv).
 studies:
   bathroom_counts:
     what: "at the supplemental's M = 512 and N = 32768"
@@ -82,13 +86,13 @@ studies:
     shown_learn_spp: 512
     seeds: 2
   indirect_light:
-    what: "with the reversed light at the original box's height (y = 0.98, ours 0.75)"
+    what: "with only the reversed light moved to the original box's height (y = 0.98, ours 0.75)"
     folder: data/studies/indirect_light
     scenes: [cornell-indirect]
-    tables: [quantities]
-    names: [groundtruth]
-    shown_learn_spp: null
-    seeds: 1
+    tables: [quantities, renders, curves]
+    names: null
+    shown_learn_spp: 128
+    seeds: 3
 
 claims:
   # --- the captions of Figs. 2–4: the best of the curves, over M and K -----------------------
