@@ -1,0 +1,97 @@
+"""Why per-sample values differ between hosts of one type: one thing changed at a time.
+
+Question: the same configuration and seed gives bit-identical renders on one host, yet two
+default runs on two hosts of one type differ slightly in every V. Is it the thread count,
+or the code that Dr.Jit's LLVM backend compiles for the host's CPU (its target and vector
+width: 16 lanes with AVX-512, 8 with AVX2)?
+
+    .venv/bin/python benchmarks/studies/llvm_target/study.py [--record]
+
+Each case renders the statue (global learning, K = 4, M = 32, N = 1024, the default
+budget's 32² lattice of the 512² film, seed 1) in a fresh process: the host's own target
+twice, one thread, and the same host with the target set to AVX2 (the host's features
+less AVX-512, 8 lanes). It prints eq. 2's V and the image mean of each, relative to the
+first; ``--record`` writes run.json beside this file from a clean commit.
+
+Answer: run.json (its commit and host): the same target gives the same bits whatever the
+thread count; the AVX2 target moves V and the image mean in the fourth digit.
+"""
+
+import argparse
+import ctypes
+import datetime
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[2]
+CASES = {"host target": [], "host target, again": [], "host target, 1 thread": ["--threads", "1"],
+         "AVX2 target (8 lanes)": ["--avx2"]}
+
+
+def render(args: list[str]) -> dict:
+    """One case, in this script's own child process (the target is set before any kernel)."""
+    out = subprocess.run([sys.executable, __file__, "--case", *args], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def case(threads: int | None, avx2: bool) -> dict:
+    import drjit as dr
+    import mitsuba as mi
+
+    import localbalance  # noqa: F401 (Dr.Jit's libLLVM)
+    mi.set_variant("llvm_ad_rgb")
+    lib = ctypes.CDLL(os.path.join(os.path.dirname(dr.__file__), "libdrjit-core.so"))
+    cpu, features = lib._Z19jit_llvm_target_cpuv, lib._Z24jit_llvm_target_featuresv
+    width = lib._Z21jit_llvm_vector_widthv
+    cpu.restype = features.restype = ctypes.c_char_p
+    width.restype = ctypes.c_uint32
+    if avx2:
+        kept = ",".join(f for f in features().decode().split(",") if "avx512" not in f)
+        lib._Z19jit_llvm_set_targetPKcS0_j(b"znver2", kept.encode(), 8)
+    if threads:
+        dr.set_thread_count(threads)
+    from localbalance.files.scenes import load_scene
+    from localbalance.method.run import Configuration, run
+    scene = load_scene(str(ROOT / "scenes/statue/scene.xml"), (512, 512))
+    r = run(scene, Configuration(learning="global", iterations=4, learn_spp=32, spp=1024, seed=1, stride=16),
+            progress=False)
+    return {"target": cpu().decode(), "lanes": int(width()), "V": r.stats["variance"],
+            "mean_luminance": r.stats["mean_luminance"]}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--record", action="store_true", help="write run.json (needs a clean commit)")
+    p.add_argument("--case", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--threads", type=int, help=argparse.SUPPRESS)
+    p.add_argument("--avx2", action="store_true", help=argparse.SUPPRESS)
+    a = p.parse_args()
+    if a.case:
+        print(json.dumps(case(a.threads, a.avx2)))
+        return
+    from localbalance.claims.results_doc import commit
+    from localbalance.host import machine
+    if a.record and subprocess.run(["git", "status", "--porcelain"], cwd=ROOT, capture_output=True,
+                                   text=True, check=True).stdout.strip():
+        print("study.py: --record needs a clean commit (git status shows changes); commit or stash them",
+              file=sys.stderr)
+        sys.exit(2)
+    results = {name: render(args) for name, args in CASES.items()}
+    first = next(iter(results.values()))
+    for r in results.values():
+        r["V_relative_difference"] = r["V"] / first["V"] - 1
+        r["mean_relative_difference"] = r["mean_luminance"] / first["mean_luminance"] - 1
+    record = {"commit": commit(ROOT), "machine": machine(),
+              "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+              "command": "benchmarks/studies/llvm_target/study.py --record", "cases": results}
+    print(json.dumps(record, indent=2))
+    if a.record:
+        (HERE / "run.json").write_text(json.dumps(record, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
