@@ -116,7 +116,9 @@ def test_the_variance_at_the_supplementals_N_is_a_real_render_at_that_N():
     learning phases, bit for bit) must agree within 4 standard errors of the difference,
     taken over the pixels, which only the two final renders' noise makes. The uncorrected
     V of the N = 512 run must lie outside that tolerance: the test tells the correction from none.
-    Caught: V_render weighted by N − K·M instead of N − n (0.04041 against the pixels' 0.04010)."""
+    Caught: V_render weighted by N − K·M instead of N − n (0.04041 against the pixels' 0.04010);
+    variance_render pooled over every phase instead of the final render's (run.result_of:
+    the final render alone at N = 32768 has V 0.0610, the pooled one 0.0398)."""
     from localbalance.measure.analysis import variance_at
     from localbalance.supplemental import N as N_stated
 
