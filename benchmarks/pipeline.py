@@ -72,11 +72,14 @@ def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
 def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
     """kind of job -> (jobs, samples) of a run of ``budget``, from the catalogue's plan
     (localbalance.pipeline.cluster.jobs)."""
-    import yaml
-
     from localbalance.pipeline import cluster
+    from localbalance.pipeline.plan import read_config
 
-    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    config = read_config(ROOT / "config/config.yaml")   # the schema's defaults filled in, as the rules see it
+    if budget not in config["budgets"]:
+        print(f"pipeline.py: --budget: no budget {budget!r} in config/config.yaml (it has "
+              f"{', '.join(config['budgets'])})", file=sys.stderr)
+        raise SystemExit(2)
     kinds: dict[str, list] = {}
     for job in cluster.jobs(config, budget):
         entry = kinds.setdefault(job.kind, [0, 0])
