@@ -117,8 +117,10 @@ budgets:
                          ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2,
                  groundtruth_spp: 8192}
-    # 5 rounds, and on to 15 until every time ratio's standard error is at most 2 % of it
-    timing: {rounds: 5, render_spp: 512, max_rounds: 15, target_se: 0.02}
+    # A fixed 15 rounds (14 degrees of freedom for each time ratio's error). A stop at 2 %
+    # relative SE was never reached on 2 cores: every unit ran to its cap of 15, and the
+    # run's record gives the errors reached (docs/results.md, "The clock").
+    timing: {rounds: 15, render_spp: 512}
     # The pictures: a 128^2 lattice of the same film. N = M*K + 512 at the shown M = 128
     # and K = 16, so that the last column's render has 512 samples after its learning;
     # the images include the learning samples, and at N = 2560 the reference's median
