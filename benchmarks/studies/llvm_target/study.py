@@ -10,8 +10,8 @@ width: 16 lanes with AVX-512, 8 with AVX2)?
 Each case renders the statue (global learning, K = 4, M = 32, N = 1024, the default
 budget's 32² lattice of the 512² film, seed 1) in a fresh process: the host's own target
 twice, one thread, and the same host with the target set to AVX2 (the host's features
-less AVX-512, 8 lanes). It prints eq. 2's V and the image mean of each, relative to the
-first; ``--record`` writes run.json beside this file from a clean commit.
+less AVX-512, 8 lanes). It prints eq. 2's V, the image mean and the run's seconds of each (V and mean
+relative to the first); ``--record`` writes run.json beside this file from a clean commit.
 
 Answer: run.json (its commit and host): the same target gives the same bits whatever the
 thread count; the AVX2 target moves V and the image mean in the fourth digit.
@@ -60,7 +60,7 @@ def case(threads: int | None, avx2: bool) -> dict:
     r = run(scene, Configuration(learning="global", iterations=4, learn_spp=32, spp=1024, seed=1, stride=16),
             progress=False)
     return {"target": cpu().decode(), "lanes": int(width()), "V": r.stats["variance"],
-            "mean_luminance": r.stats["mean_luminance"]}
+            "mean_luminance": r.stats["mean_luminance"], "seconds": r.stats["job_wall_clock_s"]}
 
 
 def main():
