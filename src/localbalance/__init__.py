@@ -6,11 +6,15 @@ and arranges that once Mitsuba is imported, by anyone, the ``localbalance`` inte
 registered whenever a JIT variant is set, so that ``import localbalance; import mitsuba
 as mi; mi.set_variant("llvm_ad_rgb"); mi.load_dict({"type": "localbalance"})`` works.
 
-The layout: ``method`` (the integrator, passes and runs; Mitsuba), ``learning`` (sums,
-Newton steps, learners, pooling; numpy), ``measure`` (variances, efficiencies, table
-rows), ``files`` (render folders, EXR, scenes, materials), ``pipeline`` (what the
-workflow renders and draws, tables, provenance) and ``figures``; ``vocabulary`` and
-``defaults`` hold the names and values they share, ``cli`` the command line.
+The layout: ``method`` (the integrator, passes, runs and the timing stage; Mitsuba),
+``learning`` (sums, Newton steps, learners, pooling; numpy), ``measure`` (variances,
+efficiencies, table rows and their standard errors over seeds), ``files`` (render
+folders, EXR, scenes, tables, atomic writes), ``pipeline`` (what the workflow renders,
+times and draws; names, provenance, the cluster's profile), ``claims`` (the
+supplemental's claims decided against the tables, the claims page and the results doc)
+and ``figures``; ``supplemental`` holds what the supplemental states, ``vocabulary`` and
+``defaults`` the names and values the rest share, ``host`` the machine a record names,
+``cli`` the command line.
 """
 
 import importlib

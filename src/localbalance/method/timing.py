@@ -1,5 +1,5 @@
 """The clock as ratios: render configurations re-timed against their scene's reference,
-side by side in one process (issue 13, "The clock").
+side by side in one process.
 
 The paper's ε = 1/(V·T) has T the whole run's time, learning included. A job's own wall
 clock carries whatever else the machine did meanwhile; here every configuration of a set
