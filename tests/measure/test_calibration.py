@@ -3,7 +3,7 @@ of the Cornell box at tiny counts, each render with its reference of the same se
 by analysis.table_rows as the pipeline reads them. The spread of one seed's ε_rel per
 sample over all the seeds is the truth that 3-seed subsets' errors must not fall short
 of (benchmarks/studies/se_calibration/study.py measures it at the default budget's
-counts; docs/method.md, "Standard errors, pixel by pixel, and their calibration")."""
+counts; docs/method.md, "Standard errors over seeds")."""
 
 import math
 

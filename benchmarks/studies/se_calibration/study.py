@@ -26,7 +26,7 @@ nothing in the package (it runs from any tree). The renders stay in --renders
 (results/studies/se_calibration/<budget>/renders, ignored by git) and are reused where
 their stats.json holds the configuration asked.
 
-Answer: docs/method.md, "Standard errors, pixel by pixel, and their calibration".
+Answer: docs/method.md, "Standard errors over seeds".
 """
 
 from __future__ import annotations
