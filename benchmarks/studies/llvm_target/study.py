@@ -9,12 +9,13 @@ width: 16 lanes with AVX-512, 8 with AVX2)?
 
 Each case renders the statue (global learning, K = 4, M = 32, N = 1024, the default
 budget's 32² lattice of the 512² film, seed 1) in a fresh process: the host's own target
-twice, one thread, and the same host with the target set to AVX2 (the host's features
-less AVX-512, 8 lanes). It prints eq. 2's V, the image mean and the run's seconds of each (V and mean
+twice, one thread, and the same host with narrower vectors: on an AVX-512 host (16
+lanes) LLVM's generic AVX2 level, x86-64-v3, at 8 lanes; on an AVX2 host (8 lanes) its
+own CPU at 4 lanes (Dr.Jit cannot run an SSE4.2-only target: LLVM then emits a global
+offset table, which Dr.Jit refuses). It prints eq. 2's V, the image mean and the run's seconds of each (V and mean
 relative to the first); ``--record`` writes run.json beside this file from a clean commit.
 
-Answer: run.json (its commit and host): the same target gives the same bits whatever the
-thread count; the AVX2 target moves V and the image mean in the fourth digit.
+Answer: run.json (its commit and host), as docs/method.md ("Passes of samples") reads it.
 """
 
 import argparse
@@ -29,7 +30,10 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 CASES = {"host target": [], "host target, again": [], "host target, 1 thread": ["--threads", "1"],
-         "AVX2 target (8 lanes)": ["--avx2"]}
+         "a narrower target": ["--narrower"]}
+# the host's lanes -> the narrower target's cpu (None: the host's own), lanes, and the
+# prefixes of the host's features it turns off
+NARROWER = {16: (b"x86-64-v3", 8, ("avx512",)), 8: (None, 4, ())}   # None: the host's own cpu
 
 
 def render(args: list[str]) -> dict:
@@ -38,20 +42,21 @@ def render(args: list[str]) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def case(threads: int | None, avx2: bool) -> dict:
+def case(threads: int | None, narrower: bool) -> dict:
+    import localbalance  # noqa: F401, I001 (first: it points Dr.Jit at its libLLVM)
     import drjit as dr
     import mitsuba as mi
 
-    import localbalance  # noqa: F401 (Dr.Jit's libLLVM)
     mi.set_variant("llvm_ad_rgb")
     lib = ctypes.CDLL(os.path.join(os.path.dirname(dr.__file__), "libdrjit-core.so"))
     cpu, features = lib._Z19jit_llvm_target_cpuv, lib._Z24jit_llvm_target_featuresv
     width = lib._Z21jit_llvm_vector_widthv
     cpu.restype = features.restype = ctypes.c_char_p
     width.restype = ctypes.c_uint32
-    if avx2:
-        kept = ",".join(f for f in features().decode().split(",") if "avx512" not in f)
-        lib._Z19jit_llvm_set_targetPKcS0_j(b"znver2", kept.encode(), 8)
+    if narrower:
+        name, lanes, lacks = NARROWER[int(width())]
+        kept = ",".join(f if not f[1:].startswith(lacks) else "-" + f[1:] for f in features().decode().split(","))
+        lib._Z19jit_llvm_set_targetPKcS0_j(name or cpu(), kept.encode(), lanes)
     if threads:
         dr.set_thread_count(threads)
     from localbalance.files.scenes import load_scene
@@ -68,10 +73,10 @@ def main():
     p.add_argument("--record", action="store_true", help="write run.json (needs a clean commit)")
     p.add_argument("--case", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--threads", type=int, help=argparse.SUPPRESS)
-    p.add_argument("--avx2", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--narrower", action="store_true", help=argparse.SUPPRESS)
     a = p.parse_args()
     if a.case:
-        print(json.dumps(case(a.threads, a.avx2)))
+        print(json.dumps(case(a.threads, a.narrower)))
         return
     from localbalance.claims.results_doc import commit
     from localbalance.host import machine
