@@ -33,7 +33,7 @@ class _Cell(Column):
 
     def cell(self, row: dict) -> str:
         value = row.get(self.key)
-        if missing(value):
+        if missing(value) or value == "":   # an empty cause: nothing to say
             return "–"
         se = row.get(f"{self.key}_se") if self.se else None
         return self.fmt(value) if missing(se) else f"{self.fmt(value)} ± {self.fmt(se)}"
@@ -71,7 +71,8 @@ class _Verdict(_Cell):
 
     def cell(self, row: dict) -> str:
         v = row["verdict"]
-        text = v if missing(row.get("direction")) else f"{v} ({row['direction']})"
+        direction = row.get("direction")
+        text = v if missing(direction) or not direction else f"{v} ({direction})"
         return text if v == REPRODUCED else f"**{text}**"
 
 
