@@ -57,11 +57,12 @@ def case(threads: int | None, narrower: bool) -> dict:
         name, lanes, lacks = NARROWER[int(width())]
         kept = ",".join(f if not f[1:].startswith(lacks) else "-" + f[1:] for f in features().decode().split(","))
         lib._Z19jit_llvm_set_targetPKcS0_j(name or cpu(), kept.encode(), lanes)
-    if threads:
-        dr.set_thread_count(threads)
+    from localbalance import backend
     from localbalance.files.scenes import load_scene
     from localbalance.method.run import Configuration, run
     scene = load_scene(str(ROOT / "scenes/statue/scene.xml"), (512, 512))
+    if threads:
+        backend.set_threads(threads)   # after the scene's load (backend.set_threads says why)
     r = run(scene, Configuration(learning="global", iterations=4, learn_spp=32, spp=1024, seed=1, stride=16),
             progress=False)
     return {"target": cpu().decode(), "lanes": int(width()), "V": r.stats["variance"],
