@@ -461,8 +461,8 @@ def test_a_departure_measured_in_the_run_or_a_study_is_the_cause(tmp_path):
 
 
 def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_path):
-    """The indirect box's per-sample ε rows, its scene rows and its α maps are also decided
-    on the study's tables (Figs. 4 and 8, the quantities; not the timed rows, nor a row of
+    """The indirect box's per-sample and by-rays ε rows, its scene rows and its α maps are
+    also decided on the study's tables (Figs. 4 and 8, the quantities; not the timed rows, nor a row of
     another scene), a caption's best chosen on the study's own per-seed rows; a row the
     run does not reproduce and the study does names the study as its cause. Caught: the
     study's tables without its validation table (a best read the run's seeds), and the
@@ -478,17 +478,17 @@ def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_pat
     match = {"learning": "direct", "iterations": 1, "learn_spp": 128}
     _set(paths["fig08_renders_cornell_indirect"], None, match, epsilon_rel_per_sample=1.18)
     _set(study["fig08_renders_cornell_indirect"], None, match, epsilon_rel_per_sample=0.55)
-    best = "cornell-indirect: global learning can achieve about 200 %, per sample"
-    held = "epsilon_rel_per_sample" + Row.HELD_OUT
-    _set(paths["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 1.6})
-    _set(study["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 2.4})
+    best = "cornell-indirect: global learning can achieve about 200 %, by rays"   # a caption: timed and by rays
+    held = Row.EPSILON_REL_RAYS + Row.HELD_OUT
+    _set(paths["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 1.2})
+    _set(study["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 2.0})
     rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
     what = SPEC["studies"]["indirect_light"]["what"]
     assert rows[direct]["verdict"] == spec.NOT_REPRODUCED
     assert rows[direct]["cause"] == f"{what} it is reproduced (the committed study indirect_light; see the note)"
     assert f"{what} (the committed study indirect_light, 3 seeds): 55.0 ± 1.0 % (reproduced)" in rows[direct]["note"]
     assert rows[best]["verdict"] == spec.NOT_REPRODUCED and "indirect_light" in rows[best]["cause"]
-    assert "240.0 ± 1.0 % (reproduced)" in rows[best]["note"]
+    assert "200.0 ± 1.0 % (reproduced)" in rows[best]["note"]
     cited = {c for c, r in rows.items() if "committed study indirect_light" in r["note"]}
     assert all(c.startswith("cornell-indirect") and not c.endswith(", timed") for c in cited)
     assert {"cornell-indirect: indirect illumination dominates (light share)", direct, best,

@@ -86,7 +86,7 @@ def test_cli_writes_every_output(tmp_path):
     assert sorted(os.listdir(out)) == ["image.exr", "stats.json", "variance.exr", "weights.exr",
                                       "weights_history.npz"]
     assert exr.read_rgb(out / "image.exr").shape == (8, 12, 3)
-    assert sorted(exr.read_exr(out / "variance.exr")) == ["Y", "image"]
+    assert sorted(exr.read_exr(out / "variance.exr")) == ["Y", "image", "render"]   # render: the final render's
     assert sorted(exr.read_exr(out / "weights.exr")) == ["brdf", "light"]
     history = np.load(out / "weights_history.npz")
     assert history["weights"].shape == (3, 8, 12, 2)
