@@ -33,7 +33,7 @@ CASES = {"host target": [], "host target, again": [], "host target, 1 thread": [
          "a narrower target": ["--narrower"]}
 # the host's lanes -> the narrower target's cpu (None: the host's own), lanes, and the
 # prefixes of the host's features it turns off
-NARROWER = {16: (b"x86-64-v3", 8, ("avx512",)), 8: (None, 4, ())}   # None: the host's own cpu
+NARROWER = {16: (b"x86-64-v3", 8, ("avx512",)), 8: (None, 4, ())}
 
 
 def render(args: list[str]) -> dict:
@@ -60,13 +60,14 @@ def case(threads: int | None, narrower: bool) -> dict:
     from localbalance import backend
     from localbalance.files.scenes import load_scene
     from localbalance.method.run import Configuration, run
+    from localbalance.vocabulary import Stat
     scene = load_scene(str(ROOT / "scenes/statue/scene.xml"), (512, 512))
     if threads:
         backend.set_threads(threads)   # after the scene's load (backend.set_threads says why)
     r = run(scene, Configuration(learning="global", iterations=4, learn_spp=32, spp=1024, seed=1, stride=16),
             progress=False)
-    return {"target": cpu().decode(), "lanes": int(width()), "V": r.stats["variance"],
-            "mean_luminance": r.stats["mean_luminance"], "seconds": r.stats["job_wall_clock_s"]}
+    return {"target": cpu().decode(), "lanes": int(width()), "V": r.stats[Stat.V],
+            "mean_luminance": r.stats[Stat.MEAN_LUMINANCE], "seconds": r.stats[Stat.JOB_CLOCK]}
 
 
 def main():
