@@ -30,7 +30,7 @@ set-resources:
   render:
     slurm_partition: gpu
     gpu: 1
-    runtime: 5980
+    runtime: 4372
     mem_mb: 1000
   render_batch:
     slurm_partition: gpu
@@ -40,7 +40,7 @@ set-resources:
   groundtruth:
     slurm_partition: gpu
     gpu: 1
-    runtime: 1209
+    runtime: 860
     mem_mb: 26112
   groundtruth_film:
     slurm_partition: gpu
@@ -50,6 +50,6 @@ set-resources:
   timing:
     slurm_partition: gpu
     gpu: 1
-    runtime: 163943
+    runtime: 157203
     mem_mb: 1000
     slurm_extra: "'--exclusive'"

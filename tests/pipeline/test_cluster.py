@@ -3,6 +3,7 @@ budget from its plan, the estimate from a run's record and measured job sizes (m
 numbers, so that each limit can be worked out by hand), and the rewriting of the profile
 and of the doc's table, on copies in tmp_path."""
 
+import json
 import math
 import shutil
 
@@ -184,3 +185,20 @@ def test_main_refuses_an_unknown_budget(capsys):
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1
     assert "unknown budget 'nope'" in err and all(b in err for b in CONFIG["budgets"])
+
+
+def test_the_site_profile_and_the_doc_are_the_scripts():
+    """profiles/slurm/config.yaml's runtime and mem_mb of every render rule, and
+    docs/pipeline.md's table of the paper budget, are what `python -m
+    localbalance.pipeline.cluster --write` writes from the record and the measurements now.
+    Caught: a runtime typed into the profile (render: 120)."""
+    config = cluster.read_config()
+    record = json.loads(cluster.RECORD.read_text())
+    sizes = json.loads(cluster.SIZES.read_text()) if cluster.SIZES.exists() else None
+    est = cluster.estimate(config, "paper", record, sizes)
+    profile = yaml.safe_load(cluster.PROFILE.read_text())
+    for rule, e in est.items():
+        assert profile["set-resources"][rule]["runtime"] == e["runtime"], rule
+        if "mem_mb" in e:
+            assert profile["set-resources"][rule]["mem_mb"] == e["mem_mb"], rule
+    assert cluster.doc_text("paper", est, record, sizes) in cluster.DOC.read_text()

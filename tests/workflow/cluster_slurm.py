@@ -310,24 +310,3 @@ def test_the_script_refuses_a_second_slurm_while_one_runs():
         assert os.readlink(system_conf) == link
     finally:
         shutil.rmtree(top)
-
-
-def test_the_site_profile_and_the_doc_are_the_scripts():
-    """profiles/slurm/config.yaml's runtime and mem_mb of every render rule, and
-    docs/pipeline.md's table of the paper budget, are what `python -m
-    localbalance.pipeline.cluster --write` writes from the record and the measurements now.
-    Caught: a runtime typed into the profile (render: 120)."""
-    import json
-
-    from localbalance.pipeline import cluster
-
-    config = cluster.read_config()
-    record = json.loads(cluster.RECORD.read_text())
-    sizes = json.loads(cluster.SIZES.read_text()) if cluster.SIZES.exists() else None
-    est = cluster.estimate(config, "paper", record, sizes)
-    profile = yaml.safe_load(cluster.PROFILE.read_text())
-    for rule, e in est.items():
-        assert profile["set-resources"][rule]["runtime"] == e["runtime"], rule
-        if "mem_mb" in e:
-            assert profile["set-resources"][rule]["mem_mb"] == e["mem_mb"], rule
-    assert cluster.doc_text("paper", est, record, sizes) in cluster.DOC.read_text()

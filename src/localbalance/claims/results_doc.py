@@ -8,8 +8,8 @@
   figures' numbers, the run) and ``docs/summary.md`` (what reproduces, a few lines for the
   README) are written from those copies alone, so that a test can check that the committed
   doc is what they give. ``python -m localbalance.claims.results_doc`` rewrites both from
-  the copies (after a change of this module, or a new run), and the README's copy of the
-  summary.
+  the copies (after a change of this module, or a new run), the README's copy of the
+  summary, and the SLURM limits sized by the record (``pipeline.cluster --write``).
 """
 
 from __future__ import annotations
@@ -272,9 +272,15 @@ def readme_with_summary(readme: str, brief: str) -> str:
     return head + README_BEGIN + "\n" + brief + README_END + rest.split(README_END, 1)[1]
 
 
-if __name__ == "__main__":   # rewrite the committed docs and the README's summary from docs/results/
+if __name__ == "__main__":
+    # rewrite what the committed record gives: the docs and the README's summary from
+    # docs/results/, and the SLURM profile's limits and docs/pipeline.md's paper-budget table
+    # from its run.json (pipeline.cluster --write)
+    from ..pipeline import cluster
+
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
     write(root / INPUTS, root / DOC, root / SUMMARY)
     readme = root / README
     write_text(readme, readme_with_summary(readme.read_text(encoding="utf-8"),
                                            (root / SUMMARY).read_text(encoding="utf-8")))
+    cluster.main(["--write"])
