@@ -1,8 +1,8 @@
 """What the committed studies' scripts share (bathroom_counts/record.py,
-indirect_light/study.py): the commit of a clean checkout, as a study's record names the
-commit it was rendered from and is never recorded from uncommitted changes; a study's
-configuration, its overlay merged into config/config.yaml as Snakemake merges
-``--configfile`` files; and the time its pipeline run took, from Snakemake's log and the
+indirect_light/study.py, se_calibration/study.py): the commit of a clean checkout, as a
+study's record names the commit it was rendered from and is never recorded from
+uncommitted changes; a study's configuration, its overlay merged into config/config.yaml
+as Snakemake merges ``--configfile`` files; and the time its pipeline run took, from Snakemake's log and the
 jobs' benchmark files (benchmarks/pipeline.py).
 """
 

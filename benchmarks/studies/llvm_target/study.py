@@ -20,7 +20,6 @@ Answer: run.json (its commit and host), as docs/method.md ("Passes of samples") 
 
 import argparse
 import ctypes
-import datetime
 import json
 import os
 import subprocess
@@ -29,6 +28,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
+sys.path.insert(0, str(HERE.parent))
+import studies  # noqa: E402  (benchmarks/studies/studies.py)
+
 CASES = {"host target": [], "host target, again": [], "host target, 1 thread": ["--threads", "1"],
          "a narrower target": ["--narrower"]}
 # the host's lanes -> the narrower target's cpu (None: the host's own), lanes, and the
@@ -82,18 +84,15 @@ def main():
         return
     from localbalance.claims.results_doc import commit
     from localbalance.host import machine
-    if a.record and subprocess.run(["git", "status", "--porcelain"], cwd=ROOT, capture_output=True,
-                                   text=True, check=True).stdout.strip():
-        print("study.py: --record needs a clean commit (git status shows changes); commit or stash them",
-              file=sys.stderr)
-        sys.exit(2)
+    if a.record:
+        studies.clean_commit(ROOT)   # exit 2 on a changed tree
     results = {name: render(args) for name, args in CASES.items()}
     first = next(iter(results.values()))
     for r in results.values():
         r["V_relative_difference"] = r["V"] / first["V"] - 1
         r["mean_relative_difference"] = r["mean_luminance"] / first["mean_luminance"] - 1
     record = {"commit": commit(ROOT), "machine": machine(),
-              "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+              "date": studies.now(),
               "command": "benchmarks/studies/llvm_target/study.py --record", "cases": results}
     print(json.dumps(record, indent=2))
     if a.record:

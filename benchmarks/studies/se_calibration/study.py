@@ -37,7 +37,6 @@ import itertools
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -48,7 +47,9 @@ import yaml
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(HERE.parent))
 import common  # noqa: E402
+import studies  # noqa: E402  (benchmarks/studies/studies.py)
 
 from localbalance import backend  # noqa: E402
 from localbalance.files.tables import Column, formatter, markdown_table  # noqa: E402
@@ -71,27 +72,6 @@ SETS = {   # parameter set -> the pipeline budget whose counts it renders, its s
     "full": {"budget": "default", "seeds": 48},
     "quick": {"budget": "smoke", "seeds": 8},
 }
-
-
-class Refused(Exception):
-    """A reason not to run, as one line."""
-
-
-# ---------------------------------------------------------------------------- the record
-
-def clean_commit(root: Path) -> str:
-    """HEAD of ``root`` (12 hex digits); Refused where git status lists any change."""
-    def git(*args):
-        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True).stdout
-
-    try:
-        status, head = git("status", "--porcelain"), git("rev-parse", "--short=12", "HEAD").strip()
-    except (OSError, subprocess.CalledProcessError):
-        raise Refused(f"{root} is not a git checkout; a recorded study names its commit") from None
-    if status.strip():
-        raise Refused(f"{root} has uncommitted changes ({len(status.splitlines())} paths in git status "
-                      "--porcelain): commit them, or run from a clean checkout, or use --quick")
-    return head
 
 
 # ---------------------------------------------------------------------------- the renders
@@ -381,11 +361,7 @@ def main(argv=None) -> int:
         print("study.py: --seeds must be at least 6 (3-seed subsets against the rest)", file=sys.stderr)
         return 2
     seeds = list(range(1, n + 1))
-    try:
-        commit = None if args.quick else clean_commit(ROOT)
-    except Refused as e:
-        print(f"study.py: refused: {e}", file=sys.stderr)
-        return 2
+    commit = None if args.quick else studies.clean_commit(ROOT)   # exit 2 on a changed tree
     base = ROOT / "results" / "studies" / HERE.name / c["budget"]
     renders = args.renders or base / "renders"
     out = base if args.quick else OUT
@@ -400,13 +376,9 @@ def main(argv=None) -> int:
     rows = analyse(renders, c, seeds, args.subsets)
     agree = stats_agree(renders, c, seeds)
     t2 = time.perf_counter()
-    if not args.quick:
-        try:
-            if clean_commit(ROOT) != commit:
-                raise Refused("HEAD moved while the study ran")
-        except Refused as e:
-            print(f"study.py: refused to record: {e}", file=sys.stderr)
-            return 2
+    if not args.quick and studies.clean_commit(ROOT) != commit:
+        print("study.py: refused to record: HEAD moved while the study ran", file=sys.stderr)
+        return 2
     out.mkdir(parents=True, exist_ok=True)
     where = (f"{c['resolution']}² film, stride {c['stride']}, N = {c['spp']}, max_depth {c['max_depth']}, "
              f"M = {c['M']}, seeds 1-{n}")

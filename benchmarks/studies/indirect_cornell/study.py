@@ -1,25 +1,16 @@
-"""Why the rebuilt indirect Cornell box gains less than the supplemental's: one change at a time.
+"""Study: which difference of the rebuilt indirect Cornell box moves global learning's
+gain, its light's size or next-event estimation at the deeper vertices? One change at a
+time (README.md beside this file gives the question and the answer).
 
-Question: global learning's ε_rel per sample on the rebuilt indirect Cornell box was
-149–153 % against the supplemental's 201–206 % (README.md of b7f7e51); which difference
-moves it: next-event estimation at the deeper vertices, or the size of the reversed light?
+    .venv/bin/python benchmarks/studies/indirect_cornell/study.py [--record]
 
-Answer, recorded in README.md by b7f7e51 ("Measured"; its code is that of 49e153d, as
-b7f7e51 changed only READMEs), measured on "this project's 2-core x86-64 development
-machine (llvm_ad_rgb, 2 threads), whose cores other jobs shared at times", at 32²,
-N = 8192, M = 128, K = 8, 2 seeds: the light's area ×¼ at the same power gives 216 ± 1 %,
-×4 gives 129 %; BSDF sampling alone at the deeper vertices gives 108 ± 4 %. "The rebuilt
-light's size is the measured lever." No later run is recorded (0853758 took the numbers out
-of the README); the light's height is benchmarks/studies/indirect_light/study.py's question.
-
-    .venv/bin/python benchmarks/studies/indirect_cornell.py [--resolution 64] [--spp 2048] [--learn-spp 128]
-        [--iterations 8] [--seeds 1 2] [--max-depth 6]
-
-(the answer above: --resolution 32 --spp 8192). It reports global learning's ε_rel per
-sample, 1/(V·N) with eq. 2's V, over the reference (α = 0.5) of the same seed, mean ±
-standard error over seeds, for the scene as built and with one thing changed: deeper
-vertices without next-event estimation (BSDF sampling only), or the light's area scaled
-(its radiance scaled inversely, so that its power stays). Prints a JSON report.
+It renders the scene as built, with one thing changed each time: deeper vertices without
+next-event estimation (BSDF sampling only), or the light's area scaled ×¼ and ×4 (its
+radiance scaled inversely, so that its power stays). For each, global learning's ε_rel
+per sample, 1/(V·N) with eq. 2's V, over the reference (α = 0.5) of the same seed, mean
+± standard error over the seeds, at the counts of COUNTS (the options change them).
+``--record`` writes run.json beside this file (the commit, which must be clean, the
+machine, the command, the counts, the cases); without it, the report goes to stdout only.
 """
 
 import json
@@ -29,10 +20,17 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/, for common
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[2]
+sys.path.insert(0, str(ROOT / "benchmarks"))   # common
+sys.path.insert(0, str(HERE.parent))           # studies
 import common  # noqa: E402
+import studies  # noqa: E402  (benchmarks/studies/studies.py)
 
 SCENE = common.scene_path("cornell-indirect")
+# a 32² film (the default budget's count of pixels, not the footprint of its 512² film's
+# 32² lattice), the default budget's N and M, K = 8, 3 seeds
+COUNTS = {"resolution": 32, "spp": 8192, "learn_spp": 128, "iterations": 8, "seeds": [1, 2, 3]}
 
 
 def scaled_light(text: str, area: float) -> str:
@@ -53,12 +51,15 @@ def scaled_light(text: str, area: float) -> str:
 
 
 def main():
-    p = common.parser(__doc__.splitlines()[0], scene=None)
-    p.add_argument("--spp", type=int, default=2048)
-    p.add_argument("--learn-spp", type=int, default=128)
-    p.add_argument("--iterations", type=int, default=8)
-    p.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    p = common.parser(__doc__.splitlines()[0], scene=None, resolution=COUNTS["resolution"])
+    p.add_argument("--spp", type=int, default=COUNTS["spp"])
+    p.add_argument("--learn-spp", type=int, default=COUNTS["learn_spp"])
+    p.add_argument("--iterations", type=int, default=COUNTS["iterations"])
+    p.add_argument("--seeds", type=int, nargs="+", default=COUNTS["seeds"])
+    p.add_argument("--record", action="store_true", help="write run.json beside this file (needs a clean commit)")
     args = p.parse_args()
+    commit = studies.clean_commit(ROOT) if args.record else None   # exit 2 on a changed tree
+    started = studies.now()
     variant = common.start(args)
 
     from localbalance.method import run as render
@@ -92,6 +93,15 @@ def main():
         report["cases"][name] = {"epsilon_rel_per_sample": gain, "se": se,
                                  "V_reference": float(common.mean_se(V_ref)[0])}
         print(f"{name}: {gain:.3f} ± {se:.3f}", file=sys.stderr)
+    if args.record:
+        from localbalance.host import machine
+
+        if studies.clean_commit(ROOT) != commit:
+            print("study.py: refused to record: HEAD moved while the study ran", file=sys.stderr)
+            sys.exit(2)
+        report = {"commit": commit, "date": started, "machine": machine(),
+                  "command": "benchmarks/studies/indirect_cornell/study.py " + " ".join(sys.argv[1:]), **report}
+        (HERE / "run.json").write_text(json.dumps(report, indent=2) + "\n")
     json.dump(report, sys.stdout, indent=2)
     print()
 
