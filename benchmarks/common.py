@@ -16,7 +16,7 @@ from collections.abc import Callable
 import numpy as np
 
 from localbalance import backend, defaults
-from localbalance.pipeline.plan import CONFIG, ROOT, read_config  # noqa: F401 (the benchmarks' ROOT and CONFIG)
+from localbalance.pipeline.settings import CONFIG, ROOT, read_config  # noqa: F401 (the benchmarks' ROOT and CONFIG)
 
 CORNELL = "cornell-box"   # the default scene of the benchmarks that time one scene
 

@@ -13,11 +13,11 @@ per-pixel relative standard error sqrt(V_image / N) / luminance at each N of --c
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import common
 import numpy as np
-import yaml
 
 from localbalance.host import machine
 
@@ -30,19 +30,20 @@ def main() -> None:
     p.add_argument("--json", help="also write the numbers to this JSON file")
     args = p.parse_args()
     common.start(args)
-    from localbalance.files.scenes import parse_resolution
     from localbalance.method.run import Configuration, run
+    from localbalance.pipeline.settings import Settings
 
-    budget = yaml.safe_load(common.CONFIG.read_text(encoding="utf-8"))["budgets"][args.budget]
-    display = budget["display"]
-    candidates = args.candidates or [display["spp"]]
-    size = parse_resolution(budget["resolution"])   # a square film: the benchmarks load R x R
-    report = {"machine": machine(), "budget": args.budget, "display": display, "spp": args.spp, "scenes": {}}
+    budget = Settings.of(common.read_config()).budgets[args.budget]
+    display = budget.display
+    candidates = args.candidates or [display.spp]
+    size = budget.film   # a square film: the benchmarks load R x R
+    report = {"machine": machine(), "budget": args.budget, "display": dataclasses.asdict(display), "spp": args.spp,
+              "scenes": {}}
     print(f"{'scene':<18} " + " ".join(f"{'N = ' + str(n) + ': median, p90':>24}" for n in candidates))
     for scene in common.configured_scenes():
         loaded = common.load(common.scene_path(scene), size[0], args)
-        result = run(loaded, Configuration(spp=args.spp, max_depth=budget["max_depth"], seed=1,
-                                           stride=display["stride"]), progress=False)
+        result = run(loaded, Configuration(spp=args.spp, max_depth=budget.max_depth, seed=1,
+                                           stride=display.stride), progress=False)
         lum = result.image @ np.array([0.2126, 0.7152, 0.0722])
         lit = lum > 1e-3 * np.percentile(lum, 99)
         rows = {}

@@ -73,7 +73,7 @@ def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
     """kind of job -> (jobs, samples) of a run of ``budget``, from the catalogue's plan
     (localbalance.pipeline.cluster.jobs)."""
     from localbalance.pipeline import cluster
-    from localbalance.pipeline.plan import read_config
+    from localbalance.pipeline.settings import read_config
 
     config = read_config(ROOT / "config/config.yaml")   # the schema's defaults filled in, as the rules see it
     if budget not in config["budgets"]:

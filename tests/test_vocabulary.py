@@ -21,7 +21,7 @@ from localbalance import backend, cli, defaults, vocabulary
 from localbalance.learning.learners import LEARNERS
 from localbalance.measure import metrics
 from localbalance.method.run import Configuration
-from localbalance.pipeline.plan import SHOWS
+from localbalance.pipeline.catalogue import SHOWS
 
 ROOT = Path(__file__).parents[1]
 SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text(encoding="utf-8"))

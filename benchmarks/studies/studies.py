@@ -56,7 +56,7 @@ def merged(base: dict, overlay: dict) -> dict:
 def study_config(overlay: Path, budget: str) -> dict:
     """config/config.yaml with a study's overlay merged in and ``budget`` chosen, checked
     against the workflow's schema (its defaults filled in), as the study's run sees it."""
-    from localbalance.pipeline.plan import validated
+    from localbalance.pipeline.settings import validated
 
     base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     return validated({**merged(base, yaml.safe_load(overlay.read_text())), "budget": budget})

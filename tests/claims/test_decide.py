@@ -18,7 +18,8 @@ from localbalance.files.scenes import parse_resolution
 from localbalance.files.tables import read_table, write_table
 from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
 from localbalance.pipeline import names
-from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import read_config
 from localbalance.vocabulary import Row
 
 ROOT = Path(__file__).resolve().parents[2]

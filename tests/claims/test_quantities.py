@@ -13,7 +13,8 @@ import pytest
 from localbalance.claims import decide, quantities, spec
 from localbalance.files import outputs
 from localbalance.files.tables import read_table
-from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import read_config
 
 CONFIG = read_config()
 SPEC = spec.load()

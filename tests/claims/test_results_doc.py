@@ -13,7 +13,8 @@ import yaml
 
 from localbalance.claims import quantities, report, results_doc
 from localbalance.files.tables import read_table, write_table
-from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import read_config
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = read_config()

@@ -10,7 +10,8 @@ import pytest
 import yaml
 
 from localbalance.claims import spec
-from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import read_config
 
 CONFIG = read_config()
 SPEC = spec.load()

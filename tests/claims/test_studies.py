@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from localbalance.pipeline.names import parse
-from localbalance.pipeline.plan import build_plan, figure_of
+from localbalance.pipeline.catalogue import figure_of
+from localbalance.pipeline.plan import build_plan
 
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "benchmarks" / "studies"

@@ -15,7 +15,7 @@ from localbalance.files import outputs
 from localbalance.files.scenes import load_scene
 from localbalance.measure.analysis import MeasuredRender, table_rows
 from localbalance.method.run import Configuration, run_series
-from localbalance.pipeline.plan import ROOT
+from localbalance.pipeline.settings import ROOT
 from localbalance.vocabulary import Row
 
 SCENE = str(ROOT / "scenes" / "cornell-box" / "scene.xml")

@@ -12,7 +12,8 @@ import yaml
 
 from localbalance.files.scenes import parse_resolution
 from localbalance.pipeline import cluster
-from localbalance.pipeline.plan import build_plan, read_config
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import read_config
 
 CONFIG = read_config()
 SECONDS = {"render": 3600.0, "render_batch": 7200.0, "groundtruth": 1800.0, "groundtruth_film": 900.0,

@@ -5,7 +5,7 @@ import subprocess
 import sys
 
 from localbalance.pipeline import cluster
-from localbalance.pipeline.plan import ROOT, read_config
+from localbalance.pipeline.settings import ROOT, read_config
 
 COMMAND = re.compile(r"\.venv/bin/python (benchmarks/pipeline\.py --estimate [0-9.]+)")
 

@@ -1,14 +1,16 @@
-"""The plan (localbalance.pipeline.plan): seeds, the figure catalogue and the jobs, as pure
-functions of the configuration."""
+"""The plan (localbalance.pipeline.plan), its budget's seeds and checks (budget.Budget)
+and the figure catalogue (catalogue): pure functions of the configuration."""
 
 import copy
 from pathlib import Path
 
 import pytest
 
+from localbalance.pipeline.budget import Budget
+from localbalance.pipeline.catalogue import SHOWS, Figure, figures
 from localbalance.pipeline.names import display_name, parse
-from localbalance.pipeline.plan import (SHOWS, Figure, Settings, build_plan, check_budget, figures, read_config, seeds,
-                                        shown_learn_spp, validated)
+from localbalance.pipeline.plan import build_plan
+from localbalance.pipeline.settings import Settings, read_config, validated
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = read_config()
@@ -26,6 +28,11 @@ def catalogue_of(config):
     return figures(Settings.of(config))
 
 
+def budget_of(name: str, entry: dict | None = None) -> Budget:
+    """The checkout's budget ``name`` (or ``entry`` under that name), typed and checked."""
+    return Budget.of(name, CONFIG["budgets"][name] if entry is None else entry)
+
+
 def study_N(counts: dict, M: int) -> int:
     """N of a learners' series of M: M times its largest K plus its final render's samples."""
     return M * max(counts["iterations"]) + counts["render_spp"]
@@ -37,7 +44,7 @@ def test_series_reference_and_folders():
     r = parse("s2-direct-M128-K8-N4096-f64")
     assert (r.series, r.reference, r.spp, r.film) == ("s2-direct-M128-N4096-f64", "s2-none-N4096-f64", 4096, 64)
     plan = build_plan(config_for("default"))
-    M = shown_learn_spp(CONFIG["budgets"]["default"], "cornell-box")
+    M = budget_of("default").shown_M("cornell-box")
     assert plan.render_folder("R", "cornell-box", 2, f"s2-global-M{M}-K8") == f"R/renders/cornell-box/seed2/s2-global-M{M}/K8"
     assert plan.render_folder("R", "cornell-box", 2, "s2-none") == "R/renders/cornell-box/seed2/s2-none"
     with pytest.raises(ValueError, match="no figure renders cornell-box s2-global-M6 on seed 2"):
@@ -69,7 +76,7 @@ def test_batched_series_live_in_their_group_folder():
         for (scene, seed, group), series in plan.batches.items():
             for fig in plan.figures.values():
                 shown = {parse(n).series for s, n in fig.rows()
-                         if s == scene and seed in seeds(plan.budget, s, n, fig.seeds)}
+                         if s == scene and seed in plan.budget.render_seeds(s, n, fig.seeds)}
                 assert fig.batch == group or not shown & set(series), (fig.name, scene, group)
         batched = [(sc, seed, s) for (sc, seed, _), ss in plan.batches.items() for s in ss]
         assert sorted(plan.jobs + batched) == sorted(plan.series) and len(set(batched)) == len(batched)
@@ -147,7 +154,7 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
             for o in ("variance", "efficiency")}
         # every learner's series measures its weights at its largest K on render_spp samples,
         # but Newton at the shown M: the other figures' series at the budget's N, not rendered twice
-        shown = shown_learn_spp(budget, scene)
+        shown = budget_of("default").shown_M(scene)
         for r in map(parse, fig.renders[scene]):
             if r.learning == "none" or str(r) == fig.ceiling[scene]:
                 continue
@@ -158,7 +165,7 @@ def test_learners_figure_names_its_ceiling_and_its_timed_panel():
     # without a three-strategy figure no other figure renders the bathroom's Newton at three
     without = {n: e for n, e in CONFIG["figures"].items() if e["shows"] != "three_strategies"}
     alone = catalogue_of(config_for("default", figures=without))[LEARNERS_FIGURE]
-    M = shown_learn_spp(budget, "bathroom")
+    M = budget_of("default").shown_M("bathroom")
     assert f"s3-global-M{M}-K1-N{study_N(counts, M)}" in alone.renders["bathroom"]
     bigger = {**budget, "learner_comparison": {**counts, "learn_spp": [32, 2048], "iterations": [1]}}
     config = config_for("default", budgets={**CONFIG["budgets"], "default": bigger})
@@ -263,12 +270,13 @@ def test_pictures_have_the_configuration_of_their_numbers(budget):
 
 
 def test_headline_renders_have_every_seed():
-    budget = {**CONFIG["budgets"]["default"], "seeds": {"render": [1, 2, 3], "render_others": 1}}
-    M = shown_learn_spp(budget, "statue")
-    assert seeds(budget, "statue", "s2-none") == [1, 2, 3]
-    assert seeds(budget, "statue", f"s2-global-M{M}-K8") == [1, 2, 3]
-    assert seeds(budget, "statue", "s2-global-M32-K8") == [1]
-    assert seeds(budget, "statue", f"s2-global-M{M}-K8-a0.1") == [1]
+    budget = budget_of("default", {**CONFIG["budgets"]["default"],
+                                   "seeds": {"render": [1, 2, 3], "render_others": 1, "groundtruth": 1001}})
+    M = budget.shown_M("statue")
+    assert budget.render_seeds("statue", "s2-none") == [1, 2, 3]
+    assert budget.render_seeds("statue", f"s2-global-M{M}-K8") == [1, 2, 3]
+    assert budget.render_seeds("statue", "s2-global-M32-K8") == [1]
+    assert budget.render_seeds("statue", f"s2-global-M{M}-K8-a0.1") == [1]
 
 
 def test_figures_follow_the_config():
@@ -329,24 +337,24 @@ def test_a_figure_entry_that_does_not_fit_names_itself(entry, message):
 def test_budget_check_is_configurations_own():
     bad = {**CONFIG["budgets"]["smoke"], "spp": 8}
     with pytest.raises(ValueError, match="budgets.smoke: the total budget N = 8 must be at least the learning budget"):
-        check_budget("smoke", bad)
+        budget_of("smoke", bad)
     comparison = CONFIG["budgets"]["default"]["learner_comparison"]
     bad = {**CONFIG["budgets"]["default"], "learner_comparison": {
         **comparison, "ceiling": {"learn_spp": 4096, "iterations": 6}}}
     with pytest.raises(ValueError, match=r"M\*K = 4096\*6 = 24576.*learner_comparison.ceiling"):
-        check_budget("default", bad)
-    for name, budget in CONFIG["budgets"].items():
-        check_budget(name, budget)
+        budget_of("default", bad)
+    for name in CONFIG["budgets"]:
+        budget_of(name)
     with pytest.raises(ValueError, match=r"budgets.smoke.stride: must divide the film's width and height \(64x64\), got 3"):
-        check_budget("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
+        budget_of("smoke", {**CONFIG["budgets"]["smoke"], "stride": 3})
     study = CONFIG["budgets"]["smoke"]["film_study"]
     with pytest.raises(ValueError, match="budgets.smoke.film_study.films: 40 is not a multiple of the lattice 16"):
-        check_budget("smoke", {**CONFIG["budgets"]["smoke"], "film_study": {**study, "films": [16, 40]}})
+        budget_of("smoke", {**CONFIG["budgets"]["smoke"], "film_study": {**study, "films": [16, 40]}})
 
 
 def test_default_budget_keeps_the_learning_to_a_quarter():
     budget = CONFIG["budgets"]["default"]
-    M = shown_learn_spp(budget, "cornell-box")
+    M = budget_of("default").shown_M("cornell-box")
     assert M == 128 and 128 in budget["learn_spp"] and 32 in budget["learn_spp"]
     assert max(budget["learn_spp"]) * max(budget["iterations"]) <= budget["spp"] / 4
     assert len(budget["seeds"]["render"]) >= 3 and len(CONFIG["budgets"]["smoke"]["seeds"]["render"]) == 1

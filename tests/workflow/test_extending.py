@@ -9,7 +9,7 @@
 - a stat made up here (a name in Stat, written by method/run.py): a render's stats.json
   holds it under that name;
 - a kind of figure made up here (a module of figures/kinds/, a report caption, what a
-  figure of it shows in pipeline/plan.py's SHOWS and the schema's enum, and a figure of it
+  figure of it shows in pipeline/catalogue.py's SHOWS and the schema's enum, and a figure of it
   in config/config.yaml's figures): the smoke pipeline plans and draws that figure.
 """
 
@@ -107,7 +107,7 @@ def test_the_smoke_dag_plans_a_made_up_scene(workflow):
 
     Caught: the catalogue reading the entry's figure under another key ("render" for
     "renders": no fig18 planned, and nothing else failed), before the figures had their
-    own map; since, the renders' slug left out (of ``Figure.slug``, now in ``plan.SHOWS``: the
+    own map; since, the renders' slug left out (of ``Figure.slug``, now in ``catalogue.SHOWS``: the
     dry run fails)."""
     proc = snakemake(workflow, "-n", "figures", "--cores", "2", "--config", "budget=smoke")
     text = proc.stdout + proc.stderr
@@ -267,7 +267,7 @@ SHOWS_ENUM = "enum: [scenes, curves, colormap, renders, three_strategies, conver
 @pytest.mark.slow
 def test_a_made_up_kind_of_figure_is_planned_and_drawn(tmp_path):
     """The figure-kind checklist in a copy of the workflow and the package: the kind's
-    module, its caption, what a figure of it shows (plan.SHOWS and the schema's enum), and
+    module, its caption, what a figure of it shows (catalogue.SHOWS and the schema's enum), and
     a figure of it in the configuration (fig99); the smoke pipeline plans that figure's plot
     alone, passes it the parameters it names, draws its PDF and PNG, and the report shows
     its PNG with the caption.
@@ -283,9 +283,9 @@ def test_a_made_up_kind_of_figure_is_planned_and_drawn(tmp_path):
     (kinds / f"{KIND}.py").write_text(KIND_MODULE, encoding="utf-8")
     # 2. its caption
     (wd / f"workflow/report/{KIND}.rst").write_text("Each scene's exposure (a kind made up by the tests).\n")
-    # 3. what a figure of it shows: a Show of plan.SHOWS (its kind, its slug, and the
+    # 3. what a figure of it shows: a Show of catalogue.SHOWS (its kind, its slug, and the
     # Figure it makes: here one of every scene that measures no render), and the schema's enum
-    edit(wd / "src/localbalance/pipeline/plan.py", LAST_SHOW,
+    edit(wd / "src/localbalance/pipeline/catalogue.py", LAST_SHOW,
          LAST_SHOW + f'    "{KIND}": Show("{KIND}", "{KIND}", False, _of_every_scene),\n')
     edit(wd / "workflow/schemas/config.schema.yaml", SHOWS_ENUM, SHOWS_ENUM + f", {KIND}")
     # 4. a figure of it in the configuration

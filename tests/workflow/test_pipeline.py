@@ -27,7 +27,9 @@ from snakemake.utils import update_config, validate
 
 from localbalance.pipeline.names import parse
 
-from localbalance.pipeline.plan import BATCH_GROUPS, Plan, build_plan, read_config
+from localbalance.pipeline.catalogue import BATCH_GROUPS
+from localbalance.pipeline.plan import Plan, build_plan
+from localbalance.pipeline.settings import read_config
 from localbalance.figures.kinds import FIGURE_KINDS
 from snakemake_run import copy_workflow, planned, snakemake
 

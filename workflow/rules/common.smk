@@ -14,7 +14,8 @@ from snakemake_interface_executor_plugins.settings import DeploymentMethod
 # parse_name: Snakemake has a parse of its own
 from localbalance.pipeline.names import SERIES_NAME, series_out
 from localbalance.pipeline.names import parse as parse_name
-from localbalance.pipeline.plan import BATCH_GROUPS, build_plan
+from localbalance.pipeline.catalogue import BATCH_GROUPS
+from localbalance.pipeline.plan import build_plan
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
 from localbalance.vocabulary import ILLUMINATIONS
@@ -24,14 +25,14 @@ min_version("9.0")
 validate(config, "../schemas/config.schema.yaml")
 PLAN = build_plan(config)  # checks the configuration; the one plan of the DAG build
 
-# the configuration by name (localbalance.pipeline.plan.Settings)
+# the configuration by name (localbalance.pipeline.settings.Settings; its budget a Budget)
 SETTINGS = PLAN.settings
 BUDGET_NAME = SETTINGS.budget_name
 BUDGET = SETTINGS.budget
 CATALOGUE = PLAN.figures
 SCENES = SETTINGS.scenes
-# the timing stage times the first seed's renders
-TIMING_SEED = BUDGET["seeds"]["render"][0]
+# the timing stage times the first seed's renders, those the pictures show
+TIMING_SEED = PLAN.display_seed
 
 
 def render_threads(wildcards):
@@ -283,17 +284,17 @@ def batch_series(w):
 def timing_run(w):
     """The `localbalance time` arguments of one timing unit, but --threads (of the wildcards
     alone, so that Snakemake records them)."""
-    timing = BUDGET["timing"]
+    timing = BUDGET.timing
     names = PLAN.timings[w.scene, w.unit]
     folders = [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
-    args = ["--rounds", str(timing["rounds"])]
-    for key, option in (
-        ("render_spp", "--render-spp"),
-        ("max_rounds", "--max-rounds"),
-        ("target_se", "--target-se"),
+    args = ["--rounds", str(timing.rounds)]
+    for value, option in (
+        (timing.render_spp, "--render-spp"),
+        (timing.max_rounds, "--max-rounds"),
+        (timing.target_se, "--target-se"),
     ):
-        if key in timing:
-            args += [option, str(timing[key])]
+        if value is not None:
+            args += [option, str(value)]
     return shlex.join([*folders, *args])
 
 

@@ -42,12 +42,12 @@ rule groundtruth:
     threads: render_threads
     params:
         cli=LOCALBALANCE,
-        spp=lambda w: (PLAN.display if w.lattice else BUDGET)["groundtruth_spp"],
-        resolution=BUDGET["resolution"],
-        stride=lambda w: (PLAN.display if w.lattice else BUDGET)["stride"],
-        seed=BUDGET["seeds"]["groundtruth"],
+        spp=lambda w: (PLAN.display if w.lattice else BUDGET).groundtruth_spp,
+        resolution=BUDGET.resolution,
+        stride=lambda w: (PLAN.display if w.lattice else BUDGET).stride,
+        seed=BUDGET.seeds.groundtruth,
         variant=SETTINGS.variant,
-        max_depth=lambda w: 2 if w.illumination == "direct" else BUDGET["max_depth"],
+        max_depth=lambda w: 2 if w.illumination == "direct" else BUDGET.max_depth,
     message:
         "Ground truth of {wildcards.scene} ({wildcards.lattice}{wildcards.illumination} illumination), {params.spp} spp"
     shell:
@@ -70,12 +70,12 @@ rule groundtruth_film:
     threads: render_threads
     params:
         cli=LOCALBALANCE,
-        spp=BUDGET["film_study"].get("groundtruth_spp", BUDGET["groundtruth_spp"]),
+        spp=BUDGET.film_groundtruth_spp,
         resolution="{film}",
-        stride=lambda w: int(w.film) // BUDGET["film_study"]["lattice"],
-        seed=BUDGET["seeds"]["groundtruth"],
+        stride=lambda w: BUDGET.film_stride(int(w.film)),
+        seed=BUDGET.seeds.groundtruth,
         variant=SETTINGS.variant,
-        max_depth=BUDGET["max_depth"],
+        max_depth=BUDGET.max_depth,
     message:
         "Ground truth of {wildcards.scene} on the lattice of a {wildcards.film}^2 film, {params.spp} spp"
     shell:

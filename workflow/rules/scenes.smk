@@ -34,10 +34,10 @@ rule material_ids:
         CONDA
     threads: 1
     params:
-        resolution=BUDGET["resolution"],
+        resolution=BUDGET.resolution,
         strides={
-            "ids": BUDGET["stride"],
-            "display": PLAN.display and PLAN.display["stride"],
+            "ids": BUDGET.stride,
+            "display": PLAN.display and PLAN.display.stride,
         },
         variant=SETTINGS.variant,
     message:

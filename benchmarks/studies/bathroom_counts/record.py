@@ -32,8 +32,9 @@ def main() -> int:
     commit = studies.clean_commit(ROOT)
     from localbalance.files.tables import read_table
     from localbalance.host import machine
-    from localbalance.pipeline.plan import Settings, figure_of
-    from localbalance.pipeline.plan import figures as figure_catalogue
+    from localbalance.pipeline.catalogue import figure_of
+    from localbalance.pipeline.settings import Settings
+    from localbalance.pipeline.catalogue import figures as figure_catalogue
 
     config = studies.study_config(HERE / "config.yaml", BUDGET)
     figures = figure_catalogue(Settings.of(config))

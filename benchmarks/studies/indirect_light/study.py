@@ -75,7 +75,7 @@ def plan_of():
 def targets(plan) -> list[str]:
     """The tables the run builds: the scene's curves and renders, and the claims' quantities."""
     from localbalance.claims.quantities import QUANTITIES_STEM
-    from localbalance.pipeline.plan import figure_of
+    from localbalance.pipeline.catalogue import figure_of
 
     stems = [figure_of(plan.figures, shows, SCENE).stem for shows in ("curves", "renders")]
     return [f"figures/{BUDGET}/{stem}.csv" for stem in (*stems, QUANTITIES_STEM)]
@@ -94,7 +94,7 @@ def per_seed_rows(plan) -> list[dict]:
     pooled over the references of the run's figures)."""
     from localbalance.measure.analysis import MeasuredRender, table_rows
     from localbalance.pipeline.names import parse
-    from localbalance.pipeline.plan import figure_of
+    from localbalance.pipeline.catalogue import figure_of
 
     results = str(WORKDIR / "results" / BUDGET)
     figs = [figure_of(plan.figures, shows, SCENE) for shows in TABLES]

@@ -20,7 +20,8 @@ from .. import supplemental
 from ..files.tables import missing
 from ..measure.replication import welch_satterthwaite
 from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse, with_learner
-from ..pipeline.plan import Plan, Settings, shown_learn_spp
+from ..pipeline.plan import Plan
+from ..pipeline.settings import Settings
 from ..vocabulary import LEARNED_MODES, Row
 from .quantities import VALIDATION_STEM, in_study, table_stem
 from .spec import (AT_STATED_N, BEST, DECIDED, EXTREMES, FIGURE_TABLES, INCONCLUSIVE, NOT_APPLICABLE,
@@ -179,8 +180,7 @@ def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, cat:
     when it names more than one row without ``best``. ``shown_M``: per scene the M that
     an unnamed learned render has (the budget's shown M by default); ``cat``: the plan's
     figures."""
-    budget = settings.budget
-    shown_M = shown_M or {s: shown_learn_spp(budget, s) for s in settings.scenes}
+    shown_M = shown_M or {s: settings.budget.shown_M(s) for s in settings.scenes}
     rows = _select(q, _rows(q, tables, cat, settings), cat, settings, shown_M)
     if not rows:
         raise ClaimError(f"claim {claim!r}: no row of {q.table} ({', '.join(q.scenes)}) matches {q}")
@@ -350,7 +350,7 @@ def _budget_note(q: Quantity, reading: Reading, settings: Settings) -> list[str]
     row, notes = reading.row, []
     learned = row.get(Row.LEARNING) in LEARNED_MODES
     on_renders = q.table in FIGURE_TABLES and bool(row)
-    pairs = [("N", budget["spp"], supplemental.N)] if on_renders else []
+    pairs = [("N", budget.spp, supplemental.N)] if on_renders else []
     if on_renders and learned and q.best is None:
         pairs.append(("M", row[Row.M], stated_M(row[Row.SCENE])))
     if reading.K is not None and row.get(Row.K) is not None and on_renders:

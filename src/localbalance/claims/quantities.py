@@ -39,7 +39,8 @@ from ..defaults import W_MIN
 from ..files.outputs import RenderFolder
 from ..measure.metrics import luminance, variance_of_mean
 from ..pipeline.names import ALPHA_REF, parse
-from ..pipeline.plan import Plan, Settings, shown_learn_spp
+from ..pipeline.plan import Plan
+from ..pipeline.settings import Settings
 from ..vocabulary import STRATEGIES, Row
 from .spec import FIGURE_TABLES, Claim, Quantity, figure_name, package_path
 
@@ -175,7 +176,7 @@ def quantity_plan(plan: Plan, root: str) -> QuantityPlan:
         renders.append(QuantityRender(
             RenderConfiguration.of(scene, name),
             tuple(plan.render_folder(root, scene, s, name) for s in seeds),
-            over_masks=(r.strategies == 2 and r.M == shown_learn_spp(budget, scene)
+            over_masks=(r.strategies == 2 and r.M == budget.shown_M(scene)
                         and r.alpha0 == ALPHA_REF and r.spp is None and r.film is None)))
         jobs |= {plan.job_folder(root, scene, s, name) for s in seeds}
     conv = next(f for f in figs if f.kind == "convergence")

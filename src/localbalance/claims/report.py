@@ -12,7 +12,8 @@ from collections.abc import Mapping, Sequence
 from .. import supplemental
 from ..files.atomic import write_text
 from ..files.tables import Column, missing, read_table, write_table
-from ..pipeline.plan import Settings, build_plan
+from ..pipeline.plan import build_plan
+from ..pipeline.settings import Settings
 from .decide import evaluate, tally
 from .quantities import MASKS
 from .spec import REPRODUCED, load
@@ -167,8 +168,8 @@ def assumptions(settings: Settings) -> str:
     budget, paper = settings.budget, settings.budgets["paper"]
     parts = []
     for name, fact in supplemental.facts()["assumed"].items():
-        value = (f"{paper[name]} in the paper budget, {budget[name]} in this one" if name in paper
-                 else fact["value"])
+        value = (f"{paper.value(name)} in the paper budget, {budget.value(name)} in this one"
+                 if paper.has(name) else fact["value"])
         parts.append(f"{name.replace('_', ' ')}, {value} ({' '.join(fact['why'].split())})")
     return "Assumed where the supplemental is silent: " + "; ".join(parts) + "."
 

@@ -20,7 +20,9 @@ import jsonschema
 import yaml
 
 from .. import supplemental
-from ..pipeline.plan import Plan, Settings, figure_of
+from ..pipeline.catalogue import figure_of
+from ..pipeline.plan import Plan
+from ..pipeline.settings import Settings
 from ..vocabulary import Row
 
 DEFAULT_PATH = files("localbalance") / "data" / "claims.yaml"

@@ -18,12 +18,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 
-from ..files.scenes import parse_resolution
 from ..vocabulary import ILLUMINATIONS
 from .names import parse
-from .plan import ROOT, build_plan, read_config
+from .plan import build_plan, lattice, lattice_pixels
+from .settings import ROOT, read_config
 
-ROOT = ROOT
 RECORD = ROOT / "docs/results/run.json"        # the run whose throughput sizes the jobs
 SIZES = ROOT / "profiles/slurm/job_sizes.json"  # benchmarks/job_size.py's measurements
 PROFILE = ROOT / "profiles/slurm/config.yaml"
@@ -52,50 +51,40 @@ def jobs(config: dict, budget: str) -> list[Job]:
     """Every render, batch, ground-truth and timing job of ``budget``, with its samples."""
     plan = build_plan({**config, "budget": budget})
     b = plan.budget
-    w, h = parse_resolution(b["resolution"])
-    pixels = (w // b["stride"]) * (h // b["stride"])
+    pixels = b.pixels
     out = []
     for scene, seed, series in plan.jobs:
-        args = plan.cli_arguments(series)
-        film = parse_resolution(args[args.index("--resolution") + 1])
-        stride = int(args[args.index("--stride") + 1])
         r = parse(series)
         kind = "render: references" if r.learning == "none" else f"render: M = {r.M}"
         out.append(Job("render", kind, f"{scene}/seed{seed}/{series}", plan.samples(series),
-                       (film[0] // stride) * (film[1] // stride)))
+                       lattice_pixels(series, b)))
     for (scene, seed, group), series in plan.batches.items():
-        lattices = []
-        for s in series:
-            args = plan.cli_arguments(s)
-            film = parse_resolution(args[args.index("--resolution") + 1])
-            stride = int(args[args.index("--stride") + 1])
-            lattices.append((film[0] // stride) * (film[1] // stride))
-        out.append(Job("render_batch", f"render_batch: {group}", f"{scene}/seed{seed}/{group}", sum(plan.samples(s) for s in series),
-                       max(lattices)))
-    for scene, series in plan.display_jobs:
-        out.append(Job("render", "render: display", f"{scene}/display/{series}", plan.display_samples(series),
-                       display_pixels(plan, w, h)))
-    for (scene, group), series in plan.display_batches.items():
-        out.append(Job("render_batch", f"render_batch: display {group}", f"{scene}/display/{group}",
-                       sum(plan.display_samples(s) for s in series), display_pixels(plan, w, h)))
+        out.append(Job("render_batch", f"render_batch: {group}", f"{scene}/seed{seed}/{group}",
+                       sum(plan.samples(s) for s in series), max(lattice_pixels(s, b) for s in series)))
+    if plan.display is not None:
+        shown = plan.display_budget.pixels
+        for scene, series in plan.display_jobs:
+            out.append(Job("render", "render: display", f"{scene}/display/{series}", plan.display_samples(series),
+                           shown))
+        for (scene, group), series in plan.display_batches.items():
+            out.append(Job("render_batch", f"render_batch: display {group}", f"{scene}/display/{group}",
+                           sum(plan.display_samples(s) for s in series), shown))
     for scene in plan.settings.scenes:
         for illumination in ILLUMINATIONS:
-            out.append(Job("groundtruth", "groundtruth (path)", f"{scene}/{illumination}", b["groundtruth_spp"] * pixels, pixels))
+            out.append(Job("groundtruth", "groundtruth (path)", f"{scene}/{illumination}", b.groundtruth_spp * pixels, pixels))
             if plan.display is not None:
-                shown = display_pixels(plan, w, h)
                 out.append(Job("groundtruth", "groundtruth (path): display", f"{scene}/display/{illumination}",
-                               plan.display["groundtruth_spp"] * shown, shown))
-    lattice = b["film_study"]["lattice"] ** 2
+                               plan.display.groundtruth_spp * shown, shown))
+    film_pixels = b.film_study.lattice ** 2
     for scene, film in plan.film_groundtruths:
-        spp = b["film_study"].get("groundtruth_spp", b["groundtruth_spp"])
-        out.append(Job("groundtruth_film", "groundtruth_film (path)", f"{scene}/f{film}", spp * lattice, lattice))
-    render_spp = b["timing"].get("render_spp")
-    rounds = b["timing"].get("max_rounds", b["timing"]["rounds"])   # a job's limit: its most rounds
+        out.append(Job("groundtruth_film", "groundtruth_film (path)", f"{scene}/f{film}",
+                       b.film_groundtruth_spp * film_pixels, film_pixels))
+    render_spp = b.timing.render_spp
+    rounds = b.timing.max_rounds or b.timing.rounds   # a job's limit: its most rounds
     timed: dict[tuple[str, str], int] = {}   # (scene, unit) -> samples per pixel of its timing job
     for key, names in plan.timings.items():
         for series in dict.fromkeys(parse(n).series for n in names):
-            args = plan.cli_arguments(series)
-            N = int(args[args.index("--spp") + 1])
+            N = lattice(series, b)[0]
             ks = sorted({parse(n).K or 0 for n in names if parse(n).series == series})
             M = parse(series).M or 0
             per_round = max(ks) * M + sum(min(N - k * M, render_spp or N) for k in ks)
@@ -104,11 +93,6 @@ def jobs(config: dict, budget: str) -> list[Job]:
     for (scene, unit), per_pixel in timed.items():
         out.append(Job("timing", "timing", f"{scene}/{unit}", per_pixel * pixels, pixels))
     return out
-
-
-def display_pixels(plan, width: int, height: int) -> int:
-    """The pixels of the budget's display lattice of a W×H film."""
-    return (width // plan.display["stride"]) * (height // plan.display["stride"])
 
 
 def rates(config: dict, record: dict) -> dict[str, float]:

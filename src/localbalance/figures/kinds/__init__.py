@@ -1,4 +1,4 @@
-"""The kinds of figure that the catalogue's figures name (pipeline.plan), one module each,
+"""The kinds of figure that the catalogue's figures name (pipeline.catalogue), one module each,
 ``figures/kinds/<kind>.py``, holding:
 
 - ``DRAWS``: what its figures draw (the plotting rule's message);
