@@ -41,7 +41,7 @@ def commands(budget: str, scene: str, seed: int, count: int) -> list[tuple[str, 
     series = [s for sc, sd, s in plan.jobs if sc == scene and sd == seed]
     if not series:
         raise SystemExit(f"render_threads.py: --scene {scene} --seed {seed} has no render job in budget {budget}")
-    return [(s, [sys.executable, "-m", "localbalance", "render", common.scene_path(scene), *plan.cli_arguments(s),
+    return [(s, [sys.executable, "-m", "localbalance", "render", common.scene_path(scene), *plan.render_spec(s).argv(),
                  "--seed", str(seed), "--variant", "llvm_ad_rgb"])
             for s in series[:: max(1, len(series) // count)][:count]]
 

@@ -22,6 +22,7 @@ from localbalance.learning.learners import LEARNERS
 from localbalance.measure import metrics
 from localbalance.method.run import Configuration
 from localbalance.pipeline.catalogue import SHOWS
+from localbalance.render_spec import RenderSpec
 
 ROOT = Path(__file__).parents[1]
 SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text(encoding="utf-8"))
@@ -164,7 +165,7 @@ def test_the_clis_defaults_are_the_librarys():
 
     Caught: Configuration's spp default changed alone (the CLI kept 64)."""
     args = cli.build_parser().parse_args(["render", "scene.xml", "--out", "out"])
-    assert cli._configuration(args) == Configuration()
+    assert cli._configuration(RenderSpec.of_namespace(args), args.seed) == Configuration()
 
 
 def test_every_key_of_stats_json_is_named_in_stat(tmp_path):

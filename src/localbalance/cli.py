@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import shlex
 import sys
 
 from . import backend
@@ -18,6 +17,7 @@ from . import defaults
 from .defaults import W_MIN
 from .files.scenes import SceneLoadError, load_scene, parse_resolution
 from .learning.learners import LEARNERS
+from .render_spec import RenderSpec
 from .vocabulary import MODES, OBJECTIVES, PAPER_LEARNER, PAPER_OBJECTIVE, STRATEGIES, Stat, reference_weights
 
 EXIT_USAGE = 2
@@ -178,35 +178,36 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _configuration(args):
+def _configuration(spec: RenderSpec, seed: int):
+    """The library's Configuration of one render (its largest K)."""
     from .method.run import Configuration
 
-    weights0 = args.weights0
-    if args.alpha0 is not None:
-        if args.strategies != 2:
+    weights0 = spec.weights0
+    if spec.alpha0 is not None:
+        if spec.strategies != 2:
             raise UsageError("--alpha0: only with --strategies 2; use --weights0 light,brdf,uniform")
-        weights0 = (1 - args.alpha0, args.alpha0)
-    return Configuration(strategies=args.strategies, learning=args.learning, iterations=max(args.iterations),
-                         learn_spp=args.learn_spp, weights0=weights0, spp=args.spp, max_depth=args.max_depth,
-                         seed=args.seed, learning_in_image=not args.exclude_learning_samples,
-                         pixel_jitter=not args.pixel_centres, learner=args.learner, objective=args.objective,
-                         stride=args.stride)
+        weights0 = (1 - spec.alpha0, spec.alpha0)
+    return Configuration(strategies=spec.strategies, learning=spec.learning, iterations=max(spec.iterations),
+                         learn_spp=spec.learn_spp, weights0=weights0, spp=spec.spp, max_depth=spec.max_depth,
+                         seed=seed, learning_in_image=not spec.exclude_learning_samples,
+                         pixel_jitter=not spec.pixel_centres, learner=spec.learner, objective=spec.objective,
+                         stride=spec.stride)
 
 
-def _option(args, parameter: str) -> str:
+def _option(spec: RenderSpec | None, parameter: str) -> str:
     """The option that sets a library parameter."""
-    if parameter == "weights0":
-        return "--alpha0" if args.alpha0 is not None else "--weights0"
+    if parameter == "weights0" and spec is not None:
+        return "--alpha0" if spec.alpha0 is not None else "--weights0"
     return OPTIONS.get(parameter, parameter)
 
 
-def _out_dirs(args) -> list[str]:
-    """One folder per K of --iterations: --out with {K} replaced (a single K needs no {K})."""
-    ks = sorted(set(args.iterations)) if args.command == "render" else [0]
-    if len(ks) > 1 and "{K}" not in args.out:
+def _out_dirs(out: str, iterations: tuple[int, ...]) -> list[str]:
+    """One folder per K of ``iterations``: ``out`` with {K} replaced (a single K needs no {K})."""
+    ks = sorted(set(iterations))
+    if len(ks) > 1 and "{K}" not in out:
         raise UsageError(f"--out: with several --iterations ({','.join(map(str, ks))}) it must contain {{K}}, "
-                         f"got {args.out!r}")
-    dirs = [args.out.replace("{K}", str(k)) for k in ks]
+                         f"got {out!r}")
+    dirs = [out.replace("{K}", str(k)) for k in ks]
     from .files.outputs import check_targets
 
     try:
@@ -237,7 +238,8 @@ def _main(argv) -> None:
         return _time(args)
     if args.command == "batch":
         return _batch(args)
-    out_dirs = _out_dirs(args)
+    spec = RenderSpec.of_namespace(args) if args.command == "render" else None
+    out_dirs = _out_dirs(args.out, spec.iterations if spec is not None else (0,))
     try:
         variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
@@ -246,28 +248,24 @@ def _main(argv) -> None:
     from .method.run import ConfigError, groundtruth, run_series, versions
 
     try:
-        config = _configuration(args) if args.command == "render" else None
+        config = _configuration(spec, args.seed) if spec is not None else None
         if config is not None:
             config.validate()
         scene = load_scene(args.scene, args.resolution)
         if args.threads is not None:   # after loading: see backend.set_threads
             backend.set_threads(args.threads)
         if config is not None:
-            results = run_series(scene, config, args.iterations)
+            results = run_series(scene, config, spec.iterations)
         else:
             results = [groundtruth(scene, args.spp, args.max_depth, args.seed, stride=args.stride)]
     except ConfigError as e:
-        raise UsageError(f"{_option(args, e.parameter)}: {e.message}") from None
+        raise UsageError(f"{_option(spec, e.parameter)}: {e.message}") from None
     except SceneLoadError as e:
         raise UsageError(str(e)) from None
     outputs.write(results, out_dirs, {**versions(), Stat.VARIANT: variant, Stat.SCENE: os.path.abspath(args.scene)})
 
 
 # ----------------------------------------------------------------------- batch
-
-# The options of a batch that its series share: `render`'s destinations and options
-BATCH_OPTIONS = {"seed": "--seed", "variant": "--variant", "threads": "--threads"}
-
 
 def _batch_parser(sub) -> None:
     b = sub.add_parser("batch", help="several series of one scene and seed in one process",
@@ -276,40 +274,17 @@ def _batch_parser(sub) -> None:
                                    "compile once. Every folder is what that render writes (but its clocks), and "
                                    "all of them appear, or none does.")
     b.add_argument("scene", help="Mitsuba scene file (XML)")
-    b.add_argument("--series", nargs=2, action="append", required=True, metavar=("OUT", "OPTIONS"),
-                   help="one series: its --out and its `localbalance render` options as one argument (every "
-                        "option but the scene, --out, " + ", ".join(BATCH_OPTIONS.values()) + "); repeat it")
+    b.add_argument("--series", nargs=2, action="append", required=True, metavar=("OUT", "SPEC"),
+                   help="one series: its --out, and its render options as a JSON object of "
+                        "localbalance.render_spec.RenderSpec (the pipeline's plan writes them); repeat it")
     b.add_argument("--seed", type=non_negative_int, default=0, help="random seed of every series (default 0)")
     b.add_argument("--variant", default="auto", choices=backend.VARIANTS,
                    help="Mitsuba variant; auto: cuda_ad_rgb where a CUDA device is usable, else llvm_ad_rgb")
     b.add_argument("--threads", type=positive_int, help="CPU threads for Dr.Jit (default: all cores)")
 
 
-def _batch_series(args) -> list:
-    """Each --series as the `render` arguments it stands for; UsageError naming the series."""
-    parser = build_parser()
-    shared = [args.scene, "--seed", str(args.seed), "--variant", args.variant]
-    shared += [] if args.threads is None else ["--threads", str(args.threads)]
-    out = []
-    for i, (folder, options) in enumerate(args.series, 1):
-        where = f"--series {i} ({folder})"
-        try:
-            tokens = shlex.split(options)
-            render = parser.parse_args(["render", *shared, "--out", folder, *tokens])
-        except (ValueError, UsageError) as e:
-            raise UsageError(f"{where}: {e}") from None
-        alone = parser.parse_args(["render", *shared, "--out", folder])
-        for dest, option in {"out": "--out", **BATCH_OPTIONS}.items():
-            if getattr(render, dest) != getattr(alone, dest):
-                raise UsageError(f"{where}: {option} is the batch's option, not a series'; allowed: "
-                                 f"`localbalance render` options but the scene, --out, {', '.join(BATCH_OPTIONS.values())}")
-        out.append(render)
-    return out
-
-
 def _batch(args) -> None:
     """`localbalance batch`: every series validated before any renders, all written at the end."""
-    renders = _batch_series(args)
     try:
         variant = backend.set_variant(args.variant)
     except backend.BackendError as e:
@@ -319,19 +294,22 @@ def _batch(args) -> None:
     from .method.run import ConfigError, versions
 
     def in_series(i, message):
-        return UsageError(f"--series {i + 1} ({renders[i].out}): {message}")
+        return UsageError(f"--series {i + 1} ({args.series[i][0]}): {message}")
 
-    series, out_dirs = [], []
-    for i, r in enumerate(renders):
+    specs, series, out_dirs = [], [], []
+    for i, (out, text) in enumerate(args.series):
         try:
-            out_dirs += _out_dirs(r)
-            config = _configuration(r)
+            spec = RenderSpec.from_json(text)
+            out_dirs += _out_dirs(out, spec.iterations)
+            config = _configuration(spec, args.seed)
             config.validate()
-        except ConfigError as e:
-            raise in_series(i, f"{_option(r, e.parameter)}: {e.message}") from None
+        except ValueError as e:   # ConfigError is one
+            raise in_series(i, f"{_option(spec, e.parameter)}: {e.message}" if isinstance(e, ConfigError)
+                            else f"SPEC: {e}") from None
         except UsageError as e:
             raise in_series(i, e) from None
-        series.append(Series(config, r.iterations, r.resolution))
+        specs.append(spec)
+        series.append(Series(config, spec.iterations, spec.resolution))
 
     def load(size):
         try:
@@ -346,7 +324,7 @@ def _batch(args) -> None:
     try:
         results = run_batch(load, series, loaded=loaded)
     except SeriesError as e:
-        raise in_series(e.index, f"{_option(renders[e.index], e.error.parameter)}: {e.error.message}") from None
+        raise in_series(e.index, f"{_option(specs[e.index], e.error.parameter)}: {e.error.message}") from None
     outputs.write([r for rs in results for r in rs], out_dirs,
                   {**versions(), Stat.VARIANT: variant, Stat.SCENE: os.path.abspath(args.scene)})
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from localbalance.files import outputs
+from localbalance.render_spec import RenderSpec
 from localbalance.vocabulary import Stat
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -20,10 +21,11 @@ SCENE = str(ROOT / "tests/data/cornell.xml")
 # stats that are clocks (or follow from them): the only ones a batch may change
 CLOCKS = {Stat.JOB_CLOCK, Stat.T_LEARN, Stat.T_LEARN_ITERATIONS, Stat.T_RENDER, Stat.T_COMPILE,
           Stat.EFFICIENCY_JOB_CLOCK, Stat.EFFICIENCY_IMAGE_JOB_CLOCK, "samples_per_second"}
-SERIES = {  # --out -> the series' render options
-    "learned/K{K}": "--learning global --iterations 1,2 --learn-spp 4 --spp 16 --resolution 8 --learner grid-reuse",
-    "reference": "--learning none --spp 16 --resolution 8",
-    "other-film/K{K}": "--learning direct --iterations 1 --learn-spp 4 --spp 12 --resolution 12",
+SERIES = {  # --out -> what the series renders
+    "learned/K{K}": RenderSpec(learning="global", iterations=(1, 2), learn_spp=4, spp=16, resolution=(8, 8),
+                               learner="grid-reuse"),
+    "reference": RenderSpec(spp=16, resolution=(8, 8)),
+    "other-film/K{K}": RenderSpec(learning="direct", iterations=(1,), learn_spp=4, spp=12, resolution=(12, 12)),
 }
 FOLDERS = ("learned/K1", "learned/K2", "reference", "other-film/K1")
 
@@ -33,8 +35,10 @@ def cli(*args: str) -> subprocess.CompletedProcess:
                           timeout=600, cwd=ROOT)
 
 
-def batch(out: Path, series: dict[str, str], *extra: str) -> subprocess.CompletedProcess:
-    args = [a for folder, options in series.items() for a in ("--series", str(out / folder), options)]
+def batch(out: Path, series: dict[str, RenderSpec | str], *extra: str) -> subprocess.CompletedProcess:
+    """`localbalance batch` of ``series`` (a spec, or the JSON text given as it is)."""
+    args = [a for folder, spec in series.items()
+            for a in ("--series", str(out / folder), spec if isinstance(spec, str) else spec.to_json())]
     return cli("batch", SCENE, *args, "--seed", "3", "--threads", "2", *extra)
 
 
@@ -60,29 +64,30 @@ def test_batch_writes_what_separate_renders_write(tmp_path):
     12x12 series then rendered 8x8)."""
     proc = batch(tmp_path / "batch", SERIES)
     assert proc.returncode == 0, proc.stderr
-    for folder, options in SERIES.items():
-        proc = cli("render", SCENE, "--out", str(tmp_path / "alone" / folder), *options.split(),
+    for folder, spec in SERIES.items():
+        proc = cli("render", SCENE, "--out", str(tmp_path / "alone" / folder), *spec.argv(),
                    "--seed", "3", "--threads", "2")
         assert proc.returncode == 0, proc.stderr
     for folder in FOLDERS:
         _same_folder(tmp_path / "batch" / folder, tmp_path / "alone" / folder)
 
 
-BAD = {  # series options -> what the one-line error names
-    "a batch option in a series": ({"a": "--learning none --spp 16 --seed 2"}, "--series 1 (", "--seed is the batch's"),
-    "the scene again": ({"a": f"{SCENE} --learning none --spp 16"}, "--series 1 (", "unrecognized arguments"),
-    "bad learn-spp": ({"a": "--learning none --spp 16", "b": "--learning global --iterations 1 --learn-spp 3 --spp 16"},
+REFERENCE = RenderSpec(spp=16)
+BAD = {  # series -> what the one-line error names
+    "a batch option in a series": ({"a": '{"spp": 16, "seed": 2}'}, "--series 1 (", "unknown keys ['seed']"),
+    "a field of the wrong type": ({"a": '{"spp": "16"}'}, "--series 1 (", "spp: must be an integer"),
+    "bad learn-spp": ({"a": REFERENCE, "b": RenderSpec(learning="global", iterations=(1,), learn_spp=3, spp=16)},
                       "--series 2 (", "--learn-spp: must be a non-negative even number"),
-    "M*K above N": ({"a": "--learning none --spp 16", "b/K{K}": "--learning global --iterations 1,8 --learn-spp 4 "
-                                                                 "--spp 16"}, "--series 2 (", "--spp: the total budget"),
-    "unclosed quote": ({"a": "--learning 'none"}, "--series 1 (", "quotation"),
+    "M*K above N": ({"a": REFERENCE, "b/K{K}": RenderSpec(learning="global", iterations=(1, 8), learn_spp=4, spp=16)},
+                    "--series 2 (", "--spp: the total budget"),
+    "not JSON": ({"a": "--learning none"}, "--series 1 (", "SPEC: not JSON"),
 }
 
 
 @pytest.mark.parametrize("case", BAD)
 def test_bad_series_stop_the_batch_before_anything_renders(tmp_path, case):
     """One line naming the series and what is wrong, exit 2, nothing written (a bad second
-    series stops the first too). Caught: a series' --seed accepted (the batch's seeds then
+    series stops the first too). Caught: a series' seed accepted (the batch's seeds then
     differ from the folders' names)."""
     series, where, what = BAD[case]
     proc = batch(tmp_path / "out", series)
@@ -99,7 +104,7 @@ def test_one_thread_batch_loads_every_film_of_a_scene_with_an_environment_map(tm
     film's load (the second load hung: the timeout)."""
     statue = str(ROOT / "scenes/statue/scene.xml")
     args = [a for folder, res in (("f8", 8), ("f16", 16)) for a in
-            ("--series", str(tmp_path / folder), f"--learning none --spp 4 --resolution {res} --stride {res // 8}")]
+            ("--series", str(tmp_path / folder), RenderSpec(spp=4, resolution=(res, res), stride=res // 8).to_json())]
     proc = subprocess.run([sys.executable, "-m", "localbalance", "batch", statue, *args, "--threads", "1"],
                           capture_output=True, text=True, timeout=60, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr

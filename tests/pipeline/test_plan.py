@@ -2,6 +2,7 @@
 and the figure catalogue (catalogue): pure functions of the configuration."""
 
 import copy
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -82,37 +83,31 @@ def test_batched_series_live_in_their_group_folder():
         assert sorted(plan.jobs + batched) == sorted(plan.series) and len(set(batched)) == len(batched)
 
 
-def test_cli_arguments_render_every_k_the_figures_ask_of_the_series():
+def test_render_specs_render_every_k_the_figures_ask_of_the_series():
     config = config_for("default")
     plan = build_plan(config)
     budget = CONFIG["budgets"]["default"]
-    args = plan.cli_arguments("s2-global-M128-a0.1")
-    ks = args[args.index("--iterations") + 1]
-    assert ks == ",".join(map(str, sorted(set(budget["iterations"]))))
-    assert args[args.index("--alpha0") + 1] == "0.1" and args[args.index("--learn-spp") + 1] == "128"
-    assert "--learner" not in args and "--objective" not in args
-    assert args[-8:] == ["--spp", str(budget["spp"]), "--resolution", str(budget["resolution"]),
-                         "--stride", str(budget["stride"]), "--max-depth", str(budget["max_depth"])]
-    three = plan.cli_arguments("s3-none")
-    assert "--alpha0" not in three and three[:4] == ["--strategies", "3", "--learning", "none"]
+    spec = plan.render_spec("s2-global-M128-a0.1")
+    assert spec.iterations == tuple(sorted(set(budget["iterations"])))
+    assert (spec.alpha0, spec.learn_spp, spec.learner, spec.objective) == (0.1, 128, "newton", "variance")
+    assert (spec.spp, spec.resolution, spec.stride, spec.max_depth) == (
+        budget["spp"], (budget["resolution"],) * 2, budget["stride"], budget["max_depth"])
+    three = plan.render_spec("s3-none")
+    assert three.alpha0 is None and (three.strategies, three.learning, three.iterations) == (3, "none", (0,))
     # the converged ceiling renders its one K; a learner's series names its learner and objective
     ceiling = budget["learner_comparison"]["ceiling"]
-    args = plan.cli_arguments(f"s2-global-M{ceiling['learn_spp']}")
-    assert args[args.index("--iterations") + 1] == str(ceiling["iterations"])
+    assert plan.render_spec(f"s2-global-M{ceiling['learn_spp']}").iterations == (ceiling["iterations"],)
     N = study_N(budget["learner_comparison"], 128)
-    args = plan.cli_arguments(f"s2-global-M128-grid-reuse-pooled-efficiency-N{N}")
-    assert args[args.index("--learner") + 1] == "grid-reuse-pooled"
-    assert args[args.index("--objective") + 1] == "efficiency"
-    assert args[args.index("--iterations") + 1] == ",".join(map(str, budget["learner_comparison"]["iterations"]))
-    assert args[args.index("--spp") + 1] == str(N)
+    spec = plan.render_spec(f"s2-global-M128-grid-reuse-pooled-efficiency-N{N}")
+    assert (spec.learner, spec.objective, spec.spp) == ("grid-reuse-pooled", "efficiency", N)
+    assert spec.iterations == tuple(budget["learner_comparison"]["iterations"])
     # the film study: its film at the stride that keeps its lattice
     study = budget["film_study"]
     F = study["films"][1]
-    args = plan.cli_arguments(f"s2-direct-M128-N{study['spp']}-f{F}")
-    assert args[args.index("--resolution") + 1] == str(F)
-    assert args[args.index("--stride") + 1] == str(F // study["lattice"])
+    spec = plan.render_spec(f"s2-direct-M128-N{study['spp']}-f{F}")
+    assert (spec.resolution, spec.stride) == ((F, F), F // study["lattice"])
     with pytest.raises(ValueError, match="no figure renders s2-global-M6"):
-        plan.cli_arguments("s2-global-M6")
+        plan.render_spec("s2-global-M6")
 
 
 def test_learners_figure_has_every_learner_on_every_seed():
@@ -186,10 +181,10 @@ def test_film_study_keeps_its_lattice_and_its_references():
         assert len(names) == 2 * len(study["films"]) and set(names) <= set(fig.renders[scene])
         for name in names:
             r = parse(name)
-            args = plan.cli_arguments(r.series)
-            F, S = int(args[args.index("--resolution") + 1]), int(args[args.index("--stride") + 1])
+            spec = plan.render_spec(r.series)
+            (F, _), S = spec.resolution, spec.stride
             assert F // S == study["lattice"] and F in study["films"] and r.K == study["iterations"]
-            assert args[args.index("--spp") + 1] == str(study["spp"])
+            assert spec.spp == study["spp"]
             assert parse(r.reference).film == r.film and parse(r.reference).spp == r.spp
             assert (r.film is None) == (F == budget["resolution"])
             # at least the study's seeds (more where another figure shows the render too)
@@ -247,22 +242,21 @@ def test_pictures_have_the_configuration_of_their_numbers(budget):
     budget_ = CONFIG["budgets"][budget]
     display = budget_.get("display")
     assert (display is None) == (budget == "paper")
-    differ = {"--stride", "--spp"}
     for fig in plan.figures.values():
         for scene, names in fig.display.items():
             for name in names:
                 r = parse(name)
-                measured = dict(zip(*[iter(plan.cli_arguments(r.series))] * 2))
+                measured = plan.render_spec(r.series)
                 if display is None:
                     assert plan.display_folder("R", scene, name) == plan.render_folder(
                         "R", scene, budget_["seeds"]["render"][0], name)
                     continue
-                shown = dict(zip(*[iter(plan.display_arguments(display_name(r.series)))] * 2))
-                assert {k: v for k, v in shown.items() if k not in differ | {"--iterations"}} == {
-                    k: v for k, v in measured.items() if k not in differ | {"--iterations"}}, (fig.name, name)
-                assert (shown["--stride"], shown["--spp"]) == (str(display["stride"]), str(display["spp"]))
+                shown = plan.display_spec(display_name(r.series))
+                assert dataclasses.replace(shown, stride=measured.stride, spp=measured.spp,
+                                           iterations=measured.iterations) == measured, (fig.name, name)
+                assert (shown.stride, shown.spp) == (display["stride"], display["spp"])
                 if r.K is not None:
-                    assert str(r.K) in shown["--iterations"].split(",")
+                    assert r.K in shown.iterations
                 folder = plan.display_folder("R", scene, name)
                 assert folder.startswith(f"R/display/{scene}/seed{budget_['seeds']['render'][0]}/")
     if display is not None:

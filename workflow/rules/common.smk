@@ -249,34 +249,31 @@ def benchmark(rule, *wildcards):
     )
 
 
-def series_arguments(w):
-    """The `localbalance render` arguments of one series (of the wildcards alone): the
-    measurement's (tree renders) or the display lattice's (tree display)."""
+def series_spec(w):
+    """What one series renders (a RenderSpec): the measurement's (tree renders) or the
+    display lattice's (tree display)."""
     if w.tree == "display":
-        return shlex.join(PLAN.display_arguments(w.series))
-    return shlex.join(PLAN.cli_arguments(w.series))
+        return PLAN.display_spec(w.series)
+    return PLAN.render_spec(w.series)
+
+
+def series_arguments(w):
+    """The `localbalance render` options of one series (of the wildcards alone)."""
+    return shlex.join(series_spec(w).argv())
 
 
 def batch_series(w):
-    """`--series OUT OPTIONS` of every series of one batch job (of the wildcards alone, so
-    that Snakemake records it and reruns the batch when a series' options change)."""
+    """`--series OUT SPEC` of every series of one batch job, SPEC its RenderSpec as JSON (of
+    the wildcards alone, so that Snakemake records it and reruns the batch when a series
+    changes)."""
     seed = int(w.seed)
     folder = f"{RESULTS}/{w.tree}/{w.scene}/seed{seed}/{w.group}"
     if w.tree == "display":
-        series, arguments = (
-            PLAN.display_batches[w.scene, w.group],
-            PLAN.display_arguments,
-        )
+        series, spec = PLAN.display_batches[w.scene, w.group], PLAN.display_spec
     else:
-        series, arguments = PLAN.batches[w.scene, seed, w.group], PLAN.cli_arguments
+        series, spec = PLAN.batches[w.scene, seed, w.group], PLAN.render_spec
     return " ".join(
-        shlex.join(
-            [
-                "--series",
-                series_out(f"{folder}/{s}", s),
-                shlex.join(arguments(s)),
-            ]
-        )
+        shlex.join(["--series", series_out(f"{folder}/{s}", s), spec(s).to_json()])
         for s in series
     )
 

@@ -12,46 +12,40 @@ from __future__ import annotations
 
 from functools import cached_property
 
-from ..files.scenes import parse_resolution
+from ..render_spec import RenderSpec
 from .budget import Budget
 from .catalogue import figures
-from .names import NEWTON, VARIANCE, display_name, parse
+from .names import display_name, parse
 from .settings import Settings
 
 
-def cli_arguments(series: str, iterations: dict[str, list[int]], budget: Budget) -> list[str]:
-    """`localbalance render` arguments of one series (or reference), but the scene, --out,
-    --seed, --variant and --threads; ``iterations`` the plan's ``series_iterations``."""
+def render_spec(series: str, iterations: dict[str, list[int]], budget: Budget) -> RenderSpec:
+    """What one series (or reference) renders on ``budget``; ``iterations`` the plan's
+    ``series_iterations`` (every K its figures ask of it)."""
     r = parse(series)
+    N, film, stride = lattice(series, budget)
+    counts = {"spp": N, "resolution": film, "stride": stride, "max_depth": budget.max_depth,
+              "alpha0": r.alpha0 if r.strategies == 2 else None}
     if r.learning == "none":
-        args = ["--strategies", str(r.strategies), "--learning", "none"]
-    else:
-        ks = iterations.get(series)
-        if ks is None:
-            raise ValueError(f"no figure renders {series}")
-        args = ["--strategies", str(r.strategies), "--learning", r.learning,
-                "--iterations", ",".join(map(str, ks)), "--learn-spp", str(r.M)]
-        args += [] if r.learner == NEWTON else ["--learner", r.learner]
-        args += [] if r.objective == VARIANCE else ["--objective", r.objective]
-    if r.strategies == 2:
-        args += ["--alpha0", f"{r.alpha0:g}"]
-    N, resolution, stride = lattice(series, budget)
-    return args + ["--spp", str(N), "--resolution", str(resolution),
-                   "--stride", str(stride), "--max-depth", str(budget.max_depth)]
+        return RenderSpec(strategies=r.strategies, learning="none", **counts)
+    ks = iterations.get(series)
+    if ks is None:
+        raise ValueError(f"no figure renders {series}")
+    return RenderSpec(strategies=r.strategies, learning=r.learning, iterations=tuple(ks), learn_spp=r.M,
+                      learner=r.learner, objective=r.objective, **counts)
 
 
-def lattice(series: str, budget: Budget) -> tuple[int, int | str, int]:
-    """N, the film and the stride of a series' (or render's) renders on ``budget``."""
+def lattice(series: str, budget: Budget) -> tuple[int, tuple[int, int], int]:
+    """N, the film (W, H) and the stride of a series' (or render's) renders on ``budget``."""
     r = parse(series)
     if r.film is None:
-        return r.spp or budget.spp, budget.resolution, budget.stride
-    return r.spp or budget.spp, r.film, budget.film_stride(r.film)
+        return r.spp or budget.spp, budget.film, budget.stride
+    return r.spp or budget.spp, (r.film, r.film), budget.film_stride(r.film)
 
 
 def lattice_pixels(series: str, budget: Budget) -> int:
     """The pixels of the lattice a series renders on ``budget``."""
-    _, resolution, stride = lattice(series, budget)
-    w, h = parse_resolution(resolution)
+    _, (w, h), stride = lattice(series, budget)
     return (w // stride) * (h // stride)
 
 
@@ -123,8 +117,9 @@ class Plan:
             out.setdefault(r.series, set()).add(r.K or 0)
         return {series: sorted(ks) for series, ks in out.items()}
 
-    def cli_arguments(self, series: str) -> list[str]:
-        return cli_arguments(series, self.series_iterations, self.budget)
+    def render_spec(self, series: str) -> RenderSpec:
+        """What one series renders (``render_spec``)."""
+        return render_spec(series, self.series_iterations, self.budget)
 
     def samples(self, series: str) -> int:
         """The samples one job of a series traces (``traced``)."""
@@ -287,11 +282,11 @@ class Plan:
         """The budget on the display's lattice and at its N."""
         return self.budget.on_lattice(self.display.stride, self.display.spp)
 
-    def display_arguments(self, series: str) -> list[str]:
-        """`localbalance render` arguments of a display series: its measurement's
-        configuration (M, K, mode, strategies, learner, objective, α₀, depth, film) on the
-        display's stride, at the display's N."""
-        return cli_arguments(display_name(series), self.display_iterations, self.display_budget)
+    def display_spec(self, series: str) -> RenderSpec:
+        """What a display series renders: its measurement's configuration (M, K, mode,
+        strategies, learner, objective, α₀, depth, film) on the display's stride, at the
+        display's N."""
+        return render_spec(display_name(series), self.display_iterations, self.display_budget)
 
     def display_job_folder(self, root: str, scene: str, name: str) -> str:
         """The output folder of the job that renders ``name`` (a measurement's or a display
