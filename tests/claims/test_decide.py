@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from localbalance import supplemental
-from localbalance.claims import decide, quantities, report, spec
+from localbalance.claims import decide, printed, quantities, report, spec
 from localbalance.files.scenes import parse_resolution
 from localbalance.files.tables import read_table, write_table
 from localbalance.measure.columns import SUMMARY_COLUMNS, VALIDATION_COLUMNS
@@ -64,7 +64,7 @@ def test_the_supplementals_own_numbers_reproduce_its_claims():
     per-sample value taken as V / V_ref instead of V_ref / V."""
     decided = 0
     for claim in spec.resolve(build_plan(config_for("default")), SPEC):
-        value = decide.supplemental_value(claim, SPEC["printed"])
+        value = printed.supplemental_value(claim, SPEC["printed"])
         if value is None:
             continue
         kind, low, high, _ = decide.bounds(claim, value, SPEC["decision"])
@@ -80,7 +80,7 @@ def test_a_rule_with_a_wrong_direction_fails_its_test():
     entry["rule"] = "below"
     wrong = [c for c in spec.resolve(build_plan(config_for("default")), turned) if "above direct" in c.claim]
     for claim in wrong:
-        value = decide.supplemental_value(claim, turned["printed"])
+        value = printed.supplemental_value(claim, turned["printed"])
         kind, low, high, _ = decide.bounds(claim, value, turned["decision"])
         assert decide.verdict(kind, value, 0.0, 3, low, high) == spec.NOT_REPRODUCED
 
@@ -376,13 +376,13 @@ def test_the_printed_numbers_that_disagree_are_flagged():
     its digits allow. No other column of Figs. 6–10 is beyond the rounding of its digits.
     Caught: a tolerance of V's rounding alone (0.005/V, T's left out) flagged statue's
     direct K = 1 and global K = 8 too."""
-    printed = SPEC["printed"]
-    flagged = [(kind, scene, learning, K) for kind, block in printed.items() for scene, fig in block.items()
+    numbers = SPEC["printed"]
+    flagged = [(kind, scene, learning, K) for kind, block in numbers.items() for scene, fig in block.items()
                for learning, columns in fig.items() if learning != "reference"
-               for K, entry in columns.items() if decide.printed_disagreement(entry, fig["reference"])]
+               for K, entry in columns.items() if printed.printed_disagreement(entry, fig["reference"])]
     assert flagged == [("renders", "bathroom", "direct", 1), ("renders", "bathroom", "global", 8)]
-    assert decide.printed_disagreement(printed["renders"]["bathroom"]["direct"][1],
-                                       printed["renders"]["bathroom"]["reference"]) == pytest.approx(0.4915, abs=1e-3)
+    assert printed.printed_disagreement(numbers["renders"]["bathroom"]["direct"][1],
+                                       numbers["renders"]["bathroom"]["reference"]) == pytest.approx(0.4915, abs=1e-3)
 
 
 def test_undecided_rows_and_rereadings_stay_out_of_the_tally(tmp_path):

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from localbalance.claims import decide, quantities, spec
+from localbalance.claims import quantities, reading, spec
 from localbalance.files import outputs
 from localbalance.files.tables import read_table
 from localbalance.pipeline.plan import build_plan
@@ -92,7 +92,7 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
     for claim in resolved:
         for q in (claim.quantity, claim.than):
             if isinstance(q, spec.Quantity):
-                decide.read(q, tables, plan.settings, cat, claim.claim)   # raises on a missing row or key
+                reading.read(q, tables, plan.settings, cat, claim.claim)   # raises on a missing row or key
     measured = read_table(folder / f"{quantities.QUANTITIES_STEM}.csv")
     assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in measured if r["name"] != "groundtruth")
     for key in ("direct_light_share", "direct_pixel_share"):

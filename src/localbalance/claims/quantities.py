@@ -40,7 +40,6 @@ from ..files.outputs import RenderFolder
 from ..measure.metrics import luminance, variance_of_mean
 from ..pipeline.names import ALPHA_REF, parse
 from ..pipeline.plan import Plan
-from ..pipeline.settings import Settings
 from ..vocabulary import STRATEGIES, Row
 from .spec import FIGURE_TABLES, Claim, Quantity, figure_name, package_path
 
@@ -51,20 +50,20 @@ BRDF = STRATEGIES[2].index("brdf")
 
 # ----------------------------------------------------------------------- the tables the claims read
 
-def table_stem(catalogue_figures: Mapping, settings: Settings, table: str, scene: str) -> str:
+def table_stem(catalogue: Mapping, table: str, scene: str) -> str:
     """The file stem (in figures/{budget}/) of a scene's table of a kind."""
     if table == "quantities":
         return QUANTITIES_STEM
-    return catalogue_figures[figure_name(catalogue_figures, settings, table, scene)].stem
+    return catalogue[figure_name(catalogue, table, scene)].stem
 
 
 def figure_tables(plan: Plan, claims: Sequence[Claim]) -> list[str]:
     """The stems of the figure tables the claims read, in catalogue order."""
-    settings, cat = plan.settings, plan.figures
-    stems = {table_stem(cat, settings, q.table, s) for c in claims
+    catalogue = plan.figures
+    stems = {table_stem(catalogue, q.table, s) for c in claims
              for q in (c.quantity, c.than) if isinstance(q, Quantity) and q.table != "quantities"
              for s in q.scenes}
-    return [f.stem for f in cat.values() if f.stem in stems]
+    return [f.stem for f in catalogue.values() if f.stem in stems]
 
 
 def in_study(claim: Claim, study: dict) -> bool:
@@ -80,12 +79,12 @@ def study_tables(spec: dict, plan: Plan, claims: Sequence[Claim]) -> dict[str, s
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
     the claims of their configured scenes read (the same stems as the run's own tables),
     with the study's validation table where one of them takes a best of a figure table
-    (chosen on the first seed's per-seed rows, decide.read)."""
-    settings, cat = plan.settings, plan.figures
+    (chosen on the first seed's per-seed rows, reading.read)."""
+    catalogue = plan.figures
     out = {}
     for name, study in spec["studies"].items():
         read = [q for c in claims if in_study(c, study) for q in (c.quantity, c.than) if isinstance(q, Quantity)]
-        stems = {table_stem(cat, settings, q.table, s) for q in read for s in q.scenes}
+        stems = {table_stem(catalogue, q.table, s) for q in read for s in q.scenes}
         if any(q.best is not None and q.table != "quantities" for q in read):
             stems.add(VALIDATION_STEM)
         folder = package_path(study["folder"])

@@ -202,40 +202,43 @@ def _fill(item, values: Mapping):
     return item
 
 
-def kind_figure(catalogue_figures: Mapping, kind: str):
+def kind_figure(catalogue: Mapping, kind: str):
     """The catalogue's one figure of a kind that shows every scene or one (the learners',
     the film study's, a linked one): plan.figure_of, the configuration having at most one."""
-    fig = figure_of(catalogue_figures, kind)
+    fig = figure_of(catalogue, kind)
     if fig is None:
         raise ClaimError(f"the catalogue has no {kind} figure; the claims read one")
     return fig
 
 
-def _has_table(settings: Settings, table: str, scene: str, catalogue_figures: Mapping) -> bool:
+def _has_table(table: str, scene: str, catalogue: Mapping) -> bool:
+    """Whether the catalogue has the table of ``scene`` (the quantities' one: every scene)."""
     if table == "quantities":
         return True
     if table in KIND_TABLES:
-        fig = kind_figure(catalogue_figures, table)
+        fig = kind_figure(catalogue, table)
         return scene in (fig.films if table == "decomposition" else fig.renders)
-    return figure_of(catalogue_figures, table, scene) is not None
+    return figure_of(catalogue, table, scene) is not None
 
 
-def _scenes(settings: Settings, table: str, scene, catalogue_figures: Mapping, exclude=()) -> tuple[str, ...]:
+def _scenes(settings: Settings, table: str, scene, catalogue: Mapping, exclude=()) -> tuple[str, ...]:
     """The configured scenes a quantity reads: "*" every one that has the table, else the named one."""
     if scene == "*":
         return tuple(s for s in settings.scenes
-                     if _has_table(settings, table, s, catalogue_figures) and s not in exclude)
+                     if _has_table(table, s, catalogue) and s not in exclude)
     return (scene,)
 
 
-def _quantity(settings: Settings, q: dict, catalogue_figures: Mapping) -> Quantity:
+def _quantity(settings: Settings, q: dict, catalogue: Mapping) -> Quantity:
     render = q["render"]
     strategies = render.get("strategies", 3 if q["table"] == "three_strategies" else 2)
-    return Quantity(q["table"], _scenes(settings, q["table"], q["scene"], catalogue_figures, q.get("exclude", ())),
-                    q["key"], render.get("learning"), int(render["K"]) if "K" in render else None,
-                    render.get("name"), tuple(strategies) if isinstance(strategies, list) else (int(strategies),),
-                    q.get("best"), render.get("M"), render.get("learner"),
-                    render.get("objective"), render.get("film"), bool(render.get("ceiling", False)))
+    return Quantity(table=q["table"], scenes=_scenes(settings, q["table"], q["scene"], catalogue, q.get("exclude", ())),
+                    key=q["key"], learning=render.get("learning"), K=int(render["K"]) if "K" in render else None,
+                    name=render.get("name"),
+                    strategies=tuple(strategies) if isinstance(strategies, list) else (int(strategies),),
+                    best=q.get("best"), M=render.get("M"), learner=render.get("learner"),
+                    objective=render.get("objective"), film=render.get("film"),
+                    ceiling=bool(render.get("ceiling", False)))
 
 
 def _needs(entry: dict) -> set[str]:
@@ -244,7 +247,7 @@ def _needs(entry: dict) -> set[str]:
     return needs | ({"renders"} if entry.get("figure") == "renders" else set())
 
 
-def _each(settings: Settings, entry: dict, printed: Mapping, catalogue_figures: Mapping) -> list[dict]:
+def _each(settings: Settings, entry: dict, printed: Mapping, catalogue: Mapping) -> list[dict]:
     """The placeholder values of every instance of an entry, in the order of its ``each``.
     A size claim applies only to the scenes whose value the supplemental gives: a scene of
     one's own gets the orderings, never a size."""
@@ -254,12 +257,12 @@ def _each(settings: Settings, entry: dict, printed: Mapping, catalogue_figures: 
         if scenes == "*":
             scenes = settings.scenes
         elif scenes == "convergence":
-            scenes = list(figure_of(catalogue_figures, "convergence").scenes)
+            scenes = list(figure_of(catalogue, "convergence").scenes)
         given = entry.get("supplemental")
         stated = set(supplemental.stated("scenes"))
         # the configured scenes, and only where they have what the entry reads
         axes["scene"] = [s for s in scenes if s in settings.scenes
-                         and all(_has_table(settings, t, s, catalogue_figures) for t in _needs(entry))
+                         and all(_has_table(t, s, catalogue) for t in _needs(entry))
                          and (entry["rule"] != "size" or s in stated
                               and (s in given if isinstance(given, dict) else s in printed_block(entry["quantity"]["table"], printed)))]
     return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
@@ -270,22 +273,23 @@ def printed_block(table: str, printed: Mapping) -> Mapping:
     return printed["three_strategies" if table == "three_strategies" else "renders"]
 
 
-def figure_name(catalogue_figures: Mapping, settings: Settings, table: str, scene: str) -> str:
+def figure_name(catalogue: Mapping, table: str, scene: str) -> str:
     """The catalogue's figure of a scene's table kind (curves, renders, three_strategies,
     or the one figure of a kind: learners, decomposition)."""
     if table in KIND_TABLES:
-        return kind_figure(catalogue_figures, table).name
-    fig = figure_of(catalogue_figures, table, scene)
+        return kind_figure(catalogue, table).name
+    fig = figure_of(catalogue, table, scene)
     if fig is None:
         raise ClaimError(f"scene {scene} has no {table} figure in config figures")
     return fig.name
 
 
-def _link(catalogue_figures: Mapping, settings: Settings, entry: dict, q: Quantity) -> str:
+def _link(catalogue: Mapping, entry: dict, q: Quantity) -> str:
+    """The name of the figure a claim's row links to."""
     role = entry.get("figure")
     if role in LINKS:
-        return kind_figure(catalogue_figures, role).name
-    return figure_name(catalogue_figures, settings, role or q.table, q.scenes[0])
+        return kind_figure(catalogue, role).name
+    return figure_name(catalogue, role or q.table, q.scenes[0])
 
 
 def paper_figure(name: str) -> str:
@@ -299,16 +303,16 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
     timed one, which the by-rays row reads too), an instance beyond the scenes it is
     ``stated_for`` made one of the artifact's own."""
     spec = spec if spec is not None else load()
-    settings, cat = plan.settings, plan.figures
+    settings, catalogue = plan.settings, plan.figures
     out = []
     for entry in spec["claims"]:
-        for values in _each(settings, entry, spec["printed"], cat):
+        for values in _each(settings, entry, spec["printed"], catalogue):
             e = _fill(entry, values)
-            q = _quantity(settings, e["quantity"], cat)
+            q = _quantity(settings, e["quantity"], catalogue)
             if not q.scenes:
                 continue
-            than = _quantity(settings, e["than"], cat) if isinstance(e.get("than"), dict) else e.get("than")
-            figure = _link(cat, settings, e, q)
+            than = _quantity(settings, e["than"], catalogue) if isinstance(e.get("than"), dict) else e.get("than")
+            figure = _link(catalogue, e, q)
             given = e.get("supplemental")
             if isinstance(given, dict):
                 given = given[values["scene"]]
