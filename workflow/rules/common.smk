@@ -11,10 +11,9 @@ import sys
 from snakemake.utils import min_version, validate
 from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
-# parse_name: Snakemake has a parse of its own
 from localbalance.pipeline.names import SERIES_NAME, series_out
-from localbalance.pipeline.names import parse as parse_name
 from localbalance.pipeline.catalogue import BATCH_GROUPS
+from localbalance.pipeline import layout
 from localbalance.pipeline.plan import build_plan
 from localbalance.pipeline import provenance
 from localbalance.files.materials import DEFAULT_PATH
@@ -31,8 +30,6 @@ BUDGET_NAME = SETTINGS.budget_name
 BUDGET = SETTINGS.budget
 CATALOGUE = PLAN.figures
 SCENES = SETTINGS.scenes
-# the timing stage times the first seed's renders, those the pictures show
-TIMING_SEED = PLAN.display_seed
 
 
 def render_threads(wildcards):
@@ -73,106 +70,13 @@ def code(*entries):
 
 
 def groundtruth(scene, illumination="global", film=None, display=False):
-    """Folder of a scene's ground truth: illumination 'direct' (max_depth 2) or 'global',
-    on the budget's lattice, on the display lattice (``display``; the budget's where it has
-    none), or (``film``) on the film study's lattice of an F^2 film.
-    """
-    if film is not None:
-        return f"{RESULTS}/groundtruth/{scene}/f{film}/{illumination}"
-    if display and PLAN.display is not None:
-        return f"{RESULTS}/groundtruth/{scene}/display/{illumination}"
-    return f"{RESULTS}/groundtruth/{scene}/{illumination}"
+    """Folder of a scene's ground truth (layout.groundtruth_folder)."""
+    return layout.groundtruth_folder(PLAN, RESULTS, scene, illumination, film, display)
 
 
 def timing_file(scene, unit):
-    """The timing stage's JSON (localbalance time) of one unit of a scene's timed renders."""
-    return f"{RESULTS}/timing/{scene}/{unit}.json"
-
-
-def measured_rows(fig):
-    """Per (scene, render, seed) the fields of a localbalance.measure.analysis.MeasuredRender
-    (plain data, a rule's params): the folders of the render, its reference, every render of
-    the equal weights pooled for its weights' ε_rel (of the figure's own), its ground truth,
-    and the timing (JSON and the folder it timed) where the figure's timing times the
-    render; ``validation``: every render and seed of the plan, untimed; ``display``: every
-    render of the display lattice, against the display's reference and ground truth.
-    """
-    if fig == "display":
-        return [
-            {
-                "scene": scene,
-                "name": name,
-                "seed": PLAN.display_seed,
-                "render": PLAN.display_folder(RESULTS, scene, name),
-                "reference": PLAN.display_folder(
-                    RESULTS, scene, parse_name(name).reference
-                ),
-                "equal_weights": [
-                    PLAN.display_folder(RESULTS, scene, parse_name(name).reference)
-                ],
-                "groundtruth": groundtruth(scene, display=True),
-                "timing": None,
-                "timed_folder": None,
-            }
-            for scene, name in PLAN.display_renders
-        ]
-    if fig == "validation":
-        triples = PLAN.renders
-    else:
-        triples = [
-            (scene, seed, name)
-            for scene, name in CATALOGUE[fig].rows()
-            for seed in PLAN.seeds(scene, name)
-        ]
-    figure = None if fig == "validation" else fig
-    rows = []
-    for scene, seed, name in triples:
-        timed = figure and PLAN.timing_of(scene, name, figure)
-        rows.append(
-            {
-                "scene": scene,
-                "name": name,
-                "seed": seed,
-                "render": PLAN.render_folder(RESULTS, scene, seed, name),
-                "reference": PLAN.render_folder(
-                    RESULTS, scene, seed, parse_name(name).reference
-                ),
-                "equal_weights": [
-                    PLAN.render_folder(RESULTS, scene, seed, ref)
-                    for ref in PLAN.equal_weights(scene, seed, name, figure)
-                ],
-                "groundtruth": groundtruth(scene, film=parse_name(name).film),
-                "timing": timed and timing_file(scene, timed),
-                "timed_folder": timed
-                and PLAN.render_folder(RESULTS, scene, TIMING_SEED, name),
-            }
-        )
-    return rows
-
-
-def measured_jobs(fig):
-    """The job folders, ground truths and timings that a table reads."""
-    if fig == "display":
-        inputs = {
-            PLAN.display_job_folder(RESULTS, scene, n): None
-            for scene, name in PLAN.display_renders
-            for n in (name, parse_name(name).reference)
-        }
-        inputs.update(dict.fromkeys(groundtruth(s, display=True) for s in SCENES))
-        return list(inputs)
-    inputs = {}
-    for row in measured_rows(fig):
-        pooled = PLAN.equal_weights(
-            row["scene"], row["seed"], row["name"], None if fig == "validation" else fig
-        )
-        for name in [row["name"], parse_name(row["name"]).reference, *pooled]:
-            inputs.setdefault(
-                PLAN.job_folder(RESULTS, row["scene"], row["seed"], name), None
-            )
-        inputs.setdefault(row["groundtruth"], None)
-        if row["timing"]:
-            inputs.setdefault(row["timing"], None)
-    return list(inputs)
+    """The timing stage's JSON of one unit of a scene's timed renders."""
+    return layout.timing_file(RESULTS, scene, unit)
 
 
 def shown(fig):
@@ -283,7 +187,7 @@ def timing_run(w):
     alone, so that Snakemake records them)."""
     timing = BUDGET.timing
     names = PLAN.timings[w.scene, w.unit]
-    folders = [PLAN.render_folder(RESULTS, w.scene, TIMING_SEED, n) for n in names]
+    folders = [PLAN.render_folder(RESULTS, w.scene, PLAN.timing_seed, n) for n in names]
     args = ["--rounds", str(timing.rounds)]
     for value, option in (
         (timing.render_spp, "--render-spp"),
@@ -299,7 +203,7 @@ def timed_jobs(w):
     """The job folders of the renders one timing job times."""
     return list(
         dict.fromkeys(
-            PLAN.job_folder(RESULTS, w.scene, TIMING_SEED, n)
+            PLAN.job_folder(RESULTS, w.scene, PLAN.timing_seed, n)
             for n in PLAN.timings[w.scene, w.unit]
         )
     )

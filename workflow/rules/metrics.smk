@@ -17,7 +17,7 @@ MEASURED_FIGURES = [fig for fig, entry in CATALOGUE.items() if entry.renders]
 
 rule figure_table:
     input:
-        inputs=lambda w: measured_jobs(w.fig),
+        inputs=lambda w: layout.measured_jobs(PLAN, RESULTS, w.fig),
         code=code("figure_table.py"),
     output:
         csv=report(
@@ -36,7 +36,7 @@ rule figure_table:
     conda:
         CONDA
     params:
-        rows=lambda w: measured_rows(w.fig),
+        rows=lambda w: layout.measured(PLAN, RESULTS, w.fig),
         summarise=True,
         false_alarm_rate=SETTINGS.false_alarm_rate,
     message:
@@ -47,7 +47,7 @@ rule figure_table:
 
 rule validate:
     input:
-        inputs=measured_jobs("validation"),
+        inputs=layout.measured_jobs(PLAN, RESULTS, None),
         code=code("figure_table.py"),
     output:
         csv=report(
@@ -64,7 +64,7 @@ rule validate:
     conda:
         CONDA
     params:
-        rows=measured_rows("validation"),
+        rows=layout.measured(PLAN, RESULTS, None),
         summarise=False,
         false_alarm_rate=SETTINGS.false_alarm_rate,
     message:
@@ -75,7 +75,7 @@ rule validate:
 
 rule validate_display:
     input:
-        inputs=measured_jobs("display"),
+        inputs=layout.measured_display_jobs(PLAN, RESULTS),
         code=code("figure_table.py"),
     output:
         csv=report(
@@ -92,7 +92,7 @@ rule validate_display:
     conda:
         CONDA
     params:
-        rows=measured_rows("display"),
+        rows=layout.measured_display(PLAN, RESULTS),
         summarise=False,
         false_alarm_rate=SETTINGS.false_alarm_rate,
     message:

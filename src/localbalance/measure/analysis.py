@@ -310,8 +310,8 @@ def time_ratio(timing: dict, folder: str) -> TimeRatio:
 
 @dataclass(frozen=True)
 class MeasuredRender:
-    """The folders one render and seed of a table reads (the workflow's ``measured_rows``
-    gives their fields, as plain data for its rule's params)."""
+    """The folders one render and seed of a table reads (pipeline.layout.measured gives
+    their fields, as plain data for its rule's params)."""
 
     scene: str
     name: str

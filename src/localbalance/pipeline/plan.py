@@ -223,6 +223,11 @@ class Plan:
         """The one seed of the pictures' renders: the first render seed."""
         return self.budget.seeds.render[0]
 
+    @property
+    def timing_seed(self) -> int:
+        """The seed whose renders the timing stage times: the pictures' (``display_seed``)."""
+        return self.display_seed
+
     @cached_property
     def _display_groups(self) -> dict[tuple[str, str], str | None]:
         """(scene, display name) of every render a figure draws, with the reference of its
