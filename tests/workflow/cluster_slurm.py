@@ -36,7 +36,7 @@ PROFILE = ("--workflow-profile", "profiles/slurm-local")
 SMOKE = ("--config", "budget=smoke")
 # the tables' columns that come from a clock (the timing stage's ratios, each job's own)
 CLOCKED = {Row.EPSILON_REL, Row.EPSILON_REL_IMAGE, Row.EPSILON_REL_JOB_CLOCK, Row.TIME_RATIO, Row.T_JOB_CLOCK}
-CLOCKED |= {c + Row.SE for c in CLOCKED}
+CLOCKED |= {c + suffix for c in CLOCKED for suffix in (Row.SE, Row.DF)}   # a clock's df: its rounds
 # the tables of per-sample values: Table 1, the validation, each figure's table
 TABLES = ("table01_materials.csv", "validation.csv", "fig*.csv")
 # the jobs that sbatch runs: every render, batch, ground truth and timing, and the id maps
