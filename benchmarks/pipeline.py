@@ -5,12 +5,12 @@ The last run is that of the newest Snakemake log (.snakemake/log/*.snakemake.log
 is not a dry run's: only the benchmark files written since it started count, and its
 wall time runs from the start its name records to its last timestamp. ``--json FILE``
 also writes the numbers (with the machine, the commit and the date) for the documents
-that quote them. ``--estimate RATE`` instead
-predicts a run of the budget from the samples its jobs trace (the catalogue's plan) at
-RATE million samples per second, before running it.
+that quote them. ``--estimate [RATE]`` instead predicts a run of the budget from the
+samples its jobs trace (the catalogue's plan), before running it: at each rule's rate in
+the committed run's record (docs/results/run.json), or at RATE million samples per second.
 
     python benchmarks/pipeline.py [--budget default] [--all] [--json run.json]
-    python benchmarks/pipeline.py --budget default --estimate 2.5
+    python benchmarks/pipeline.py --budget default --estimate [2.5]
 """
 
 from __future__ import annotations
@@ -69,9 +69,11 @@ def per_rule(folder: Path, since: float | None) -> dict[str, dict]:
     return dict(sorted(rules.items(), key=lambda kv: -kv[1]["seconds"]))
 
 
-def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
+def estimate(budget: str, rate: float | None) -> dict[str, tuple[int, float]]:
     """kind of job -> (jobs, samples) of a run of ``budget``, from the catalogue's plan
-    (localbalance.pipeline.cluster.jobs)."""
+    (localbalance.pipeline.cluster.jobs), with the seconds they take at ``rate`` million
+    samples per second, or (None) at each rule's rate in the committed run's record
+    (cluster.RECORD, docs/results/run.json)."""
     from localbalance.pipeline import cluster
     from localbalance.pipeline.settings import read_config
 
@@ -80,17 +82,26 @@ def estimate(budget: str, rate: float) -> dict[str, tuple[int, float]]:
         print(f"pipeline.py: --budget: no budget {budget!r} in config/config.yaml (it has "
               f"{', '.join(config['budgets'])})", file=sys.stderr)
         raise SystemExit(2)
+    if rate is None:
+        record = json.loads(cluster.RECORD.read_text())
+        per_second = cluster.rates(config, record)
+        at = f"the rates of the {record['budget']} run of {record['commit'][:12]} (its record)"
+    else:
+        per_second = dict.fromkeys(cluster.RULES, rate * 1e6)
+        at = f"{rate:g} M samples/s"
     kinds: dict[str, list] = {}
     for job in cluster.jobs(config, budget):
-        entry = kinds.setdefault(job.kind, [0, 0])
+        entry = kinds.setdefault(job.kind, [0, 0, 0.0])
         entry[0] += 1
         entry[1] += job.samples
-    print(f"{'kind of job':<28} {'jobs':>5} {'G samples':>10} {'s at ' + str(rate) + ' M/s':>14}")
-    for kind, (jobs, samples) in kinds.items():
-        print(f"{kind:<28} {jobs:>5} {samples / 1e9:>10.3f} {samples / rate / 1e6:>14.0f}")
-    total = sum(s for _, s in kinds.values())
-    print(f"{'total':<28} {sum(j for j, _ in kinds.values()):>5} {total / 1e9:>10.3f} {total / rate / 1e6:>14.0f}")
-    return {k: tuple(v) for k, v in kinds.items()}
+        entry[2] += job.samples / per_second[job.rule]
+    print(f"seconds at {at}")
+    print(f"{'kind of job':<28} {'jobs':>5} {'G samples':>10} {'s':>10}")
+    for kind, (jobs, samples, seconds) in kinds.items():
+        print(f"{kind:<28} {jobs:>5} {samples / 1e9:>10.3f} {seconds:>10.0f}")
+    total = [sum(v[i] for v in kinds.values()) for i in range(3)]
+    print(f"{'total':<28} {total[0]:>5} {total[1] / 1e9:>10.3f} {total[2]:>10.0f}")
+    return {k: (v[0], v[1]) for k, v in kinds.items()}
 
 
 def main(argv=None) -> int:
@@ -99,11 +110,12 @@ def main(argv=None) -> int:
     p.add_argument("--workdir", type=Path, default=ROOT, help="the workflow's folder (default: this checkout)")
     p.add_argument("--all", action="store_true", help="every benchmark file, not only the last run's")
     p.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
-    p.add_argument("--estimate", type=float, metavar="RATE",
-                   help="predict a run of the budget at RATE million samples per second instead")
+    p.add_argument("--estimate", type=float, nargs="?", const=0.0, metavar="RATE",
+                   help="predict a run of the budget instead: at each rule's rate in the committed run's "
+                        "record (docs/results/run.json), or at RATE million samples per second")
     args = p.parse_args(argv)
-    if args.estimate:
-        estimate(args.budget, args.estimate)
+    if args.estimate is not None:
+        estimate(args.budget, args.estimate or None)
         return 0
 
     folder = args.workdir / "results" / args.budget / "benchmarks"
