@@ -156,8 +156,9 @@ def estimate(config: dict, budget: str, record: dict, sizes: dict | None) -> dic
 
 def table(budget: str, est: dict[str, dict], record: dict) -> str:
     m = record["machine"]
-    lines = [f"The `{budget}` budget at the throughput of the `{record['budget']}` run of {record['commit']} "
-             f"({m['cores']} cores of {m['processor']}, {record['software']['variant']}); a job's SLURM limits are "
+    lines = [f"The `{budget}` budget at the throughput of the committed `{record['budget']}` run "
+             f"(`{RECORD.relative_to(ROOT)}` names its commit and date; {m['cores']} cores of {m['processor']}, "
+             f"{record['software']['variant']}); a job's SLURM limits are "
              f"its largest job's time times {SAFETY:g} (the prediction, or the measured time below where longer):", "",
              "| rule | jobs | G samples | hours | core-hours | largest job | its hours | runtime (min) | mem_mb |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -175,7 +176,7 @@ def sizes_table(sizes: dict) -> str:
     """The measured jobs (benchmarks/job_size.py) and their extrapolation to the budget's
     lattice: the time in proportion to the pixels, the memory along its line."""
     m, model = sizes["machine"], memory_model(sizes)
-    lines = [f"Measured by `benchmarks/job_size.py` ({sizes['date'][:10]}, commit {sizes['commit']}, "
+    lines = [f"Measured by `benchmarks/job_size.py` (`{SIZES.relative_to(ROOT)}` names its commit and date; "
              f"{m['cores']} cores of {m['processor']}, {sizes['variant']}): the largest job of each rule at the "
              f"`{sizes['budget']}` budget's counts on two coarse lattices, and extrapolated to the budget's:", "",
              "| rule | job | lattice pixels | seconds | max RSS (MB) | budget's pixels | hours | MB |",
