@@ -9,12 +9,18 @@ per-pixel relative standard error sqrt(V_image / N) / luminance at each N of --c
 (V_image, the jittered image's per-sample variance, does not depend on N).
 
     python benchmarks/display_noise.py [--budget default] [--spp 256] [--candidates 1024 2560 4096]
+        [--json benchmarks/display_noise.json]
+
+benchmarks/display_noise.json is the record that config/config.yaml's display N cites
+(its command, commit, machine and date inside).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import datetime as dt
 import json
+import sys
 
 import common
 import numpy as np
@@ -37,7 +43,11 @@ def main() -> None:
     display = budget.display
     candidates = args.candidates or [display.spp]
     size = budget.film   # a square film: the benchmarks load R x R
-    report = {"machine": machine(), "budget": args.budget, "display": dataclasses.asdict(display), "spp": args.spp,
+    from localbalance.claims.results_doc import commit
+
+    report = {"command": "benchmarks/display_noise.py " + " ".join(sys.argv[1:]), "commit": commit(common.ROOT),
+              "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+              "machine": machine(), "budget": args.budget, "display": dataclasses.asdict(display), "spp": args.spp,
               "scenes": {}}
     print(f"{'scene':<18} " + " ".join(f"{'N = ' + str(n) + ': median, p90':>24}" for n in candidates))
     for scene in common.configured_scenes():
