@@ -117,17 +117,15 @@ budgets:
                          ceiling: {learn_spp: 1024, iterations: 6}}
     film_study: {lattice: 32, films: [32, 64, 128, 256, 512], spp: 4096, iterations: 8, seeds: 2,
                  groundtruth_spp: 8192}
-    # A fixed 15 rounds (14 degrees of freedom for each time ratio's error). A stop at 2 %
-    # relative SE was never reached on 2 cores: every unit ran to its cap of 15, and the
+    # A fixed 15 rounds (14 degrees of freedom for each time ratio's error). A stop at a
+    # relative SE target was never reached on 2 cores (every unit ran to its cap); the
     # run's record gives the errors reached (docs/results.md, "The clock").
     timing: {rounds: 15, render_spp: 512}
     # The pictures: a 128^2 lattice of the same film. N = M*K + 512 at the shown M = 128
     # and K = 16, so that the last column's render has 512 samples after its learning;
-    # the images include the learning samples, and at N = 2560 the reference's median
-    # per-pixel relative standard error is 3.0 % (cornell-box), 1.8 % (statue), 10.8 %
-    # (cornell-indirect, mostly indirect light), 2.6 % (bathroom); at 1024 samples (the
-    # scenes figure's ground truths) 4.7, 2.8, 17.1 and 4.2 % (benchmarks/display_noise.py
-    # --candidates 1024 2560, 2026-12-22, AMD EPYC family 25).
+    # the images include the learning samples. The reference's per-pixel relative
+    # standard error at this N, and at the scenes figure's 1024 samples, per scene, is
+    # benchmarks/display_noise.json's (its command, commit and machine inside).
     display: {stride: 4, spp: 2560, groundtruth_spp: 1024}
     alpha0: [0.1, 0.3, 0.5, 0.7, 0.9]
     seeds: {render: [1, 2, 3], render_others: 1, groundtruth: 1001}
