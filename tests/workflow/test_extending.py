@@ -212,8 +212,8 @@ def test_a_made_up_learner_renders_and_the_learners_figure_plans_it(extended, tm
     text = proc.stdout + proc.stderr
     comparison = yaml.safe_load((extended / "config/config.yaml").read_text())["budgets"]["smoke"]["learner_comparison"]
     for M in comparison["learn_spp"]:
-        assert f"s2-global-M{M}-{LEARNER}" in text and f"--learner {LEARNER} " in text, \
-            f"M = {M}: the learner's series is not planned"
+        assert f"s2-global-M{M}-{LEARNER}" in text and f'"learner":"{LEARNER}"' in text, \
+            f"M = {M}: the learner's series is not planned"   # a batch's series: its RenderSpec's JSON
 
 
 def test_a_made_up_stat_is_written_under_its_name(extended, tmp_path):

@@ -36,12 +36,8 @@ def measured(plan: Plan, root: str, fig: str | None) -> list[dict]:
     """The MeasuredRender fields of every render and seed of figure ``fig``'s table, timed
     where its timing times them; ``fig`` None: of every render and seed of the plan,
     untimed (the validation table)."""
-    if fig is None:
-        triples = plan.renders
-    else:
-        triples = [(scene, seed, name) for scene, name in plan.figures[fig].rows() for seed in plan.seeds(scene, name)]
     rows = []
-    for scene, seed, name in triples:
+    for scene, seed, name in _measured(plan, fig):
         timed = fig and plan.timing_of(scene, name, fig)
         rows.append({
             "scene": scene, "name": name, "seed": seed,
@@ -53,6 +49,13 @@ def measured(plan: Plan, root: str, fig: str | None) -> list[dict]:
             "timing": timed and timing_file(root, scene, timed),
             "timed_folder": timed and plan.render_folder(root, scene, plan.timing_seed, name)})
     return rows
+
+
+def _measured(plan: Plan, fig: str | None) -> list[tuple[str, int, str]]:
+    """(scene, seed, render) of every render and seed a table measures (``measured``)."""
+    if fig is None:
+        return plan.renders
+    return [(scene, seed, name) for scene, name in plan.figures[fig].rows() for seed in plan.seeds(scene, name)]
 
 
 def measured_display(plan: Plan, root: str) -> list[dict]:
@@ -70,13 +73,13 @@ def measured_display(plan: Plan, root: str) -> list[dict]:
 def measured_jobs(plan: Plan, root: str, fig: str | None) -> list[str]:
     """The job folders, ground truths and timings that ``measured(plan, root, fig)`` reads."""
     inputs: dict[str, None] = {}
-    for row in measured(plan, root, fig):
-        scene, seed, name = row["scene"], row["seed"], row["name"]
+    for scene, seed, name in _measured(plan, fig):
         for n in [name, parse(name).reference, *plan.equal_weights(scene, seed, name, fig)]:
             inputs.setdefault(plan.job_folder(root, scene, seed, n), None)
-        inputs.setdefault(row["groundtruth"], None)
-        if row["timing"]:
-            inputs.setdefault(row["timing"], None)
+        inputs.setdefault(groundtruth_folder(plan, root, scene, film=parse(name).film), None)
+        timed = fig and plan.timing_of(scene, name, fig)
+        if timed:
+            inputs.setdefault(timing_file(root, scene, timed), None)
     return list(inputs)
 
 
