@@ -25,6 +25,7 @@ import sys
 import common
 import numpy as np
 
+from localbalance import backend
 from localbalance.host import machine
 
 
@@ -36,6 +37,7 @@ def main() -> None:
     p.add_argument("--json", help="also write the numbers to this JSON file")
     args = p.parse_args()
     common.start(args)
+    from localbalance.claims.results_doc import commit
     from localbalance.method.run import Configuration, run
     from localbalance.pipeline.settings import Settings
 
@@ -43,15 +45,17 @@ def main() -> None:
     display = budget.display
     candidates = args.candidates or [display.spp]
     size = budget.film   # a square film: the benchmarks load R x R
-    from localbalance.claims.results_doc import commit
-
+    # every scene loaded before the thread count is set (backend.set_threads: Mitsuba
+    # deadlocks reading the statue's EXR with one thread)
+    scenes = {scene: common.load(common.scene_path(scene), size[0]) for scene in common.configured_scenes()}
+    if args.threads is not None:
+        backend.set_threads(args.threads)
     report = {"command": "benchmarks/display_noise.py " + " ".join(sys.argv[1:]), "commit": commit(common.ROOT),
               "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
               "machine": machine(), "budget": args.budget, "display": dataclasses.asdict(display), "spp": args.spp,
               "scenes": {}}
     print(f"{'scene':<18} " + " ".join(f"{'N = ' + str(n) + ': median, p90':>24}" for n in candidates))
-    for scene in common.configured_scenes():
-        loaded = common.load(common.scene_path(scene), size[0], args)
+    for scene, loaded in scenes.items():
         result = run(loaded, Configuration(spp=args.spp, max_depth=budget.max_depth, seed=1,
                                            stride=display.stride), progress=False)
         lum = result.image @ np.array([0.2126, 0.7152, 0.0722])
