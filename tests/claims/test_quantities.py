@@ -88,11 +88,10 @@ def test_every_claims_quantity_is_in_the_smoke_tables(smoke):
     assert [r["claim"] for r in rows] == [c.claim for c in resolved]
     assert {r["verdict"] for r in rows} <= set(spec.VERDICTS)
     tables = {p.stem: read_table(p) for p in folder.glob("*.csv")}
-    cat = plan.figures
     for claim in resolved:
         for q in (claim.quantity, claim.than):
             if isinstance(q, spec.Quantity):
-                reading.read(q, tables, plan.settings, cat, claim.claim)   # raises on a missing row or key
+                reading.read(q, tables, plan, claim.claim)   # raises on a missing row or key
     measured = read_table(folder / f"{quantities.QUANTITIES_STEM}.csv")
     assert all(0.1 - 1e-6 <= r["weight_min"] <= 0.5 for r in measured if r["name"] != "groundtruth")
     for key in ("direct_light_share", "direct_pixel_share"):

@@ -177,10 +177,10 @@ class Decision:
                 + " and ".join(format_value(bound, unit) for bound in held))
 
 
-def _decide(claim: Claim, tables: Mapping, settings: Settings, decision: dict, supplemental_: float | None,
-            catalogue: Mapping, shown_M: Mapping | None = None) -> Decision:
-    left = read(claim.quantity, tables, settings, catalogue, claim.claim, shown_M)
-    right = read(claim.than, tables, settings, catalogue, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
+def _decide(claim: Claim, tables: Mapping, plan: Plan, decision: dict, supplemental_: float | None,
+            shown_M: Mapping | None = None) -> Decision:
+    left = read(claim.quantity, tables, plan, claim.claim, shown_M)
+    right = read(claim.than, tables, plan, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
     x, se, df = _combine(claim, left, right)
     unit = _row_unit(claim)
     kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
@@ -216,15 +216,16 @@ class ClaimRow:
     studies: dict[str, Decision] = field(default_factory=dict)
 
 
-def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, spec: dict, catalogue: Mapping,
+def decide(claim: Claim, tables: Mapping[str, list[dict]], plan: Plan, spec: dict,
            studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> ClaimRow:
-    """The claims table's row of one claim (``catalogue``: the plan's figures; ``studies``:
-    {study: its tables}, read for the claims of their scenes). Where the supplemental's
+    """The claims table's row of one claim of ``plan`` (``studies``: {study: its tables},
+    read for the claims of their scenes). Where the supplemental's
     printed ε_rel and its printed V and T disagree, the row is decided against both and,
     where the two verdicts differ, it is READINGS_DIFFER (outside the tally)."""
     decision = spec["decision"]
     supplemental_ = supplemental_value(claim, spec["printed"])
-    d = _decide(claim, tables, settings, decision, supplemental_, catalogue)
+    settings = plan.settings
+    d = _decide(claim, tables, plan, decision, supplemental_)
     result, unit = d.verdict, _row_unit(claim)
     notes = _budget_note(claim.quantity, d.left, settings)
     if d.right is not None:
@@ -246,7 +247,7 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, s
         notes.append(d.straddled(unit))
     if claim.status is None and printed_disagrees(claim, spec["printed"]):
         from_VT = supplemental_value(claim, spec["printed"], from_VT=True)
-        other = _decide(claim, tables, settings, decision, from_VT, catalogue)
+        other = _decide(claim, tables, plan, decision, from_VT)
         notes.append(f"against the printed V and T ({format_value(from_VT, unit)}): {other.verdict}; against the "
                      f"printed ε_rel ({format_value(supplemental_, unit)}): {d.verdict}")
         if other.verdict != d.verdict:
@@ -257,12 +258,12 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, s
     row = ClaimRow(claim, {})
     at_N = _at_stated_N(claim)
     if at_N is not None and claim.status is None:
-        n = row.at_stated_N = _decide(at_N, tables, settings, decision, supplemental_, catalogue)
+        n = row.at_stated_N = _decide(at_N, tables, plan, decision, supplemental_)
         notes.append(f"at N = {supplemental.N}, from this run's phases: {measured(n.x, n.se, unit)} ({n.verdict})")
     for name, study in spec["studies"].items():
         if studies and in_study(claim, study):
             shown = {s: study["shown_learn_spp"] for s in study["scenes"]} if study["shown_learn_spp"] else None
-            sd = row.studies[name] = _decide(claim, studies[name], settings, decision, supplemental_, catalogue, shown)
+            sd = row.studies[name] = _decide(claim, studies[name], plan, decision, supplemental_, shown)
             notes.append(f"{study['what']} (the committed study {name}, {study['seeds']} "
                          f"seed{'s' * (study['seeds'] != 1)}): "
                          f"{measured(sd.x, sd.se, unit)} ({sd.verdict})")
@@ -270,7 +271,7 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], settings: Settings, s
                  "reading": claim.reading, "supplemental": supplemental_, "reproduced": d.x, "se": d.se,
                  "df": d.df if math.isfinite(d.df) else None, "rule": d.rule,
                  "verdict": result, "direction": d.direction() if result == NOT_REPRODUCED else "",
-                 "note": "; ".join(notes), "figure": catalogue[claim.figure].stem, "unit": unit}
+                 "note": "; ".join(notes), "figure": plan.figures[claim.figure].stem, "unit": unit}
     return row
 
 
@@ -325,7 +326,7 @@ def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: dict | None = N
                          f"claims.yaml ({', '.join(sorted(spec['studies']))})")
     rows, first = [], {}
     for i, c in enumerate(resolve(plan, spec), 1):
-        row = decide(c, tables, plan.settings, spec, plan.figures, studies)
+        row = decide(c, tables, plan, spec, studies)
         row.cells["id"] = i
         row.cells["same_as"] = first.get(_reading_key(c))
         first.setdefault(_reading_key(c), i)

@@ -38,7 +38,7 @@ import numpy as np
 from ..defaults import W_MIN
 from ..files.outputs import RenderFolder
 from ..measure.metrics import luminance, variance_of_mean
-from ..pipeline.names import ALPHA_REF, parse
+from ..pipeline.names import ALPHA_REF
 from ..pipeline.plan import Plan
 from ..vocabulary import STRATEGIES, Row
 from .spec import FIGURE_TABLES, Claim, Quantity, figure_name, package_path
@@ -106,8 +106,8 @@ class RenderConfiguration:
     iterations: int
 
     @classmethod
-    def of(cls, scene: str, name: str) -> RenderConfiguration:
-        r = parse(name)
+    def of(cls, plan: Plan, scene: str, name: str) -> RenderConfiguration:
+        r = plan.render(name)
         return cls(scene, name, r.strategies, r.learning, r.M, r.K)
 
     def row(self) -> dict:
@@ -162,30 +162,30 @@ def quantity_plan(plan: Plan, root: str) -> QuantityPlan:
     largest: dict[tuple[str, str], str] = {}
     for fig in figs:
         for scene, name in fig.rows():
-            r = parse(name)
+            r = plan.render(name)
             if r.learning == "none":
                 continue
             key = (scene, r.series)
-            if key not in largest or parse(largest[key]).K < r.K:
+            if key not in largest or plan.render(largest[key]).K < r.K:
                 largest[key] = name
     renders, jobs = [], set()
     for (scene, _), name in largest.items():
-        r = parse(name)
+        r = plan.render(name)
         seeds = plan.seeds(scene, name)
         renders.append(QuantityRender(
-            RenderConfiguration.of(scene, name),
+            RenderConfiguration.of(plan, scene, name),
             tuple(plan.render_folder(root, scene, s, name) for s in seeds),
             over_masks=(r.strategies == 2 and r.M == budget.shown_M(scene)
                         and r.alpha0 == ALPHA_REF and r.spp is None and r.film is None)))
         jobs |= {plan.job_folder(root, scene, s, name) for s in seeds}
     conv = next(f for f in figs if f.kind == "convergence")
     scene = conv.scenes[0]
-    names = [n for s, n in conv.rows() if parse(n).learning != "none"]
-    K = max(parse(n).K for n in names)
-    at_K = {parse(n).alpha0: n for n in names if parse(n).K == K}
+    names = [n for s, n in conv.rows() if plan.render(n).learning != "none"]
+    K = max(plan.render(n).K for n in names)
+    at_K = {plan.render(n).alpha0: n for n in names if plan.render(n).K == K}
     common = sorted(set.intersection(*(set(plan.seeds(scene, n)) for n in at_K.values())))
     convergence = ConvergenceRenders(
-        RenderConfiguration.of(scene, at_K[ALPHA_REF]),
+        RenderConfiguration.of(plan, scene, at_K[ALPHA_REF]),
         {a0: tuple(plan.render_folder(root, scene, s, n) for s in common) for a0, n in sorted(at_K.items())})
     jobs |= {plan.job_folder(root, scene, s, n) for n in at_K.values() for s in common}
     return QuantityPlan(tuple(renders), convergence, tuple(sorted(jobs)))

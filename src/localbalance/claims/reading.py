@@ -9,8 +9,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from ..measure.replication import welch_satterthwaite
-from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE, parse, with_learner
-from ..pipeline.settings import Settings
+from ..pipeline.names import ALPHA_REF, NEWTON, VARIANCE
+from ..pipeline.plan import Plan
 from ..vocabulary import LEARNED_MODES, Row
 from .quantities import VALIDATION_STEM, table_stem
 from .spec import AT_STATED_N, BEST, EXTREMES, PER_SAMPLE_KEY, RAYS_KEY, TIMED_KEY, ClaimError, Quantity, kind_figure
@@ -46,9 +46,9 @@ def _rows(q: Quantity, tables: Mapping[str, list[dict]], catalogue: Mapping) -> 
     return rows
 
 
-def _papers(name: str) -> bool:
+def _papers(plan: Plan, name: str) -> bool:
     """Whether a render is of the supplemental's method: Newton on V from α₀ = 0.5."""
-    r = parse(name)
+    r = plan.render(name)
     return (r.alpha0, r.learner, r.objective) == (ALPHA_REF, NEWTON, VARIANCE)
 
 
@@ -68,28 +68,28 @@ def _extreme(rows: list[dict], column: str, which: str) -> list[dict]:
     return [r for r in rows if r[column] == pick(x[column] for x in rows if x[Row.SCENE] == r[Row.SCENE])]
 
 
-def _select(q: Quantity, rows: list[dict], catalogue: Mapping, shown_M: Mapping[str, int]) -> list[dict]:
+def _select(q: Quantity, rows: list[dict], plan: Plan, shown_M: Mapping[str, int]) -> list[dict]:
     """The rows of a quantity's render (see Quantity)."""
     if q.name is not None:
         return [r for r in rows if r[Row.NAME] == q.name]
     if q.ceiling:
-        ceilings = kind_figure(catalogue, "learners").ceiling
-        names = {s: name if q.learner is None else with_learner(name, q.learner) for s, name in ceilings.items()}
+        ceilings = kind_figure(plan.figures, "learners").ceiling
+        names = {s: name if q.learner is None else plan.with_learner(name, q.learner) for s, name in ceilings.items()}
         return [r for r in rows if r[Row.NAME] == names[r[Row.SCENE]]]
     if q.table in CEILING_TABLES:   # a ceiling's counts (with any learner) are no M of the compared renders
-        ceilings = kind_figure(catalogue, "learners").ceiling
-        rows = [r for r in rows if not _ceilings_counts(r, ceilings)]
+        ceilings = kind_figure(plan.figures, "learners").ceiling
+        rows = [r for r in rows if not _ceilings_counts(plan, r, ceilings)]
     if q.table == "decomposition":   # the film study's renders of each scene
-        films = kind_figure(catalogue, "decomposition").films
+        films = kind_figure(plan.figures, "decomposition").films
         rows = [r for r in rows if r[Row.NAME] in films.get(r[Row.SCENE], ())]
         if q.film is not None:
             rows = _extreme(rows, "film_resolution", q.film)
     rows = [r for r in rows if r.get(Row.STRATEGIES) in q.strategies]
     if q.learner is None and q.objective is None:
-        rows = [r for r in rows if _papers(r[Row.NAME])]
+        rows = [r for r in rows if _papers(plan, r[Row.NAME])]
     else:
-        rows = [r for r in rows if parse(r[Row.NAME]).learner == (q.learner or NEWTON)
-                and parse(r[Row.NAME]).objective == (q.objective or VARIANCE)]
+        rows = [r for r in rows if plan.render(r[Row.NAME]).learner == (q.learner or NEWTON)
+                and plan.render(r[Row.NAME]).objective == (q.objective or VARIANCE)]
     if q.learning is not None:
         rows = [r for r in rows if r[Row.LEARNING] == q.learning]
     if q.learning in LEARNED_MODES:
@@ -108,11 +108,11 @@ def _select(q: Quantity, rows: list[dict], catalogue: Mapping, shown_M: Mapping[
 CEILING_TABLES = ("learners", "control_variate")
 
 
-def _ceilings_counts(row: dict, ceilings: Mapping[str, str]) -> bool:
+def _ceilings_counts(plan: Plan, row: dict, ceilings: Mapping[str, str]) -> bool:
     """Whether a row's render has its scene's converged ceiling's M and K (any learner)."""
     if row[Row.REFERENCE]:
         return False
-    r, top = parse(row[Row.NAME]), parse(ceilings[row[Row.SCENE]])
+    r, top = plan.render(row[Row.NAME]), plan.render(ceilings[row[Row.SCENE]])
     return (r.strategies, r.learning, r.M, r.K) == (top.strategies, top.learning, top.M, top.K)
 
 
@@ -153,15 +153,16 @@ def _held_out(q: Quantity, rows: list[dict], per_seed: Sequence[dict]) -> Readin
     return Reading(mean, se, row, q.K, df=df, chosen=chosen)
 
 
-def read(q: Quantity, tables: Mapping[str, list[dict]], settings: Settings, catalogue: Mapping, claim: str = "",
+def read(q: Quantity, tables: Mapping[str, list[dict]], plan: Plan, claim: str = "",
          shown_M: Mapping[str, int] | None = None) -> Reading:
     """Read a quantity from the tables ({stem: rows of read_table}, a best also the
-    validation table's per-seed rows): ClaimError when its rows or its key are missing, or
-    when it names more than one row without ``best``. ``shown_M``: per scene the M that
-    an unnamed learned render has (the budget's shown M by default); ``catalogue``: the plan's
-    figures."""
-    shown_M = shown_M or {s: settings.budget.shown_M(s) for s in settings.scenes}
-    rows = _select(q, _rows(q, tables, catalogue), catalogue, shown_M)
+    validation table's per-seed rows), of the renders of ``plan``: ClaimError when its
+    rows or its key are missing, or when it names more than one row without ``best``.
+    ``shown_M``: per scene the M that an unnamed learned render has (the budget's shown M
+    by default)."""
+    budget = plan.budget
+    shown_M = shown_M or {s: budget.shown_M(s) for s in plan.settings.scenes}
+    rows = _select(q, _rows(q, tables, plan.figures), plan, shown_M)
     if not rows:
         raise ClaimError(f"claim {claim!r}: no row of {q.table} ({', '.join(q.scenes)}) matches {q}")
     if any(q.key not in r for r in rows):

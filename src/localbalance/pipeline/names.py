@@ -14,6 +14,7 @@ reference is relative to the equal weights of its own S, N and film.
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, replace
 
@@ -72,8 +73,10 @@ class RenderName:
         return str(RenderName(self.strategies, spp=self.spp, film=self.film))
 
 
+@functools.cache
 def parse(name: str) -> RenderName:
-    """RenderName of a render or series name; ValueError naming the grammar otherwise."""
+    """RenderName of a render or series name (once per name: it is frozen); ValueError
+    naming the grammar otherwise."""
     m = _PARTS.fullmatch(name)
     if m is None or (m["learning"] == "none") != (m["M"] is None) or (
             m["learning"] == "none" and (m["K"] or m["learner"] or m["objective"])):

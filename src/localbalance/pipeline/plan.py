@@ -15,7 +15,7 @@ from functools import cached_property
 from ..render_spec import RenderSpec
 from .budget import Budget
 from .catalogue import figures
-from .names import display_name, parse
+from .names import RenderName, display_name, parse, with_learner
 from .settings import Settings
 
 
@@ -82,6 +82,15 @@ class Plan:
         self.renders: list[tuple[str, int, str]] = [(scene, seed, name) for (scene, name), v in self._seeds.items()
                                                     for seed in v]
         self._group = {key: next(iter(v)) if len(v) == 1 else None for key, v in batch.items()}
+
+    def render(self, name: str) -> RenderName:
+        """The render (or series) a name of the plan's means: what the claims and figures
+        ask of a name, here rather than of the names' grammar."""
+        return parse(name)
+
+    def with_learner(self, name: str, learner: str) -> str:
+        """A render's name with another learner (the same counts, weights and film)."""
+        return with_learner(name, learner)
 
     def seeds(self, scene: str, name: str) -> list[int]:
         """Every seed of one render (as often as any figure asks for it)."""
