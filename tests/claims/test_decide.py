@@ -148,7 +148,7 @@ def _set(path: Path, columns, match: dict, **values) -> None:
 
 
 def _verdicts(config, paths, folder) -> dict[str, dict]:
-    rows = report.write_claims(config, paths, folder / "claims")
+    rows = report.write_claims(build_plan(config), paths, folder / "claims")
     assert (folder / "claims.md").exists() and (folder / "claims.rst").exists()
     assert read_table(folder / "claims.csv")[0]["claim"] == rows[0]["claim"]
     return {r["claim"]: r for r in rows}
@@ -321,7 +321,7 @@ def test_a_missing_quantity_is_an_error_naming_the_claim(tmp_path):
     columns = [c for c in report.QUANTITY_COLUMNS if c.key != "alpha_unlit"]
     write_table(rows, columns, paths[quantities.QUANTITIES_STEM].with_suffix(""))
     with pytest.raises(spec.ClaimError, match="no column 'alpha_unlit'"):
-        report.write_claims(config, paths, tmp_path / "claims")
+        report.write_claims(build_plan(config), paths, tmp_path / "claims")
 
 
 def test_a_render_the_timing_stage_did_not_time_is_inconclusive_and_says_so(tmp_path):
@@ -445,18 +445,18 @@ def test_a_departure_measured_in_the_run_or_a_study_is_the_cause(tmp_path):
     claim = "bathroom: ε_rel of global learning, K = 16, per sample"
     _set(paths[stem], None, match, epsilon_rel_per_sample=3.0, epsilon_rel_per_sample_se=0.01,
          **{spec.AT_STATED_N: 1.75, f"{spec.AT_STATED_N}_se": 0.01})
-    rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c")}
+    rows = {r["claim"]: r for r in report.write_claims(build_plan(config), paths, tmp_path / "c")}
     assert rows[claim]["verdict"] == spec.NOT_REPRODUCED and rows[claim]["cause"].startswith("N: ")
     _set(paths[stem], None, match, **{spec.AT_STATED_N: 3.0})
     _bathroom_at_M512(study)
     _set(study[stem], None, {**match, "learn_spp": 512}, epsilon_rel_per_sample=1.75)
     studies = _study_paths(config, study)
-    rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
+    rows = {r["claim"]: r for r in report.write_claims(build_plan(config), paths, tmp_path / "c", None, studies)}
     assert rows[claim]["cause"].startswith("at the supplemental's M = 512 and N = 32768 it is reproduced (the "
                                            "committed study bathroom_counts")
     assert "committed study bathroom_counts" in rows[claim]["note"]
     _set(study[stem], None, {**match, "learn_spp": 512}, epsilon_rel_per_sample=3.0)
-    rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
+    rows = {r["claim"]: r for r in report.write_claims(build_plan(config), paths, tmp_path / "c", None, studies)}
     assert rows[claim]["cause"] == (f"{decide.UNEXPLAINED}; not reproduced at N = 32768; not reproduced "
                                     f"at the supplemental's M = 512 and N = 32768")
 
@@ -483,7 +483,7 @@ def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_pat
     held = Row.EPSILON_REL_RAYS + Row.HELD_OUT
     _set(paths["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 1.2})
     _set(study["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 2.0})
-    rows = {r["claim"]: r for r in report.write_claims(config, paths, tmp_path / "c", None, studies)}
+    rows = {r["claim"]: r for r in report.write_claims(build_plan(config), paths, tmp_path / "c", None, studies)}
     what = SPEC["studies"]["indirect_light"]["what"]
     assert rows[direct]["verdict"] == spec.NOT_REPRODUCED
     assert rows[direct]["cause"] == f"{what} it is reproduced (the committed study indirect_light; see the note)"

@@ -3,6 +3,7 @@ and the figure catalogue (catalogue): pure functions of the configuration."""
 
 import copy
 import dataclasses
+import pickle
 from pathlib import Path
 
 import pytest
@@ -294,6 +295,16 @@ def test_series_jobs_cover_every_render_once():
     plan = build_plan(config_for("default"))
     assert len(plan.series) == len(set(plan.series))
     assert {(s, seed, parse(n).series) for s, seed, n in plan.renders} == set(plan.series)
+
+
+def test_a_plan_reaches_a_rules_script_whole_and_its_params_trigger_sees_only_its_settings():
+    """A rule hands its script the DAG's plan (Snakemake pickles the params); the params
+    trigger reads the plan's repr, which must name its settings, not an address."""
+    plan = build_plan(config_for("smoke"))
+    copied = pickle.loads(pickle.dumps([plan]))[0]
+    assert copied.settings == plan.settings and copied.renders == plan.renders
+    assert repr(copied) == repr(plan) == repr(build_plan(config_for("smoke")))
+    assert repr(plan) != repr(build_plan(config_for("default")))
 
 
 def test_figure_kinds_are_the_registrys():

@@ -96,6 +96,8 @@ rule claim_table:
     conda:
         CONDA
     params:
+        # in a list, as claim_quantities' plan
+        plan=[PLAN],
         studies=STUDY_TABLES,
     message:
         f"Decide the supplemental's {len(CLAIMS)} claims on the {BUDGET_NAME} budget's tables"

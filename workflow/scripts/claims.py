@@ -9,7 +9,8 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 tables = {os.path.basename(p)[: -len(".csv")]: p
           for p in [*snakemake.input.tables, snakemake.input.quantities, snakemake.input.validation]}
-rows = write_claims(snakemake.config, tables, snakemake.output.csv[: -len(".csv")],
+plan, = snakemake.params.plan
+rows = write_claims(plan, tables, snakemake.output.csv[: -len(".csv")],
                     snakemake.input.claims, snakemake.params.studies)
 for row in rows:
     print(f"{row['verdict']:>14}: {row['claim']}")

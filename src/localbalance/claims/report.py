@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 from .. import supplemental
 from ..files.atomic import write_text
 from ..files.tables import Column, missing, read_table, write_table
-from ..pipeline.plan import build_plan
+from ..pipeline.plan import Plan
 from ..pipeline.settings import Settings
 from .decide import evaluate, tally
 from .quantities import MASKS
@@ -214,17 +214,16 @@ def report_page(rows: Sequence[dict], settings: Settings, spec: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_claims(config: Mapping, table_paths: Mapping[str, str | os.PathLike], stem: str | os.PathLike,
+def write_claims(plan: Plan, table_paths: Mapping[str, str | os.PathLike], stem: str | os.PathLike,
                  spec_path: str | os.PathLike | None = None,
                  study_paths: Mapping[str, Mapping[str, str | os.PathLike]] | None = None) -> list[dict]:
-    """Decide every claim of the validated ``config`` on the tables ({stem: CSV path}, the validation table's among
+    """Decide every claim of the plan's figures on the tables ({stem: CSV path}, the validation table's among
     them) and the committed studies' ({study: {stem: CSV path}}, every study of the claims
     file; None: the claims without them); write ``stem``.csv, .md, .tex and the report's
     page ``stem``.rst."""
     spec = load(spec_path)
     studies = None if study_paths is None else {name: {s: read_table(p) for s, p in paths.items()}
                                                 for name, paths in study_paths.items()}
-    plan = build_plan(config)
     rows = evaluate(plan, {s: read_table(p) for s, p in table_paths.items()}, spec, studies)
     write_table(rows, CLAIM_COLUMNS, stem, caption(plan.settings, spec))
     write_text(f"{os.fspath(stem)}.rst", report_page(rows, plan.settings, spec))

@@ -25,6 +25,12 @@ def parse_resolution(text: str) -> tuple[int, int]:
     return (values[0], values[-1])
 
 
+def lattice_size(film_size: tuple[int, int], stride: int) -> tuple[int, int]:
+    """(width, height) of the lattice of stride ``stride`` on a film of ``film_size``:
+    every stride-th pixel of each axis."""
+    return film_size[0] // stride, film_size[1] // stride
+
+
 def _resize_films(state, size: tuple[int, int]) -> None:
     """Make every film of a parsed scene ``size`` (W, H), uncropped; a sensor without one gets an hdrfilm."""
     import mitsuba as mi

@@ -23,12 +23,8 @@ import mitsuba as mi
 import numpy as np
 
 from ..defaults import MAX_LANES, PAIR
+from ..files.scenes import lattice_size
 from ..vocabulary import RAY_TYPES
-
-
-def lattice_size(film_size: tuple[int, int], stride: int) -> tuple[int, int]:
-    """(width, height) of the lattice of stride ``stride`` on a film of ``film_size``."""
-    return film_size[0] // stride, film_size[1] // stride
 
 
 def chunks_per_pixel(groups: int, n_pixels: int, max_lanes: int) -> int:

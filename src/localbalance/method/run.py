@@ -26,11 +26,12 @@ import numpy as np
 from .. import defaults
 from ..defaults import MAX_DEPTH, MAX_LANES, MAX_WAVEFRONT, PAIR, STRIDE
 from ..files.outputs import Result
+from ..files.scenes import lattice_size
 from ..learning import control, learners
 from ..measure import metrics
 from ..vocabulary import MODES, PAPER_LEARNER, PAPER_OBJECTIVE, RAY_TYPES, STRATEGIES, Stat, reference_weights
 from . import integrator as integrator_module   # its class: looked up per call (a variant switch rebinds it)
-from .passes import accumulate, lattice_size, sample_pixels
+from .passes import accumulate, sample_pixels
 from .progress import Progress
 
 

@@ -8,13 +8,18 @@ its defaults; an optional field absent there is None here.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
-from types import MappingProxyType
 
 from ..defaults import check_learning_budget, check_max_rounds, check_stride, check_weights
-from ..files.scenes import parse_resolution
+from ..files.scenes import lattice_size, parse_resolution
 from .names import ALPHA_REF, parse
+
+
+def lattice_pixels(film: tuple[int, int], stride: int) -> int:
+    """The pixels a lattice of ``stride`` keeps of a film (W, H)."""
+    return math.prod(lattice_size(film, stride))
 
 
 @dataclass(frozen=True)
@@ -99,7 +104,7 @@ class Budget:
             name=name, resolution=entry["resolution"], stride=entry["stride"], spp=entry["spp"],
             max_depth=entry["max_depth"], groundtruth_spp=entry["groundtruth_spp"],
             learn_spp=tuple(entry["learn_spp"]), iterations=tuple(entry["iterations"]),
-            shown_learn_spp=MappingProxyType(dict(entry["shown_learn_spp"])),
+            shown_learn_spp=dict(entry["shown_learn_spp"]),
             shown_iterations=tuple(entry["shown_iterations"]), alpha0=tuple(entry["alpha0"]),
             learner_comparison=_typed(LearnerComparison, comparison),
             film_study=_typed(FilmStudy, entry["film_study"]), timing=_typed(Timing, entry["timing"]),
@@ -117,8 +122,7 @@ class Budget:
     @property
     def pixels(self) -> int:
         """The pixels of its lattice of the film."""
-        w, h = self.film
-        return (w // self.stride) * (h // self.stride)
+        return lattice_pixels(self.film, self.stride)
 
     @property
     def film_spp(self) -> int:

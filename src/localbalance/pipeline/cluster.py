@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..vocabulary import ILLUMINATIONS
 from .names import parse
-from .plan import build_plan, lattice, lattice_pixels
+from .plan import build_plan, lattice, series_pixels
 from .settings import ROOT, read_config
 
 RECORD = ROOT / "docs/results/run.json"        # the run whose throughput sizes the jobs
@@ -57,10 +57,10 @@ def jobs(config: dict, budget: str) -> list[Job]:
         r = parse(series)
         kind = "render: references" if r.learning == "none" else f"render: M = {r.M}"
         out.append(Job("render", kind, f"{scene}/seed{seed}/{series}", plan.samples(series),
-                       lattice_pixels(series, b)))
+                       series_pixels(series, b)))
     for (scene, seed, group), series in plan.batches.items():
         out.append(Job("render_batch", f"render_batch: {group}", f"{scene}/seed{seed}/{group}",
-                       sum(plan.samples(s) for s in series), max(lattice_pixels(s, b) for s in series)))
+                       sum(plan.samples(s) for s in series), max(series_pixels(s, b) for s in series)))
     if plan.display is not None:
         shown = plan.display_budget.pixels
         for scene, series in plan.display_jobs:

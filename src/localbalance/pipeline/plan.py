@@ -13,7 +13,7 @@ from __future__ import annotations
 from functools import cached_property
 
 from ..render_spec import RenderSpec
-from .budget import Budget
+from .budget import Budget, lattice_pixels
 from .catalogue import figures
 from .names import RenderName, display_name, parse, with_learner
 from .settings import Settings
@@ -43,17 +43,17 @@ def lattice(series: str, budget: Budget) -> tuple[int, tuple[int, int], int]:
     return r.spp or budget.spp, (r.film, r.film), budget.film_stride(r.film)
 
 
-def lattice_pixels(series: str, budget: Budget) -> int:
+def series_pixels(series: str, budget: Budget) -> int:
     """The pixels of the lattice a series renders on ``budget``."""
-    _, (w, h), stride = lattice(series, budget)
-    return (w // stride) * (h // stride)
+    _, film, stride = lattice(series, budget)
+    return lattice_pixels(film, stride)
 
 
 def traced(series: str, budget: Budget, ks: list[int]) -> int:
     """The samples one job of a series traces at each K of ``ks``: K·M learning samples per
     pixel for its largest K, and N − K·M for the render of each K, times the lattice's pixels."""
     N, M = lattice(series, budget)[0], parse(series).M or 0
-    return (max(ks) * M + sum(N - k * M for k in ks)) * lattice_pixels(series, budget)
+    return (max(ks) * M + sum(N - k * M for k in ks)) * series_pixels(series, budget)
 
 
 # ----------------------------------------------------------------------- the jobs
@@ -82,6 +82,10 @@ class Plan:
         self.renders: list[tuple[str, int, str]] = [(scene, seed, name) for (scene, name), v in self._seeds.items()
                                                     for seed in v]
         self._group = {key: next(iter(v)) if len(v) == 1 else None for key, v in batch.items()}
+
+    def __repr__(self) -> str:
+        """Its settings, so that Snakemake's params trigger sees a changed plan, and only that."""
+        return f"Plan({self.settings!r})"
 
     def render(self, name: str) -> RenderName:
         """The render (or series) a name of the plan's means: what the claims and figures
@@ -291,7 +295,7 @@ class Plan:
                     out.setdefault((scene, group), {})[parse(name).series] = None
         return {key: list(v) for key, v in out.items()}
 
-    @property
+    @cached_property
     def display_budget(self) -> Budget:
         """The budget on the display's lattice and at its N."""
         return self.budget.on_lattice(self.display.stride, self.display.spp)
