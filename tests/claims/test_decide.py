@@ -495,3 +495,11 @@ def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_pat
     assert {"cornell-indirect: indirect illumination dominates (light share)", direct, best,
             "cornell-indirect, global learning: where light arrives mainly indirectly, BRDF sampling wins "
             "(α above 0.5)"} <= cited
+
+
+@pytest.mark.parametrize("df, q", [(1, 31.821), (2, 6.965), (10, 2.764), (math.inf, 2.326)])
+def test_the_bound_is_students_t_at_1_percent(df, q):
+    """The one-sided 99 % quantiles of a t table (and the normal's for infinite df); no
+    bound below one degree of freedom."""
+    assert decide.quantile(0.01, df) == pytest.approx(q, abs=5e-4)
+    assert math.isnan(decide.quantile(0.01, 0.5))

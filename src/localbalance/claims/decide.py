@@ -13,8 +13,8 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
-from scipy.stats import norm
-from scipy.stats import t as student_t
+# the quantile functions themselves (scipy.stats would add a second to every DAG build)
+from scipy.special import ndtri, stdtrit
 
 from .. import supplemental
 from ..files.tables import missing
@@ -42,8 +42,8 @@ def quantile(false_alarm_rate: float, df: float) -> float:
     1 − ``false_alarm_rate``: Student's t with ``df`` degrees of freedom (normal for inf)."""
     if df is None or math.isnan(df) or df < 1:
         return math.nan
-    return float(student_t.ppf(1.0 - false_alarm_rate, df)) if math.isfinite(df) else float(
-        norm.ppf(1.0 - false_alarm_rate))
+    p = 1.0 - false_alarm_rate
+    return float(stdtrit(df, p)) if math.isfinite(df) else float(ndtri(p))
 
 
 def verdict(kind: str, x: float, se: float | None, z: float, low: float = -math.inf,
