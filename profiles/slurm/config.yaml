@@ -50,6 +50,6 @@ set-resources:
   timing:
     slurm_partition: gpu
     gpu: 1
-    runtime: 157203
+    runtime: 141088
     mem_mb: 1000
     slurm_extra: "'--exclusive'"
