@@ -64,10 +64,10 @@ def test_the_supplementals_own_numbers_reproduce_its_claims():
     per-sample value taken as V / V_ref instead of V_ref / V."""
     decided = 0
     for claim in spec.resolve(build_plan(config_for("default")), SPEC):
-        value = printed.supplemental_value(claim, SPEC["printed"])
+        value = printed.supplemental_value(claim, SPEC.printed)
         if value is None:
             continue
-        kind, low, high, _ = decide.bounds(claim, value, SPEC["decision"])
+        kind, low, high, _ = decide.bounds(claim, value, SPEC.decision)
         assert decide.verdict(kind, value, 0.0, 3, low, high) == spec.REPRODUCED, claim.claim
         decided += 1
     assert decided >= 80
@@ -75,13 +75,14 @@ def test_the_supplementals_own_numbers_reproduce_its_claims():
 
 def test_a_rule_with_a_wrong_direction_fails_its_test():
     """The check above, on a copy of the claims file whose ordering is turned round."""
-    turned = copy.deepcopy(SPEC)
-    entry = next(e for e in turned["claims"] if e["claim"].startswith("{scene}: global learning above direct"))
+    raw = copy.deepcopy(spec.read())
+    entry = next(e for e in raw["claims"] if e["claim"].startswith("{scene}: global learning above direct"))
     entry["rule"] = "below"
+    turned = spec.ClaimsSpec.of(raw)
     wrong = [c for c in spec.resolve(build_plan(config_for("default")), turned) if "above direct" in c.claim]
     for claim in wrong:
-        value = printed.supplemental_value(claim, turned["printed"])
-        kind, low, high, _ = decide.bounds(claim, value, turned["decision"])
+        value = printed.supplemental_value(claim, turned.printed)
+        kind, low, high, _ = decide.bounds(claim, value, turned.decision)
         assert decide.verdict(kind, value, 0.0, 3, low, high) == spec.NOT_REPRODUCED
 
 
@@ -376,7 +377,7 @@ def test_the_printed_numbers_that_disagree_are_flagged():
     its digits allow. No other column of Figs. 6–10 is beyond the rounding of its digits.
     Caught: a tolerance of V's rounding alone (0.005/V, T's left out) flagged statue's
     direct K = 1 and global K = 8 too."""
-    numbers = SPEC["printed"]
+    numbers = SPEC.printed
     flagged = [(kind, scene, learning, K) for kind, block in numbers.items() for scene, fig in block.items()
                for learning, columns in fig.items() if learning != "reference"
                for K, entry in columns.items() if printed.printed_disagreement(entry, fig["reference"])]
@@ -484,7 +485,7 @@ def test_the_indirect_light_study_decides_the_indirect_boxs_epsilon_rows(tmp_pat
     _set(paths["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 1.2})
     _set(study["fig04_efficiency_cornell_indirect"], None, {"learning": "global"}, **{held: 2.0})
     rows = {r["claim"]: r for r in report.write_claims(build_plan(config), paths, tmp_path / "c", None, studies)}
-    what = SPEC["studies"]["indirect_light"]["what"]
+    what = SPEC.studies["indirect_light"].what
     assert rows[direct]["verdict"] == spec.NOT_REPRODUCED
     assert rows[direct]["cause"] == f"{what} it is reproduced (the committed study indirect_light; see the note)"
     assert f"{what} (the committed study indirect_light, 3 seeds): 55.0 ± 1.0 % (reproduced)" in rows[direct]["note"]

@@ -5,6 +5,7 @@ of a bad file."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 import pytest
 import yaml
@@ -64,7 +65,7 @@ def test_the_claims_file_covers_the_supplemental():
 
 def _load_changed(tmp_path, change) -> None:
     """Load a copy of the claims file with ``change`` made to it."""
-    changed = copy.deepcopy(SPEC)
+    changed = copy.deepcopy(spec.read())
     change(changed)
     path = tmp_path / "claims.yaml"
     path.write_text(yaml.safe_dump(changed, allow_unicode=True))
@@ -147,3 +148,15 @@ def test_the_schemas_names_are_the_codes():
     assert claim["versions"]["items"]["enum"] == [v for v, _ in versions]
     only = next(b for b in defs["claim"]["allOf"] if b.get("if") == {"required": ["versions"]})
     assert only["then"]["properties"]["quantity"]["properties"]["key"]["const"] == key
+
+
+def test_the_typed_spec_holds_the_files_entries():
+    """ClaimsSpec.of: every study's and the decision's fields are the file's, by name (a
+    field read into another's place, as a positional slip would, fails here)."""
+    raw = spec.read()
+    assert dataclasses.asdict(SPEC.decision) == raw["decision"]
+    for name, entry in raw["studies"].items():
+        study = dataclasses.asdict(SPEC.studies[name])
+        assert study.pop("name") == name
+        assert study == {k: tuple(v) if isinstance(v, list) else v for k, v in entry.items()}, name
+    assert list(SPEC.claims) == raw["claims"] and SPEC.printed == raw["printed"]

@@ -26,7 +26,8 @@ from .printed import printed_disagrees, printed_note, supplemental_value
 from .quantities import in_study
 from .reading import Reading, read
 from .spec import (AT_STATED_N, DECIDED, FIGURE_TABLES, INCONCLUSIVE, NOT_APPLICABLE, NOT_REPRODUCED, PER_SAMPLE,
-                   PER_SAMPLE_KEY, READINGS_DIFFER, REPRODUCED, Claim, ClaimError, Quantity, load, resolve, unit_of)
+                   PER_SAMPLE_KEY, READINGS_DIFFER, REPRODUCED, Claim, ClaimError, ClaimsSpec, Decision, Quantity, load,
+                   resolve, unit_of)
 from .units import format_value, measured
 
 UNEXPLAINED = "unexplained"    # the cause of a not-reproduced row that nothing measured explains
@@ -95,23 +96,23 @@ def _budget_note(q: Quantity, reading: Reading, settings: Settings) -> list[str]
     return notes
 
 
-def bounds(claim: Claim, supplemental_: float | None, decision: dict, unit: str = "α"):
+def bounds(claim: Claim, supplemental_: float | None, decision: Decision, unit: str = "α"):
     """(kind, low, high, the rule in words) of a claim's verdict (see ``verdict``)."""
-    rate = decision["false_alarm_rate"]
+    rate = decision.false_alarm_rate
     band = f"at a false-alarm rate of {rate:g} per bound"
     if claim.rule == "size":
         if supplemental_ is None:
             raise ClaimError(f"claim {claim.claim!r}: a size claim needs the supplemental's value")
-        f = decision["size_factor"]
+        f = decision.size_factor
         return "band", supplemental_ / f, supplemental_ * f, f"within ×÷{f:g} of the supplemental's, {band}"
     if claim.rule == "near":
-        a = decision["alpha"]
+        a = decision.alpha
         return "band", claim.value - a, claim.value + a, f"within {claim.value:g} ± {a:g}, {band}"
     if claim.rule == "at_least":
-        r = decision["rounding"]
+        r = decision.rounding
         return "at_least", claim.value - r, math.inf, f"at least {claim.value:g} (to {r:g})"
     if claim.rule == "reaches":
-        r = decision["reach"]
+        r = decision.reach
         return "above", r, r, f"the ratio above {r:g}, {band}"
     difference = isinstance(claim.than, Quantity)
     bound = 0.0 if difference else float(claim.than)
@@ -177,14 +178,14 @@ class Decision:
                 + " and ".join(format_value(bound, unit) for bound in held))
 
 
-def _decide(claim: Claim, tables: Mapping, plan: Plan, decision: dict, supplemental_: float | None,
+def _decide(claim: Claim, tables: Mapping, plan: Plan, decision: Decision, supplemental_: float | None,
             shown_M: Mapping | None = None) -> Decision:
     left = read(claim.quantity, tables, plan, claim.claim, shown_M)
     right = read(claim.than, tables, plan, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None
     x, se, df = _combine(claim, left, right)
     unit = _row_unit(claim)
     kind, low, high, rule = bounds(claim, supplemental_, decision, unit)
-    q = quantile(decision["false_alarm_rate"], df)
+    q = quantile(decision.false_alarm_rate, df)
     return Decision(x, se, df, verdict(kind, x, se, q, low, high), rule, left, right, kind, low, high, q)
 
 
@@ -216,21 +217,21 @@ class ClaimRow:
     studies: dict[str, Decision] = field(default_factory=dict)
 
 
-def decide(claim: Claim, tables: Mapping[str, list[dict]], plan: Plan, spec: dict,
+def decide(claim: Claim, tables: Mapping[str, list[dict]], plan: Plan, spec: ClaimsSpec,
            studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> ClaimRow:
     """The claims table's row of one claim of ``plan`` (``studies``: {study: its tables},
     read for the claims of their scenes). Where the supplemental's
     printed ε_rel and its printed V and T disagree, the row is decided against both and,
     where the two verdicts differ, it is READINGS_DIFFER (outside the tally)."""
-    decision = spec["decision"]
-    supplemental_ = supplemental_value(claim, spec["printed"])
+    decision = spec.decision
+    supplemental_ = supplemental_value(claim, spec.printed)
     settings = plan.settings
     d = _decide(claim, tables, plan, decision, supplemental_)
     result, unit = d.verdict, _row_unit(claim)
     notes = _budget_note(claim.quantity, d.left, settings)
     if d.right is not None:
         notes += [n for n in _budget_note(claim.than, d.right, settings) if n.startswith("best")]
-    notes += printed_note(claim, spec["printed"])
+    notes += printed_note(claim, spec.printed)
     words = [r.row[q.key] for r, q in ((d.left, claim.quantity), (d.right, claim.than))
              if r is not None and isinstance(r.row.get(q.key), str)]
     mask = MASK_OF.get(claim.quantity.key)
@@ -245,8 +246,8 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], plan: Plan, spec: dic
         notes.append("no standard error (a single seed)")
     elif d.straddled(unit):
         notes.append(d.straddled(unit))
-    if claim.status is None and printed_disagrees(claim, spec["printed"]):
-        from_VT = supplemental_value(claim, spec["printed"], from_VT=True)
+    if claim.status is None and printed_disagrees(claim, spec.printed):
+        from_VT = supplemental_value(claim, spec.printed, from_VT=True)
         other = _decide(claim, tables, plan, decision, from_VT)
         notes.append(f"against the printed V and T ({format_value(from_VT, unit)}): {other.verdict}; against the "
                      f"printed ε_rel ({format_value(supplemental_, unit)}): {d.verdict}")
@@ -260,12 +261,12 @@ def decide(claim: Claim, tables: Mapping[str, list[dict]], plan: Plan, spec: dic
     if at_N is not None and claim.status is None:
         n = row.at_stated_N = _decide(at_N, tables, plan, decision, supplemental_)
         notes.append(f"at N = {supplemental.N}, from this run's phases: {measured(n.x, n.se, unit)} ({n.verdict})")
-    for name, study in spec["studies"].items():
+    for name, study in spec.studies.items():
         if studies and in_study(claim, study):
-            shown = {s: study["shown_learn_spp"] for s in study["scenes"]} if study["shown_learn_spp"] else None
+            shown = {s: study.shown_learn_spp for s in study.scenes} if study.shown_learn_spp else None
             sd = row.studies[name] = _decide(claim, studies[name], plan, decision, supplemental_, shown)
-            notes.append(f"{study['what']} (the committed study {name}, {study['seeds']} "
-                         f"seed{'s' * (study['seeds'] != 1)}): "
+            notes.append(f"{study.what} (the committed study {name}, {study.seeds} "
+                         f"seed{'s' * (study.seeds != 1)}): "
                          f"{measured(sd.x, sd.se, unit)} ({sd.verdict})")
     row.cells = {"claim": claim.claim, "group": claim.group, "source": claim.source, "kind": _kind(claim),
                  "reading": claim.reading, "supplemental": supplemental_, "reproduced": d.x, "se": d.se,
@@ -286,7 +287,7 @@ def _reading_key(claim: Claim) -> tuple:
     return (claim.quantity, claim.than if isinstance(claim.than, Quantity) else None, claim.rule)
 
 
-def _cause(row: ClaimRow, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
+def _cause(row: ClaimRow, rows_by_claim: Mapping[str, dict], spec: ClaimsSpec) -> str:
     """What moves a not-reproduced row: a departure whose measured effect reproduces it (N,
     from the run's phases; a committed study's change), a premise that fails, the clock for
     a timed row whose per-sample twin reproduces, else "unexplained" with what was tried."""
@@ -295,7 +296,7 @@ def _cause(row: ClaimRow, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
         return f"N: at the supplemental's N = {supplemental.N} it is reproduced (see the note)"
     for name, sd in row.studies.items():
         if sd.verdict == REPRODUCED:
-            return f"{spec['studies'][name]['what']} it is reproduced (the committed study {name}; see the note)"
+            return f"{spec.studies[name].what} it is reproduced (the committed study {name}; see the note)"
     claim = row.claim
     premise = rows_by_claim.get(claim.premise) if claim.premise else None
     if claim.premise and premise is None:
@@ -311,19 +312,19 @@ def _cause(row: ClaimRow, rows_by_claim: Mapping[str, dict], spec: dict) -> str:
         if twin is not None and twin["verdict"] == NOT_REPRODUCED:
             return f"as per sample (#{twin['id']}, {twin['direction']}): the samples' variance, before any cost"
     tried = ([(f"at N = {supplemental.N}", at_N.verdict)] if at_N is not None else []) + [
-        (spec["studies"][name]["what"], sd.verdict) for name, sd in row.studies.items()]
+        (spec.studies[name].what, sd.verdict) for name, sd in row.studies.items()]
     return UNEXPLAINED + "".join(f"; {verdict} {what}" for what, verdict in tried)
 
 
-def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: dict | None = None,
+def evaluate(plan: Plan, tables: Mapping[str, list[dict]], spec: ClaimsSpec | None = None,
              studies: Mapping[str, Mapping[str, list[dict]]] | None = None) -> list[dict]:
     """Every claim's row, decided on ``tables`` ({stem: rows of read_table}), numbered
     (``id``); a row that re-reads an earlier row's measurement names it (``same_as``) and
     is left out of the tally; each not-reproduced row has its ``cause``."""
     spec = spec if spec is not None else load()
-    if studies is not None and set(studies) != set(spec["studies"]):
+    if studies is not None and set(studies) != set(spec.studies):
         raise ClaimError(f"the studies' tables given ({', '.join(sorted(studies)) or 'none'}) are not those of "
-                         f"claims.yaml ({', '.join(sorted(spec['studies']))})")
+                         f"claims.yaml ({', '.join(sorted(spec.studies))})")
     rows, first = [], {}
     for i, c in enumerate(resolve(plan, spec), 1):
         row = decide(c, tables, plan, spec, studies)

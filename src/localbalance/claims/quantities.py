@@ -41,7 +41,7 @@ from ..measure.metrics import luminance, variance_of_mean
 from ..pipeline.names import ALPHA_REF
 from ..pipeline.plan import Plan
 from ..vocabulary import STRATEGIES, Row
-from .spec import FIGURE_TABLES, Claim, Quantity, figure_name, package_path
+from .spec import FIGURE_TABLES, Claim, ClaimsSpec, Quantity, Study, figure_name, package_path
 
 QUANTITIES_STEM, VALIDATION_STEM = "claim_quantities", "validation"   # tables of figures/{budget}/
 MASKS = ("unlit", "indirect", "direct")
@@ -66,28 +66,28 @@ def figure_tables(plan: Plan, claims: Sequence[Claim]) -> list[str]:
     return [f.stem for f in catalogue.values() if f.stem in stems]
 
 
-def in_study(claim: Claim, study: dict) -> bool:
+def in_study(claim: Claim, study: Study) -> bool:
     """Whether a study measures the row: untimed (a study's clock is not the run's), on its
     tables and scenes."""
     qs = [q for q in (claim.quantity, claim.than) if isinstance(q, Quantity)]
     return claim.version != "timed" and claim.status is None and all(
-        q.table in study["tables"] and set(q.scenes) <= set(study["scenes"])
-        and (study["names"] is None or q.name in study["names"]) for q in qs)
+        q.table in study.tables and set(q.scenes) <= set(study.scenes)
+        and (study.names is None or q.name in study.names) for q in qs)
 
 
-def study_tables(spec: dict, plan: Plan, claims: Sequence[Claim]) -> dict[str, str]:
+def study_tables(spec: ClaimsSpec, plan: Plan, claims: Sequence[Claim]) -> dict[str, str]:
     """{study: {stem: CSV path}} of the committed studies' tables (the package's data) that
     the claims of their configured scenes read (the same stems as the run's own tables),
     with the study's validation table where one of them takes a best of a figure table
     (chosen on the first seed's per-seed rows, reading.read)."""
     catalogue = plan.figures
     out = {}
-    for name, study in spec["studies"].items():
+    for name, study in spec.studies.items():
         read = [q for c in claims if in_study(c, study) for q in (c.quantity, c.than) if isinstance(q, Quantity)]
         stems = {table_stem(catalogue, q.table, s) for q in read for s in q.scenes}
         if any(q.best is not None and q.table != "quantities" for q in read):
             stems.add(VALIDATION_STEM)
-        folder = package_path(study["folder"])
+        folder = package_path(study.folder)
         out[name] = {stem: os.path.join(folder, f"{stem}.csv") for stem in sorted(stems)}
     return out
 

@@ -16,7 +16,7 @@ from ..pipeline.plan import Plan
 from ..pipeline.settings import Settings
 from .decide import evaluate, tally
 from .quantities import MASKS
-from .spec import REPRODUCED, load
+from .spec import REPRODUCED, ClaimsSpec, load
 from .units import format_value, measured
 
 CLAIMS_STEM = "claims"    # figures/{budget}/claims.{csv,md,tex,rst}
@@ -139,19 +139,19 @@ QUANTITY_CAPTION = (
     "range of α over the starting α₀.")
 
 
-def rule_statement(spec: dict) -> str:
+def rule_statement(spec: ClaimsSpec) -> str:
     """How a row is decided, in two sentences (the claims table's caption and the results page)."""
-    d = spec["decision"]
+    d = spec.decision
     return (f"Each row is decided on its interval value ± q·SE, q the one-sided quantile of Student's t "
-            f"at a false-alarm rate of {d['false_alarm_rate']:g} per bound with the SE's degrees of freedom "
+            f"at a false-alarm rate of {d.false_alarm_rate:g} per bound with the SE's degrees of freedom "
             f"(df: the SE over the seeds is read pixel by pixel, each pixel's spread between the seeds, "
             f"with Satterthwaite's effective degrees of freedom; a clock's over the seeds, the seeds less "
             f"one; a time ratio's its rounds less one; a combined error Welch–Satterthwaite's; normal, ∞, "
             f"for an error over a mask's pixels), so that a true claim is "
             f"called not reproduced, or a false one reproduced, at most at that rate per bound: an ordering "
-            f"holds when the interval lies past its bound, a size when it lies within ×÷{d['size_factor']:g} "
+            f"holds when the interval lies past its bound, a size when it lies within ×÷{d.size_factor:g} "
             f"of the supplemental's value (a wider, stated tolerance: the scenes are rebuilt and the "
-            f"supplemental timed GPUs), a weight within {d['alpha']:g}, and the row is inconclusive where "
+            f"supplemental timed GPUs), a weight within {d.alpha:g}, and the row is inconclusive where "
             f"the interval straddles a bound or has no error. A best (the captions' \"can achieve\") "
             f"reads only the supplemental's method, chooses its render on the first seed and reports it on "
             f"the others, with the same pixel-wise error over those. Each ε_rel is read three ways: per "
@@ -174,7 +174,7 @@ def assumptions(settings: Settings) -> str:
     return "Assumed where the supplemental is silent: " + "; ".join(parts) + "."
 
 
-def caption(settings: Settings, spec: dict) -> str:
+def caption(settings: Settings, spec: ClaimsSpec) -> str:
     """The claims table's caption: how the verdicts were reached."""
     return (f"The supplemental's claims decided on this run ({settings.budget_name} budget). Reproduced: "
             f"mean over the seeds ± its standard error, with its degrees of freedom (df). "
@@ -195,7 +195,7 @@ def glance_and_folded(rows: Sequence[dict]) -> tuple[list, list[tuple[dict, list
     return [column[k] for k in GLANCE], folded
 
 
-def report_page(rows: Sequence[dict], settings: Settings, spec: dict) -> str:
+def report_page(rows: Sequence[dict], settings: Settings, spec: ClaimsSpec) -> str:
     """The report's front page (reStructuredText): the claims at a glance, each row's
     source, rule, cause and note below it, linked to its figure."""
     counts = tally(rows)

@@ -83,15 +83,65 @@ def schema() -> dict:
     return loaded
 
 
-def load(path: str | os.PathLike | None = None) -> dict:
-    """claims.yaml (the package's by default), checked against its schema: ClaimError
-    naming the entry, what is wrong and what is allowed (the file's first error)."""
+@dataclass(frozen=True)
+class Decision:
+    """The verdicts' tolerances (claims.yaml's ``decision``, which says what each means)."""
+
+    false_alarm_rate: float   # per bound
+    size_factor: float        # a size's band, ×÷
+    alpha: float              # a weight's band, ±
+    rounding: float           # of a printed number
+    reach: float              # of "reaches"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A committed study whose tables the claims of its scenes are also decided on."""
+
+    name: str
+    what: str                            # its change, as the notes say it
+    folder: str                          # its tables and record, in the package
+    scenes: tuple[str, ...]
+    tables: tuple[str, ...]              # the kinds of table it has
+    names: tuple[str, ...] | None        # the renders it has (None: every one)
+    shown_learn_spp: int | None          # the M of its unnamed learned renders (None: the budget's)
+    seeds: int
+
+
+@dataclass(frozen=True)
+class ClaimsSpec:
+    """claims.yaml, checked and typed: the tolerances, the supplemental's printed numbers
+    (Figs. 6–10's, by table kind and scene, as ``printed`` reads them), the studies and the
+    claims' entries (as the file has them; ``resolve`` expands them into rows)."""
+
+    decision: Decision
+    printed: Mapping
+    studies: Mapping[str, Study]
+    claims: tuple[Mapping, ...]
+
+    @classmethod
+    def of(cls, raw: Mapping) -> ClaimsSpec:
+        """A schema-valid claims file's content (``read``)."""
+        studies = {name: Study(name, e["what"], e["folder"], tuple(e["scenes"]), tuple(e["tables"]),
+                               None if e["names"] is None else tuple(e["names"]), e["shown_learn_spp"], e["seeds"])
+                   for name, e in raw["studies"].items()}
+        return cls(Decision(**raw["decision"]), raw["printed"], studies, tuple(raw["claims"]))
+
+
+def read(path: str | os.PathLike | None = None) -> dict:
+    """claims.yaml's content (the package's file by default), checked against its schema:
+    ClaimError naming the entry, what is wrong and what is allowed (the file's first error)."""
     path = Path(path) if path is not None else DEFAULT_PATH
-    spec = yaml.safe_load(path.read_text(encoding="utf-8"))
-    error = next(jsonschema.Draft202012Validator(schema()).iter_errors(spec), None)
+    raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    error = next(jsonschema.Draft202012Validator(schema()).iter_errors(raw), None)
     if error is not None:
-        raise ClaimError(_message(error, spec, path))
-    return spec
+        raise ClaimError(_message(error, raw, path))
+    return raw
+
+
+def load(path: str | os.PathLike | None = None) -> ClaimsSpec:
+    """claims.yaml (the package's by default), checked (``read``) and typed."""
+    return ClaimsSpec.of(read(path))
 
 
 def _message(error: jsonschema.ValidationError, spec: dict, path: Path) -> str:
@@ -297,7 +347,7 @@ def paper_figure(name: str) -> str:
     return f"Fig. {int(name[3:])}"
 
 
-def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
+def resolve(plan: Plan, spec: ClaimsSpec | None = None) -> list[Claim]:
     """Every claim of the plan's scenes, in the file's order: ``each`` expanded, ε_rel
     claims split into a row per reading (VERSIONS; a given value is the supplemental's
     timed one, which the by-rays row reads too), an instance beyond the scenes it is
@@ -305,8 +355,8 @@ def resolve(plan: Plan, spec: dict | None = None) -> list[Claim]:
     spec = spec if spec is not None else load()
     settings, catalogue = plan.settings, plan.figures
     out = []
-    for entry in spec["claims"]:
-        for values in _each(settings, entry, spec["printed"], catalogue):
+    for entry in spec.claims:
+        for values in _each(settings, entry, spec.printed, catalogue):
             e = _fill(entry, values)
             q = _quantity(settings, e["quantity"], catalogue)
             if not q.scenes:
