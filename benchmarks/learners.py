@@ -1,4 +1,4 @@
-"""The learners' targets (issue 8): ε_rel per sample of each learner's weights, against α = 0.5.
+"""The learners' targets: ε_rel per sample of each learner's weights, against α = 0.5.
 
 Per scene and seed: a reference, every learner at each M (one series of K), and the
 converged ceiling (Newton at a large M). The weights are compared by eq. 2's V of the

@@ -1,4 +1,4 @@
-"""How render jobs should share the cores (issue 15): one job at a time on every core, or
+"""How render jobs should share the cores: one job at a time on every core, or
 one job per core on one thread each (config ``render_threads``).
 
 It runs one scene and seed's render jobs of a budget, the commands Snakemake runs

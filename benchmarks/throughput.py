@@ -3,7 +3,7 @@
 Same scene, variant, resolution, max_depth and spp; runs are interleaved and repeated, and
 the medians of the ratios are reported with their spread (these machines are noisy: on a
 2-core VM one round's ratio ranged from 0.80 to 1.13, so 3 rounds could not tell 0.95 from
-0.85, and 9 are the default). Targets (issue 15): learning off ≥ 0.95 × path's samples/s;
+0.85, and 9 are the default). Targets: learning off ≥ 0.95 × path's samples/s;
 a learning sample ≤ 1.05 × a render sample.
 
     python benchmarks/throughput.py [--scene tests/data/cornell.xml] [--resolution 256] [--spp 64]

@@ -285,7 +285,7 @@ def test_a_ceiling_is_read_by_the_claims_that_name_it_alone(tmp_path):
     and a ceiling with a learner reads that learner's ceiling. Made-up ε_rel (weights alone):
     1 everywhere, the ceilings 5 (Newton) and 7 (the control variate), Newton at M = 128,
     K = 16 2, and the control variate there 3. Caught: the ceiling's M = 1024 taken as the
-    largest M (the reaches row read 1/5, not 1/2), which the committed results of 2e0f2e3 had."""
+    largest M (the reaches row read 1/5, not 1/2)."""
     config = config_for("default")
     paths = fake_tables(config, tmp_path)
     plan = build_plan(config)
