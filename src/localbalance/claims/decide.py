@@ -26,8 +26,8 @@ from .printed import printed_disagrees, printed_note, supplemental_value
 from .quantities import in_study
 from .reading import Reading, read
 from .spec import (AT_STATED_N, DECIDED, FIGURE_TABLES, INCONCLUSIVE, NOT_APPLICABLE, NOT_REPRODUCED, PER_SAMPLE,
-                   PER_SAMPLE_KEY, READINGS_DIFFER, REPRODUCED, Claim, ClaimError, ClaimsSpec, Decision, Quantity, load,
-                   resolve, unit_of)
+                   PER_SAMPLE_KEY, READINGS_DIFFER, REPRODUCED, Claim, ClaimError, ClaimsSpec, Quantity,
+                   Tolerances, load, resolve, unit_of)
 from .units import format_value, measured
 
 UNEXPLAINED = "unexplained"    # the cause of a not-reproduced row that nothing measured explains
@@ -96,7 +96,7 @@ def _budget_note(q: Quantity, reading: Reading, settings: Settings) -> list[str]
     return notes
 
 
-def bounds(claim: Claim, supplemental_: float | None, decision: Decision, unit: str = "α"):
+def bounds(claim: Claim, supplemental_: float | None, decision: Tolerances, unit: str = "α"):
     """(kind, low, high, the rule in words) of a claim's verdict (see ``verdict``)."""
     rate = decision.false_alarm_rate
     band = f"at a false-alarm rate of {rate:g} per bound"
@@ -178,7 +178,7 @@ class Decision:
                 + " and ".join(format_value(bound, unit) for bound in held))
 
 
-def _decide(claim: Claim, tables: Mapping, plan: Plan, decision: Decision, supplemental_: float | None,
+def _decide(claim: Claim, tables: Mapping, plan: Plan, decision: Tolerances, supplemental_: float | None,
             shown_M: Mapping | None = None) -> Decision:
     left = read(claim.quantity, tables, plan, claim.claim, shown_M)
     right = read(claim.than, tables, plan, claim.claim, shown_M) if isinstance(claim.than, Quantity) else None

@@ -84,7 +84,7 @@ def schema() -> dict:
 
 
 @dataclass(frozen=True)
-class Decision:
+class Tolerances:
     """The verdicts' tolerances (claims.yaml's ``decision``, which says what each means)."""
 
     false_alarm_rate: float   # per bound
@@ -114,7 +114,7 @@ class ClaimsSpec:
     (Figs. 6–10's, by table kind and scene, as ``printed`` reads them), the studies and the
     claims' entries (as the file has them; ``resolve`` expands them into rows)."""
 
-    decision: Decision
+    decision: Tolerances
     printed: Mapping
     studies: Mapping[str, Study]
     claims: tuple[Mapping, ...]
@@ -125,7 +125,7 @@ class ClaimsSpec:
         studies = {name: Study(name, e["what"], e["folder"], tuple(e["scenes"]), tuple(e["tables"]),
                                None if e["names"] is None else tuple(e["names"]), e["shown_learn_spp"], e["seeds"])
                    for name, e in raw["studies"].items()}
-        return cls(Decision(**raw["decision"]), raw["printed"], studies, tuple(raw["claims"]))
+        return cls(Tolerances(**raw["decision"]), raw["printed"], studies, tuple(raw["claims"]))
 
 
 def read(path: str | os.PathLike | None = None) -> dict:
